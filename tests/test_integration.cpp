@@ -42,14 +42,16 @@ TraceDiff Compare(int coarse, int fine) {
 }
 
 TEST(Integration, HalvingTheDefaultSubStepChangesA10sTraceByLessThanTolerance) {
-  // Default: 10 RK4 sub-steps per 1 ms period (h = 0.1 ms). It must resolve the hydraulic
-  // mode (54 Hz in Posture B, 90 Hz in A), the spool (80 Hz) and the bristle and orifice
-  // transitions (up to ~10^4 1/s near dp = 0). Tolerance: 1e-6 rad (1% of an encoder count)
-  // and 1 kPa (a fifth of the pressure noise).
+  // Default: one RK4 step per 1 ms interval where nothing is stiff (h = 1 ms). It must
+  // resolve the hydraulic mode (54 Hz in Posture B, 90 Hz in A: ωh ≤ 0.57), the spool (80 Hz)
+  // and what the step control adds steps for. The largest differences are at the trace's
+  // 3 V pulse (measured 1.3e-6 rad and 2.9 kPa, half of that with no delay: the sample is
+  // interpolated inside the interval). Tolerance: 2e-6 rad (2% of an encoder count) and
+  // 5 kPa (the pressure noise); the closed loop's metrics move by < 1e-4 (plant/README.md).
   const TraceDiff d = Compare(PlantParams{}.sampling.substeps, 2 * PlantParams{}.sampling.substeps);
   std::cout << "default vs half the step: " << d.q_rad << " rad, " << d.p_Pa << " Pa\n";
-  EXPECT_LT(d.q_rad, 1e-6);
-  EXPECT_LT(d.p_Pa, 1e3);
+  EXPECT_LT(d.q_rad, 2e-6);
+  EXPECT_LT(d.p_Pa, 5e3);
 }
 
 TEST(Integration, ErrorShrinksWithTheStep) {
@@ -58,6 +60,93 @@ TEST(Integration, ErrorShrinksWithTheStep) {
   std::cout << "5 vs 10: " << coarse.q_rad << " rad, " << coarse.p_Pa << " Pa; 10 vs 20: " << fine.q_rad << " rad, " << fine.p_Pa << " Pa\n";
   EXPECT_LT(fine.q_rad, coarse.q_rad);
   EXPECT_LT(fine.p_Pa, coarse.p_Pa);
+}
+
+TEST(Phi, MatchesTheClosedFormsAndTheirLimits) {
+  // Against long-double closed forms where they do not cancel, and φ_k(0) = 1/k!.
+  for (double x : {-40.0, -3.0, -0.6, -0.5, -0.49, -0.1, -1e-3, -1e-9, 0.3, 0.7}) {
+    const PhiFunctions p = Phi(x);
+    const long double X = x, e = std::exp(X);
+    if (std::abs(x) >= 0.05) {
+      EXPECT_NEAR(p.e, static_cast<double>(e), 1e-15 * e) << x;
+      EXPECT_NEAR(p.phi1, static_cast<double>((e - 1) / X), 1e-14) << x;
+      EXPECT_NEAR(p.phi2, static_cast<double>((e - 1 - X) / (X * X)), 1e-13) << x;
+      EXPECT_NEAR(p.phi3, static_cast<double>((e - 1 - X - X * X / 2) / (X * X * X)), 1e-12) << x;
+    } else {  // the series, in long double
+      long double phi1 = 0, phi3 = 0, term = 1, fact1 = 1, fact3 = 6;
+      for (int j = 0; j < 20; ++j, term *= X, fact1 *= j + 1, fact3 *= j + 3) {
+        phi1 += term / fact1;
+        phi3 += term / fact3;
+      }
+      EXPECT_NEAR(p.phi1, static_cast<double>(phi1), 2e-16) << x;
+      EXPECT_NEAR(p.phi3, static_cast<double>(phi3), 1e-16) << x;
+    }
+  }
+  const PhiFunctions zero = Phi(0.0);
+  EXPECT_EQ(zero.e, 1.0);
+  EXPECT_EQ(zero.phi1, 1.0);
+  EXPECT_EQ(zero.phi2, 0.5);
+  EXPECT_DOUBLE_EQ(zero.phi3, 1.0 / 6.0);
+}
+
+TEST(Integration, OneExponentialStepAcrossStiffBristlesMatchesAFineReference) {
+  // At speed the bristles relax at a = σ0 |v| / g(v) (2.6e3 1/s at 0.73 rad/s): a 1 ms step
+  // has a h = 2.6, at the edge of classical RK4's stability (2.785). The exponential step
+  // takes it at any a h; against 100 steps of 10 µs it must keep z within 0.1% of its
+  // sliding value. The closed valve locks the moving joint, so the speed falls by 0.04 to
+  // 1 rad/s in this millisecond: the step must follow that change to 0.5% (0.14% measured).
+  const SampledPlant plant(PlantParams{}, Posture::A);
+  const HydraulicJoint& j = plant.joint();
+  for (double v : {0.05, 0.73, 3.0}) {
+    JointState x = j.RestState(0.0, 5e6);
+    x[kQdot] = v;
+    x[kZ] = v / j.BristleRelaxation(v);  // steady sliding
+    SampledPlant::Stages stages;
+    JointState one = x, fine = x;
+    plant.Rk4(0.0, 1e-3, 0.0, one, stages);
+    for (int i = 0; i < 100; ++i) plant.Rk4(i * 1e-5, 1e-5, 0.0, fine, stages);
+    EXPECT_NEAR(one[kZ], fine[kZ], 1e-3 * x[kZ]) << "v = " << v;
+    EXPECT_NEAR(one[kQdot], fine[kQdot], 5e-3 * std::abs(fine[kQdot] - v)) << "v = " << v;
+  }
+}
+
+TEST(Integration, TheExponentialStepIsClassicalRk4WithoutBristles) {
+  // With the static friction model (no z), the step must be the textbook RK4 bit for bit.
+  PlantParams p;
+  p.friction.model = "static";
+  const SampledPlant plant(p, Posture::B);
+  const HydraulicJoint& j = plant.joint();
+  JointState x = j.RestState(0.2, 5e6);
+  x[kQdot] = 0.4;
+  x[kXv] = 0.1;
+  const double h = 2e-4, u = 2.0;
+  const JointState k1 = j.Derivative(0, x, u), k2 = j.Derivative(h / 2, x + h / 2 * k1, u),
+                   k3 = j.Derivative(h / 2, x + h / 2 * k2, u), k4 = j.Derivative(h, x + h * k3, u);
+  const JointState expected = x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  SampledPlant::Stages stages;
+  JointState y = x;
+  plant.Rk4(0, h, u, y, stages);
+  for (int i = 0; i < kStateSize; ++i) EXPECT_EQ(y[i], expected[i]) << i;
+  // and its continuous extension ends where the step does
+  const JointState end = SampledPlant::Interpolate(x, h, stages, 1.0);
+  for (int i = 0; i < kStateSize; ++i) EXPECT_NEAR(end[i], y[i], 1e-12 * (std::abs(y[i]) + 1)) << i;
+}
+
+TEST(Integration, StepFromAnEndStopAtFullSpeedIsRedoneWhenTheBristlesStiffen) {
+  // Starting at rest with the valve wide open, the joint gains speed within the first
+  // intervals; whatever the step control decides, the state must stay finite and the
+  // bristle deflection bounded by its sliding value (no RK4 blow-up on z).
+  const SampledPlant plant(PlantParams{}, Posture::A);
+  SampledState s;
+  s.x = plant.joint().RestState(0.0, 5e6);
+  double z_max = 0;
+  for (int k = 0; k < 300; ++k) {
+    plant.Step(s, 10.0);
+    ASSERT_TRUE(s.x.allFinite()) << k;
+    z_max = std::max(z_max, std::abs(s.x_at_switch[kZ]));
+  }
+  const double Fs = plant.joint().params().friction.stiction_ratio * plant.joint().load().coulomb_Nm;
+  EXPECT_LE(z_max, 1.01 * Fs / plant.joint().params().friction.bristle_stiffness_Nm_rad);
 }
 
 TEST(Determinism, SameConfigAndSeedSameNumbersBitForBit) {

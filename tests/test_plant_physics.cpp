@@ -1,5 +1,6 @@
 // Physics of the emulated joint: each test states the law it checks.
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -97,10 +98,11 @@ TEST(ZeroCommand, LeakageSettlesToASteadySlowCreep) {
 }
 
 TEST(StiffnessBound, BoundsTheStiffRatesOfTheRightHandSide) {
-  // The step control is only as safe as this bound: it must exceed |∂ṗ1/∂p1|, |∂ṗ2/∂p2|
-  // and |∂ż/∂z| (central differences of the right-hand side) wherever the plant can be,
-  // including the orifices' laminar region (a chamber at supply or tank with its edge open)
-  // and high speed. (Measured: the bound is 1.1-3x the largest rate in the stiff cases.)
+  // The step control is only as safe as this bound: it must exceed |∂ṗ1/∂p1| and |∂ṗ2/∂p2|
+  // (central differences of the right-hand side) wherever the plant can be, including the
+  // orifices' laminar region (a chamber at supply or tank with its edge open). The bristles'
+  // rate |∂ż/∂z| is integrated exactly instead: BristleRelaxation must be that rate.
+  // (Measured: the bound is 1.1-7x the largest pressure rate in the stiff cases.)
   const HydraulicJoint j(Quiet(), Posture::B);
   const double ps = j.params().fluid.supply_pressure_Pa, pt = j.params().fluid.tank_pressure_Pa;
   struct Case {
@@ -108,7 +110,8 @@ TEST(StiffnessBound, BoundsTheStiffRatesOfTheRightHandSide) {
   };
   const Case cases[] = {{0.0, 0.0, 4.2e6, 6.0e6, 0.0, 0.0},    {0.3, 0.7, 3.0e6, 7.5e6, 0.25, 2.5},
                         {0.9, 0.0, ps - 1e3, pt + 1e3, 1.0, 10}, {-0.9, -3.0, pt + 2e3, ps - 5e2, -1.0, -10},
-                        {0.1, 3.5, ps, pt, 1.0, 10.0},          {0.0, 1e-3, 5e6, 5e6, 0.001, 0.0}};
+                        {0.1, 3.5, ps, pt, 1.0, 10.0},          {0.0, 1e-3, 5e6, 5e6, 0.001, 0.0},
+                        {0.0, 0.012, 5e6, 5e6, 0.001, 0.0}};
   for (const Case& c : cases) {
     JointState x = j.RestState(c.q, 5e6);
     x[kQdot] = c.qdot;
@@ -121,12 +124,12 @@ TEST(StiffnessBound, BoundsTheStiffRatesOfTheRightHandSide) {
       JointState a = x, b = x;
       a[i] += h;
       b[i] -= h;
-      return std::abs((j.Derivative(0, a, c.u)[i] - j.Derivative(0, b, c.u)[i]) / (2 * h));
+      return (j.Derivative(0, a, c.u)[i] - j.Derivative(0, b, c.u)[i]) / (2 * h);
     };
     const double bound = j.StiffnessBound(x, c.u);
-    EXPECT_GE(bound, rate(kP1)) << "p1 at q = " << c.q;
-    EXPECT_GE(bound, rate(kP2)) << "p2 at q = " << c.q;
-    EXPECT_GE(bound, rate(kZ)) << "z at v = " << c.qdot;
+    EXPECT_GE(bound, std::abs(rate(kP1))) << "p1 at q = " << c.q;
+    EXPECT_GE(bound, std::abs(rate(kP2))) << "p2 at q = " << c.q;
+    EXPECT_NEAR(j.BristleRelaxation(c.qdot), -rate(kZ), 1e-6 * std::abs(rate(kZ)) + 1e-9) << "z at v = " << c.qdot;
   }
 }
 
@@ -146,20 +149,49 @@ TEST(Gravity, ATiltedAxisPullsTheCentreOfMassTowardsTheTiltAzimuth) {
   }
 }
 
-TEST(Delay, TheNewCommandReachesTheValveExactlyAfterTheDelay) {
-  // The spool sees only the command. One 1 ms period with a 0.2 ms delay from rest must
-  // leave it where 0.8 ms of the new command leaves it.
+TEST(Delay, IsAPureTimeShiftOfTheCommand) {
+  // From an exact equilibrium (no leakage, no load), a loop with delay d must give, at the
+  // instants t_k + d its commands reach the valve, the states a loop without delay gives at
+  // t_k: the delay shifts the command and nothing else.
   PlantParams delayed = Quiet(), direct = Quiet();
-  direct.sampling.period_s = 0.8e-3;
+  for (PlantParams* p : {&delayed, &direct}) {
+    p->cylinder.leakage_m3_s_Pa = 0;
+    p->valve.null_leak_opening = 0;
+  }
   direct.sampling.delay_s = 0.0;
+  ASSERT_GT(delayed.sampling.delay_s, 0.0);
   const SampledPlant a(delayed, Posture::B), b(direct, Posture::B);
   SampledState sa, sb;
   sa.x = sb.x = a.joint().RestState(0.0, 5e6);
-  a.Step(sa, 5.0);
-  b.Step(sb, 5.0);
-  EXPECT_GT(sa.x[kXv], 1e-3);
-  EXPECT_NEAR(sa.x[kXv], sb.x[kXv], 1e-6 * sb.x[kXv]);
-  EXPECT_NEAR(sa.x[kXvDot], sb.x[kXvDot], 1e-6 * std::abs(sb.x[kXvDot]));
+  for (int k = 0; k < 300; ++k) {
+    const double u = k < 100 ? 5.0 : -2.0 + 0.01 * k;
+    a.Step(sa, u);
+    b.Step(sb, u);
+    for (int i = 0; i < kStateSize; ++i)
+      ASSERT_NEAR(sa.x_at_switch[i], sb.x[i], 1e-9 * (std::abs(sb.x[i]) + 1e-6)) << "state " << i << ", period " << k;
+  }
+  EXPECT_GT(std::abs(sb.x[kQ]), 1e-2);  // it moved
+}
+
+TEST(Delay, TheSampleInsideAnIntervalIsRK4sContinuousExtension) {
+  // The sample at t_k+1 falls 0.8 ms into the interval the command acts on; it is read from
+  // the interpolant, third order. The spool from rest is a linear 2nd-order system with a
+  // closed form: the sampled spool is within 2% of it (1.7% measured, the interpolant's
+  // error on the transient right after a command step; the integration itself continues
+  // from the step's end: the next switch state is within 0.25%, one RK4 step at ωh = 0.5).
+  const PlantParams p = Quiet();
+  const SampledPlant plant(p, Posture::B);
+  SampledState s;
+  s.x = plant.joint().RestState(0.0, 5e6);
+  plant.Step(s, 5.0);
+  const double w = 2 * std::numbers::pi * p.valve.natural_frequency_Hz, zeta = p.valve.damping_ratio;
+  const double wd = w * std::sqrt(1 - zeta * zeta);
+  auto spool = [&](double t) {
+    return 0.5 * (1 - std::exp(-zeta * w * t) * (std::cos(wd * t) + zeta / std::sqrt(1 - zeta * zeta) * std::sin(wd * t)));
+  };
+  const double d = p.sampling.delay_s, T = p.sampling.period_s;
+  EXPECT_NEAR(s.x[kXv], spool(T - d), 0.02 * spool(T - d));
+  EXPECT_NEAR(s.x_at_switch[kXv], spool(T), 5e-3 * spool(T));
 }
 
 TEST(Command, PositiveVoltageMovesTheJointPositive) {

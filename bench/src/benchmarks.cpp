@@ -112,19 +112,24 @@ void BM_IdentifyCeres(benchmark::State& state) {
 }
 BENCHMARK(BM_IdentifyCeres)->Unit(benchmark::kMillisecond);
 
-// Accuracy versus cost of the RK4 sub-step: the ARC study (all four sets) at N sub-steps per
-// period against a reference ten times finer than the default (100 sub-steps, h = 10 µs).
-// Counters: the largest relative change of μ, M and σ over the sets. With the default
-// sensors a closed loop with quantisation is chaotic at the 1% level (a 1e-12 rad change of
-// the state flips a count some time later), which would hide the integration error; range(1)
-// = 1 runs with ideal sensors (no noise, no quantisation) to measure the integrator alone.
+// Accuracy versus cost of the RK4 step: the ARC study (all four sets) with at least N steps
+// per period against a reference with 100 (h = 10 µs). Counters: the largest relative
+// change of μ, M and σ over the sets. range(1) picks what quantises: 0 = the default
+// sensors; 1 = ideal sensors (no noise, no encoder or pressure quantisation); 2 = ideal
+// sensors and no D/A quantisation either. With any quantisation the closed loop is chaotic
+// at the 1% level (a 1e-12 rad change of the state flips a count some time later and the run
+// goes its own way), which hides the integration error; 2 measures the integrator alone.
 void BM_SubstepAccuracy(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  const bool ideal_sensors = state.range(1) != 0;
+  const int mode = static_cast<int>(state.range(1));
   StudyConfig c = Config();
-  if (ideal_sensors) {
+  if (mode >= 1) {
     c.plant.sensors.angle_noise_rad = c.plant.sensors.angle_resolution_rad = c.plant.sensors.pressure_noise_Pa = 0;
     c.plant.sensors.pressure_bits = 24;
+  }
+  if (mode >= 2) {
+    c.plant.valve.dac_bits = 52;  // beyond the config's range on purpose: a D/A step of 4e-15 V
+    c.plant.sensors.pressure_bits = 52;
   }
   StudyConfig ref_config = c;
   ref_config.plant.sampling.substeps = 100;
@@ -144,7 +149,7 @@ void BM_SubstepAccuracy(benchmark::State& state) {
   state.counters["rel_err_M"] = d_max;
   state.counters["rel_err_sigma"] = d_sigma;
 }
-BENCHMARK(BM_SubstepAccuracy)->ArgsProduct({{2, 3, 4, 5, 10, 20}, {1, 0}})->ArgNames({"substeps", "ideal_sensors"})
+BENCHMARK(BM_SubstepAccuracy)->ArgsProduct({{1, 2, 3, 4, 5, 10, 20}, {2, 1, 0}})->ArgNames({"substeps", "quantisation_off"})
     ->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

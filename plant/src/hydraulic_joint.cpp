@@ -28,10 +28,33 @@ HydraulicJoint::HydraulicJoint(const PlantParams& params, Posture posture)
       lugre_(params.friction.model != "static"),
       inv_inertia_(1.0 / load_.inertia_kgm2),
       inv_command_limit_(1.0 / params.valve.command_limit_V),
-      inv_knee_(1.0 / params.fluid.cavitation_knee_Pa) {}
+      inv_knee_(1.0 / params.fluid.cavitation_knee_Pa) {
+  // The smallest volumes the stroke allows (each chamber at its own end): β/V at its largest.
+  const ActuatorModel::Kinematics retracted{0, 0, 0, 0.0, model_.Vh1, model_.Vh2};
+  const ActuatorModel::Kinematics extended{0, 0, 0, model_.stroke, model_.Vh1 + model_.A1 * model_.stroke,
+                                           model_.Vh2 - model_.A2 * model_.stroke};
+  beta_over_min_V1_ = params.fluid.bulk_modulus_Pa / ClampedVolumes(model_, retracted).V1;
+  beta_over_min_V2_ = params.fluid.bulk_modulus_Pa / ClampedVolumes(model_, extended).V2;
+}
 
 double HydraulicJoint::BulkModulus(double p) const {
   return params_.fluid.bulk_modulus_Pa * (1.0 - std::exp(-std::max(p, 0.0) * inv_knee_));
+}
+
+namespace {
+// exp(-x^2) below 2e-16 for |x| > 6: skipped, the result is the same to the last bit.
+double Gauss(double x) { return std::abs(x) > 6.0 ? 0.0 : std::exp(-x * x); }
+}  // namespace
+
+double HydraulicJoint::SlidingTorque(double qdot) const {
+  const double Fc = load_.coulomb_Nm;
+  const FrictionParams& fr = params_.friction;
+  return Fc + (fr.stiction_ratio * Fc - Fc) * Gauss(qdot / fr.stribeck_velocity_rad_s);
+}
+
+double HydraulicJoint::BristleRelaxation(double qdot) const {
+  if (!lugre_ || load_.coulomb_Nm <= 0) return 0.0;
+  return params_.friction.bristle_stiffness_Nm_rad * std::abs(qdot) / SlidingTorque(qdot);
 }
 
 double HydraulicJoint::OrificeRoot(double dp) const {
@@ -88,19 +111,14 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u,
                           cp.endstop_damping_N_s_m * travel_rate, 0.0);
 
   // Friction: the sliding torque of the Stribeck curve, then LuGre or the static model.
-  const double Fc = load_.coulomb_Nm;
-  const double Fs = fr.stiction_ratio * Fc;
-  // exp(-x^2) below 2e-16 for |x| > 6: skipped, the result is the same to the last bit.
-  auto gauss = [](double x) { return std::abs(x) > 6.0 ? 0.0 : std::exp(-x * x); };
-  const double vr = qd / fr.stribeck_velocity_rad_s;
-  const double sliding = Fc + (Fs - Fc) * gauss(vr);  // N m; g(v) = sliding / sigma0
+  const double sliding = SlidingTorque(qd);  // N m; g(v) = sliding / sigma0
   const double z = x[kZ];
   double zdot = 0.0, T_fric = 0.0;
   if (lugre_) {
     // Without dry friction (F_c = 0) there are no bristles to deflect: LuGre is viscous only.
-    zdot = Fc > 0.0 ? qd - std::abs(qd) * z * fr.bristle_stiffness_Nm_rad / sliding : 0.0;
+    zdot = load_.coulomb_Nm > 0.0 ? qd - std::abs(qd) * z * fr.bristle_stiffness_Nm_rad / sliding : 0.0;
     const double vd = qd / fr.bristle_damping_velocity_rad_s;
-    T_fric = fr.bristle_stiffness_Nm_rad * z + fr.bristle_damping_Nms_rad * gauss(vd) * zdot +
+    T_fric = fr.bristle_stiffness_Nm_rad * z + fr.bristle_damping_Nms_rad * Gauss(vd) * zdot +
              fr.viscous_Nms_rad * qd;
   } else {
     T_fric = sliding * std::tanh(qd / fr.static_regularisation_rad_s) +
@@ -141,7 +159,6 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u,
 
 double HydraulicJoint::StiffnessBound(const JointState& x, double u) const {
   constexpr double kPressureMargin_Pa = 20e5;
-  constexpr double kSpeedMargin_rad_s = 0.5;
   const ValveParams& vp = params_.valve;
   const FluidParams& fp = params_.fluid;
   const double t2 = vp.transition_dp_Pa * vp.transition_dp_Pa;
@@ -154,15 +171,20 @@ double HydraulicJoint::StiffnessBound(const JointState& x, double u) const {
   const double gain = std::max({vp.gain_PA, vp.gain_AT, vp.gain_PB, vp.gain_BT});
   const double opening =
       gain * std::min(std::max(std::abs(x[kXv]), std::abs(u) * inv_command_limit_), 1.0) + vp.null_leak_opening;
-  const auto [V1, V2] = ClampedVolumes(model_, model_.KinematicsAt(x[kQ]));
-  const double ps = fp.supply_pressure_Pa, pt = fp.tank_pressure_Pa, beta = fp.bulk_modulus_Pa;
+  const double ps = fp.supply_pressure_Pa, pt = fp.tank_pressure_Pa;
   const double leak = params_.cylinder.leakage_m3_s_Pa;
-  const double lambda1 = beta / V1 * (edge_gain_ * opening * (slope(ps - x[kP1]) + slope(x[kP1] - pt)) + leak);
-  const double lambda2 = beta / V2 * (edge_gain_ * opening * (slope(ps - x[kP2]) + slope(x[kP2] - pt)) + leak);
-  double lambda_z = 0.0;
-  if (lugre_ && load_.coulomb_Nm > 0)
-    lambda_z = params_.friction.bristle_stiffness_Nm_rad * (std::abs(x[kQdot]) + kSpeedMargin_rad_s) / load_.coulomb_Nm;
-  return std::max({lambda1, lambda2, lambda_z});
+  const double lambda1 = beta_over_min_V1_ * (edge_gain_ * opening * (slope(ps - x[kP1]) + slope(x[kP1] - pt)) + leak);
+  const double lambda2 = beta_over_min_V2_ * (edge_gain_ * opening * (slope(ps - x[kP2]) + slope(x[kP2] - pt)) + leak);
+  // The bristles' own rate a(v) is integrated exactly (SampledPlant::Rk4); what RK4 sees is
+  // its change within a step, |a(v) - a(v0)| <= σ0 |Δv| / F_c (the end of each interval is
+  // checked). The static model's tanh is stiff in v instead: at most F_s / (v_reg J).
+  constexpr double kSpeedChange_rad_s = 0.05;
+  const FrictionParams& fr = params_.friction;
+  const double Fc = load_.coulomb_Nm;
+  const double lambda_f =
+      lugre_ ? (Fc > 0 ? fr.bristle_stiffness_Nm_rad * kSpeedChange_rad_s / Fc : 0.0)
+             : fr.stiction_ratio * Fc / fr.static_regularisation_rad_s * inv_inertia_;
+  return std::max({lambda1, lambda2, lambda_f});
 }
 
 JointState HydraulicJoint::RestState(double q) const {

@@ -5,6 +5,15 @@
 
 namespace hydroarc {
 
+namespace {
+// Classical RK4 is stable on the negative real axis up to λh = 2.785. The step is chosen
+// from the stiffness bound at the start of an interval (λh ≤ stiff_step_limit). Its
+// pressure part carries its own margin; its bristle part is the change of the bristles'
+// relaxation rate within a step, which grows with the change of speed: if the end state
+// says that change was beyond this limit, the interval is integrated again with more steps.
+constexpr double kRedoLimit = 2.5;  // λh, at most the parameter range of stiff_step_limit
+}  // namespace
+
 SampledPlant::SampledPlant(const PlantParams& params, Posture posture)
     : joint_(params, posture),
       period_(params.sampling.period_s),
@@ -14,41 +23,157 @@ SampledPlant::SampledPlant(const PlantParams& params, Posture posture)
       max_substeps_(params.sampling.max_substeps),
       dac_step_(2.0 * params.valve.command_limit_V / std::ldexp(1.0, params.valve.dac_bits)) {}
 
-double SampledPlant::SubStep(const JointState& x, double u) const {
-  const double lambda = joint_.StiffnessBound(x, u);
-  const double h = lambda > 0 ? std::min(accuracy_step_, stiff_step_limit_ / lambda) : accuracy_step_;
-  return std::max(h, period_ / max_substeps_);
-}
-
 double SampledPlant::DacOutput(double u) const {
   const double limit = joint_.params().valve.command_limit_V;
   if (!(u == u)) u = 0.0;  // NaN: the D/A cannot output it; the runner reports it.
   return std::round(std::clamp(u, -limit, limit) / dac_step_) * dac_step_;
 }
 
-void SampledPlant::Rk4(double t, double h, double u, JointState& x) const {
-  const JointState k1 = joint_.Derivative(t, x, u);
-  const JointState k2 = joint_.Derivative(t + 0.5 * h, x + 0.5 * h * k1, u);
-  const JointState k3 = joint_.Derivative(t + 0.5 * h, x + 0.5 * h * k2, u);
-  const JointState k4 = joint_.Derivative(t + h, x + h * k3, u);
-  x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  // Cavitation: beta(p) -> 0 as p -> 0 keeps the exact solution non-negative; a finite step
-  // can still undershoot by a hair, which is cut here rather than integrated through.
+int SampledPlant::SubSteps(double length, const JointState& x, double u) const {
+  const double lambda = joint_.StiffnessBound(x, u);
+  const double h = lambda > 0 ? std::min(accuracy_step_, stiff_step_limit_ / lambda) : accuracy_step_;
+  const double n = std::ceil(length / std::max(h, period_ / max_substeps_) - 1e-9);
+  return std::max(1, static_cast<int>(n));
+}
+
+PhiFunctions Phi(double x) {
+  PhiFunctions r;
+  if (std::abs(x) < 0.5) {
+    // Near 0 the closed forms cancel: φ3 = Σ_j x^j / (j + 3)! by Horner (15 terms: at
+    // |x| = 0.5 the first one left out is 5e-21 of the sum), then φ_k = 1/k! + x φ_(k+1).
+    constexpr int kTerms = 15;
+    constexpr auto kCoefficients = [] {
+      std::array<double, kTerms> c{};
+      double factorial = 6.0;  // (j + 3)!
+      for (int j = 0; j < kTerms; ++j) {
+        c[j] = 1.0 / factorial;
+        factorial *= j + 4;
+      }
+      return c;
+    }();
+    double phi3 = kCoefficients[kTerms - 1];
+    for (int j = kTerms - 2; j >= 0; --j) phi3 = kCoefficients[j] + x * phi3;
+    r.phi3 = phi3;
+    r.phi2 = 0.5 + x * r.phi3;
+    r.phi1 = 1.0 + x * r.phi2;
+    r.e = 1.0 + x * r.phi1;
+  } else {
+    // e^x - 1 from expm1 where e^x is near 1, from exp where e^x - 1 is near -1 (or large).
+    const double em1 = std::abs(x) < 1.0 ? std::expm1(x) : std::exp(x) - 1.0;
+    r.e = std::abs(x) < 1.0 ? em1 + 1.0 : std::exp(x);
+    r.phi1 = em1 / x;
+    r.phi2 = (r.phi1 - 1.0) / x;
+    r.phi3 = (r.phi2 - 0.5) / x;
+  }
+  return r;
+}
+
+void SampledPlant::Rk4(double t, double h, double u, JointState& x, Stages& s) const {
+  // ż = v - a(v) z is stiff at speed, but its stiff part is linear. With a0 = a(v) at the
+  // start of the step, z takes the exponential-time-differencing RK4 of Cox & Matthews
+  // (J. Comput. Phys. 176, 2002): e^(-a0 τ) carries -a0 z exactly, the φ-functions weight
+  // g = ż + a0 z, and a steady state z = v/a stays one at every stage (which Lawson's form
+  // does not: its stages start far from the quasi-static bristle and spoil the torque).
+  // The other states take classical RK4, which is ETDRK4 at a0 = 0; with a0 = 0 (at rest, or
+  // the static friction model) the whole step is classical RK4.
+  const double a0 = joint_.BristleRelaxation(x[kQdot]);
+  const PhiFunctions half = Phi(-0.5 * a0 * h), full = Phi(-a0 * h);
+  auto g = [&](double ts, const JointState& y) {
+    JointState d = joint_.Derivative(ts, y, u);
+    d[kZ] += a0 * y[kZ];
+    return d;
+  };
+  auto& k = s.k;
+  const double z0 = x[kZ], c = 0.5 * h * half.phi1;
+  k[0] = g(t, x);
+  JointState y = x + (0.5 * h) * k[0];
+  const double z2 = y[kZ] = half.e * z0 + c * k[0][kZ];
+  k[1] = g(t + 0.5 * h, y);
+  y = x + (0.5 * h) * k[1];
+  y[kZ] = half.e * z0 + c * k[1][kZ];
+  k[2] = g(t + 0.5 * h, y);
+  y = x + h * k[2];
+  y[kZ] = half.e * z2 + c * (2.0 * k[2][kZ] - k[0][kZ]);
+  k[3] = g(t + h, y);
+  x += (h / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
+  const double b1 = full.phi1 - 3.0 * full.phi2 + 4.0 * full.phi3;  // 1/6, 1/3, 1/6 at a0 = 0
+  const double b23 = 2.0 * full.phi2 - 4.0 * full.phi3;
+  const double b4 = -full.phi2 + 4.0 * full.phi3;
+  if (a0 > 0) x[kZ] = full.e * z0 + h * (b1 * k[0][kZ] + b23 * (k[1][kZ] + k[2][kZ]) + b4 * k[3][kZ]);
+  s.bristle_relaxation = a0;
+}
+
+JointState SampledPlant::Interpolate(const JointState& x0, double h, const Stages& s, double theta) {
+  // Weights b_i(θ) of the continuous extension; at θ = 1 they are RK4's 1/6, 1/3, 1/3, 1/6.
+  const double t2 = theta * theta, t3 = t2 * theta;
+  const double b1 = theta - 1.5 * t2 + (2.0 / 3.0) * t3;
+  const double b23 = t2 - (2.0 / 3.0) * t3;
+  const double b4 = -0.5 * t2 + (2.0 / 3.0) * t3;
+  const auto& k = s.k;
+  const double g_dt = b1 * k[0][kZ] + b23 * (k[1][kZ] + k[2][kZ]) + b4 * k[3][kZ];  // ∫g dτ / h
+  JointState x = x0 + h * (b1 * k[0] + b23 * (k[1] + k[2]) + b4 * k[3]);
+  // z: the same integral of g, carried by the exponential (exact while g is constant).
+  if (s.bristle_relaxation > 0) {
+    const PhiFunctions p = Phi(-s.bristle_relaxation * theta * h);
+    x[kZ] = p.e * x0[kZ] + h * p.phi1 * g_dt;
+  }
+  return x;
+}
+
+namespace {
+// Cavitation: β(p) -> 0 as p -> 0 keeps the exact solution non-negative; a finite step (or
+// the interpolant) can still undershoot by a hair, which is cut here rather than carried on.
+void ClampPressures(JointState& x) {
   x[kP1] = std::max(x[kP1], 0.0);
   x[kP2] = std::max(x[kP2], 0.0);
+}
+}  // namespace
+
+void SampledPlant::Integrate(double t, double length, int n, double u, JointState& x, double sample_at,
+                             JointState* sample) const {
+  const double h = length / n;
+  Stages k;
+  for (int i = 0; i < n; ++i) {
+    const double start = i * h, end = i + 1 == n ? length : (i + 1) * h;
+    const JointState x0 = x;
+    Rk4(t + start, h, u, x, k);
+    ClampPressures(x);
+    if (sample && sample_at > start && sample_at <= end) {
+      if (sample_at == end) {
+        *sample = x;
+      } else {
+        *sample = Interpolate(x0, h, k, (sample_at - start) / h);
+        ClampPressures(*sample);
+      }
+      sample = nullptr;
+    }
+  }
+}
+
+void SampledPlant::IntegrateChecked(double t, double length, double u, JointState& x, double sample_at,
+                                    JointState* sample) const {
+  const JointState x0 = x;
+  const double a_start = joint_.BristleRelaxation(x0[kQdot]);
+  const int n = SubSteps(length, x0, u);
+  Integrate(t, length, n, u, x, sample_at, sample);
+  const double h = length / n;
+  if (h > period_ / max_substeps_ && std::abs(joint_.BristleRelaxation(x[kQdot]) - a_start) * h > kRedoLimit) {
+    const int n_end = SubSteps(length, x, u);
+    x = x0;
+    Integrate(t, length, std::max(n + 1, n_end), u, x, sample_at, sample);
+  }
 }
 
 void SampledPlant::Step(SampledState& s, double u_volts) const {
   const double u_new = DacOutput(u_volts);
-  const double h_max = SubStep(s.x, std::abs(u_new) > std::abs(s.u_applied) ? u_new : s.u_applied);
-  if (delay_ > 0) {
-    const int n = static_cast<int>(std::ceil(delay_ / h_max - 1e-9));
-    const double h = delay_ / n;
-    for (int i = 0; i < n; ++i) Rk4(s.t + i * h, h, s.u_applied, s.x);
+  if (!s.switch_ready) {  // first period: bring the integration to the first command change
+    s.x_at_switch = s.x;
+    if (delay_ > 0) IntegrateChecked(s.t, delay_, s.u_applied, s.x_at_switch, 0.0, nullptr);
+    s.switch_ready = true;
   }
-  const int n = static_cast<int>(std::ceil((period_ - delay_) / h_max - 1e-9));
-  const double h = (period_ - delay_) / n;
-  for (int i = 0; i < n; ++i) Rk4(s.t + delay_ + i * h, h, u_new, s.x);
+  // From this command's arrival at the valve to the next one's; the sample at t + period is
+  // period - delay into it.
+  IntegrateChecked(s.t + delay_, period_, u_new, s.x_at_switch, period_ - delay_, &s.x);
   s.u_applied = u_new;
   s.t += period_;
 }

@@ -52,8 +52,18 @@ class HydraulicJoint {
   /// An upper bound of the fastest stiff rate (1/s) the state can reach within one period
   /// when the valve is driven towards u: the pressure rate's self-coupling through the
   /// orifices, β/V Σ k a g'(Δp), with every |Δp| lowered by a margin (a chamber can swing by
-  /// tens of bar in a period), and the LuGre bristles' σ0 |v| / F_c with a speed margin.
+  /// tens of bar in a period) and V the smallest chamber volume of the stroke (so that no
+  /// geometry is needed); the change of the bristles' relaxation rate within a step (the rate
+  /// itself is integrated exactly), or the static model's regularised stiction.
   double StiffnessBound(const JointState& x, double u) const;
+
+  /// The bristles' relaxation rate a(v) = -∂ż/∂z = σ0 |v| / g(v) of ż = v - a(v) z at speed
+  /// q̇ (rad/s), 1/s; 0 for the static friction model. Stiff at speed (σ0 |v| / F_c: 2.6e3 1/s
+  /// at 0.73 rad/s), but linear in z: the sampled plant integrates it exactly.
+  double BristleRelaxation(double qdot) const;
+
+  /// The Stribeck curve F_c + (F_s - F_c) exp(-(v/v_s)^2), N m, at speed q̇ (rad/s).
+  double SlidingTorque(double qdot) const;
 
   /// Rest at angle q: centred spool, relaxed bristles, chamber pressures that balance the
   /// static load with the given mean pressure (Pa).
@@ -79,6 +89,7 @@ class HydraulicJoint {
   double spool_wn_ = 0;    ///< rad/s
   bool lugre_ = true;      ///< friction model: LuGre, else the regularised static curve
   double inv_inertia_ = 0, inv_command_limit_ = 0, inv_knee_ = 0;  ///< divisions done once
+  double beta_over_min_V1_ = 0, beta_over_min_V2_ = 0;              ///< β0 / V_min, Pa/m^3
 };
 
 }  // namespace hydroarc

@@ -148,7 +148,7 @@ struct FrictionParams {
     v("stiction_ratio", stiction_ratio, {"-", "breakaway over Coulomb torque F_s/F_c", "chosen: typical seals 1.2-1.5", 1, 5});
     v("stribeck_velocity_rad_s", stribeck_velocity_rad_s, {"rad/s", "Stribeck velocity v_s", "chosen: ~3% of v_max", 1e-5, 1});
     v("bristle_stiffness_Nm_rad", bristle_stiffness_Nm_rad, {"N m/rad", "LuGre sigma0",
-      "chosen: pre-sliding F_c/sigma0 = 3e-4 rad (16 um at the rod, typical of seals); keeps sigma0 |v|/g(v) h < 2.8 (RK4) up to 8 rad/s", 1e2, 1e8});
+      "chosen: pre-sliding F_c/sigma0 = 3e-4 rad (16 um at the rod, typical of seals)", 1e2, 1e8});
     v("bristle_damping_Nms_rad", bristle_damping_Nms_rad, {"N m s/rad", "LuGre sigma1 at standstill",
       "chosen: damping ratio ~0.5 of the bristle mode, sqrt(sigma0 J) = 155", 0, 1e6});
     v("bristle_damping_velocity_rad_s", bristle_damping_velocity_rad_s, {"rad/s",
@@ -249,20 +249,21 @@ struct SensorParams {
   }
 };
 
-/// The sampled loop and its integration. The RK4 sub-step is the shorter of period/substeps
+/// The sampled loop and its integration. The RK4 step is the shorter of period/substeps
 /// (accuracy) and stiff_step_limit / λ, where λ bounds the fastest stiff rate the plant can
-/// reach within the period (the orifices' laminar region near Δp = 0, the LuGre bristles),
-/// so the step shortens itself only where the plant is stiff (plant/README.md).
+/// reach within the period (the orifices' laminar region near Δp = 0; the bristles' own
+/// rate is integrated exactly), so the step shortens itself only where the plant is stiff
+/// (plant/README.md).
 struct SamplingParams {
   double period_s = 1e-3;
-  int substeps = 3;
+  int substeps = 1;
   double stiff_step_limit = 1.5;
   int max_substeps = 200;
   double delay_s = 2e-4;
 
   template <class V> void visit(V& v) {
     v("period_s", period_s, {"s", "control period (zero-order hold)", "paper: 1 kHz", 1e-5, 0.1});
-    v("substeps", substeps, {"-", "least RK4 sub-steps per period (accuracy)", "measured: see plant/README.md", 1, 1000});
+    v("substeps", substeps, {"-", "least RK4 steps per period (accuracy)", "measured: see plant/README.md", 1, 1000});
     v("stiff_step_limit", stiff_step_limit, {"-", "largest λh allowed on the stiff terms (RK4 is stable to 2.8)",
       "chosen: about half of RK4's limit", 0.05, 2.5});
     v("max_substeps", max_substeps, {"-", "cap on sub-steps per period", "chosen: far above any need seen", 1, 100000});

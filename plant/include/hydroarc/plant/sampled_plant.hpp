@@ -1,21 +1,39 @@
 #pragma once
 // The plant as a sampled system: what happens between two controller samples.
 // The command is saturated to +-U_max and quantised by the D/A, held (zero-order hold) and
-// applied after the loop's input-to-output delay; the joint is integrated by classical RK4
-// with a fixed sub-step. Sub-step, delay and D/A are parameters (SamplingParams, ValveParams).
+// reaches the valve after the loop's input-to-output delay d. The joint is integrated by
+// RK4 (the bristles' stiff relaxation integrated exactly) from one instant the valve's command changes (t_k + d) to the next
+// (t_k+1 + d), so no step straddles a jump of the right-hand side; the sample at t_k+1, which
+// falls inside that interval, is read from RK4's continuous extension (third order, from the
+// four stages already computed: no extra evaluation). The step is the period's remainder cut
+// into equal sub-steps: as few as accuracy allows (SamplingParams::substeps), more where a
+// stiffness bound asks for them.
 
-#include <cstdint>
+#include <array>
 
 #include "hydroarc/plant/hydraulic_joint.hpp"
 
 namespace hydroarc {
 
-/// The state of one run of the sampled plant.
+/// The state of one run of the sampled plant. Set `x` (and `t`, `u_applied` if not zero)
+/// before the first Step; Step keeps the rest.
 struct SampledState {
-  JointState x = JointState::Zero();
-  double t = 0;           ///< s, time of the next sample
-  double u_applied = 0;   ///< V, command currently at the valve (after D/A)
+  JointState x = JointState::Zero();  ///< the joint at the sample time t (what sensors see)
+  double t = 0;                       ///< s, time of the next sample
+  double u_applied = 0;               ///< V, command at the valve at t (after D/A)
+
+  /// Where the integration stands: the joint at t + delay, the instant the next command
+  /// reaches the valve. Computed from x by the first Step; not to be set by hand.
+  JointState x_at_switch = JointState::Zero();
+  bool switch_ready = false;
 };
+
+/// e^x and the φ-functions of exponential integrators, φ1 = (e^x - 1)/x,
+/// φ2 = (e^x - 1 - x)/x², φ3 = (e^x - 1 - x - x²/2)/x³, accurate also near x = 0.
+struct PhiFunctions {
+  double e = 1, phi1 = 1, phi2 = 0.5, phi3 = 1.0 / 6.0;
+};
+PhiFunctions Phi(double x);
 
 class SampledPlant {
  public:
@@ -28,16 +46,39 @@ class SampledPlant {
   double DacOutput(double u_volts) const;
 
   /// Advance one period from s.t to s.t + period with the new command u (V). The previous
-  /// command stays at the valve for the first `delay` seconds.
+  /// command stays at the valve until s.t + delay.
   void Step(SampledState& s, double u_volts) const;
 
-  /// One classical RK4 step of length h with the command held at u.
-  void Rk4(double t, double h, double u, JointState& x) const;
+  /// What one RK4 step leaves for its continuous extension: the four stage derivatives and
+  /// the bristles' relaxation rate (1/s) it integrated exactly.
+  struct Stages {
+    std::array<JointState, 4> k;
+    double bristle_relaxation = 0;
+  };
 
-  /// The longest sub-step (s) allowed from state x with the command going to u.
-  double SubStep(const JointState& x, double u) const;
+  /// One RK4 step of length h (s) with the command held at u (V): classical RK4, except that
+  /// the bristles' stiff linear relaxation is integrated exactly (exponential time
+  /// differencing, ETDRK4). `s` receives the stages.
+  void Rk4(double t, double h, double u, JointState& x, Stages& s) const;
+
+  /// The state at t0 + θh, 0 ≤ θ ≤ 1, inside the RK4 step that left x0 with stages s:
+  /// RK4's third-order continuous extension (Hairer, Nørsett & Wanner, Solving ODEs I, II.6);
+  /// z carries the same weighted integral through its exponential.
+  static JointState Interpolate(const JointState& x0, double h, const Stages& s, double theta);
+
+  /// Sub-steps for an interval of `length` (s) from state x with the command going to u:
+  /// enough for accuracy (period/substeps) and for λh ≤ stiff_step_limit.
+  int SubSteps(double length, const JointState& x, double u) const;
 
  private:
+  /// Integrate `length` seconds from t with u held, in n equal RK4 steps. If 0 < sample_at
+  /// ≤ length, `sample` receives the state sample_at seconds in.
+  void Integrate(double t, double length, int n, double u, JointState& x, double sample_at,
+                 JointState* sample) const;
+  /// The same with n chosen by SubSteps, checked against the end state's bound.
+  void IntegrateChecked(double t, double length, double u, JointState& x, double sample_at,
+                        JointState* sample) const;
+
   HydraulicJoint joint_;
   double period_;
   double delay_;
