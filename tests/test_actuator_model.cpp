@@ -68,5 +68,24 @@ TEST(ActuatorModel, VolumesAndAreas) {
   EXPECT_NEAR(m.Vh1, Ap * 1.0, 1e-12);
 }
 
+TEST(ActuatorModel, AngleNearIsTheSincosToRounding) {
+  // The RK4 stages take cos and sin of the triangle's angle from the step's start by the
+  // addition theorem; within its 0.01 rad range it must agree with sincos to a few ulp, and
+  // beyond it fall back to sincos itself.
+  const ActuatorModel m = ActuatorModel::FromParams(PlantParams{});
+  for (double q0 : {-0.9, -0.2, 0.0, 0.45, 1.0}) {
+    const ActuatorModel::Angle start = m.AngleAt(q0);
+    for (double d : {-0.01, -3e-3, -1e-7, 0.0, 2e-9, 1e-4, 5e-3, 0.01, 0.02, -0.3}) {
+      const ActuatorModel::Angle near = m.AngleNear(q0 + d, start), exact = m.AngleAt(q0 + d);
+      EXPECT_EQ(near.q, q0 + d);
+      EXPECT_NEAR(near.c, exact.c, 4.5e-16) << q0 << " + " << d;
+      EXPECT_NEAR(near.s, exact.s, 4.5e-16) << q0 << " + " << d;
+      if (std::abs(d) > 0.01) {
+        EXPECT_EQ(near.c, exact.c);  // the fallback
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace hydroarc

@@ -71,7 +71,11 @@ double HydraulicJoint::ExternalTorque(double t) const {
   return torque;
 }
 
-JointState HydraulicJoint::Derivative(double t, const JointState& x, double u,
+JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, JointOutputs* out) const {
+  return Derivative(t, x, u, model_.AngleAt(x[kQ]), out);
+}
+
+JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, const ActuatorModel::Angle& angle,
                                       JointOutputs* out) const {
   const double q = x[kQ], qd = x[kQdot], p1 = x[kP1], p2 = x[kP2];
   const ActuatorModel& m = model_;
@@ -80,7 +84,7 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u,
   const FrictionParams& fr = params_.friction;
 
   // Kinematics.
-  const ActuatorModel::Kinematics kin = m.KinematicsAt(q);
+  const ActuatorModel::Kinematics kin = m.KinematicsAt(angle);
   const double travel = kin.travel;
   const double lever = kin.lever;
   const double travel_rate = lever * qd;

@@ -77,23 +77,28 @@ void SampledPlant::Rk4(double t, double h, double u, JointState& x, Stages& s) c
   // The other states take classical RK4, which is ETDRK4 at a0 = 0; with a0 = 0 (at rest, or
   // the static friction model) the whole step is classical RK4.
   const double a0 = joint_.BristleRelaxation(x[kQdot]);
-  const PhiFunctions half = Phi(-0.5 * a0 * h), full = Phi(-a0 * h);
+  const PhiFunctions full = Phi(-a0 * h);
+  // The half step's e^(x/2) and φ1(x/2) follow from the full step's without cancellation:
+  // φ1(x) = φ1(x/2) (1 + e^(x/2)) / 2.
+  const double e_half = std::sqrt(full.e), phi1_half = 2.0 * full.phi1 / (1.0 + e_half);
+  const ActuatorModel& model = joint_.model();
+  const ActuatorModel::Angle start = model.AngleAt(x[kQ]);  // the stages' angles follow from it
   auto g = [&](double ts, const JointState& y) {
-    JointState d = joint_.Derivative(ts, y, u);
+    JointState d = joint_.Derivative(ts, y, u, model.AngleNear(y[kQ], start));
     d[kZ] += a0 * y[kZ];
     return d;
   };
   auto& k = s.k;
-  const double z0 = x[kZ], c = 0.5 * h * half.phi1;
+  const double z0 = x[kZ], c = 0.5 * h * phi1_half;
   k[0] = g(t, x);
   JointState y = x + (0.5 * h) * k[0];
-  const double z2 = y[kZ] = half.e * z0 + c * k[0][kZ];
+  const double z2 = y[kZ] = e_half * z0 + c * k[0][kZ];
   k[1] = g(t + 0.5 * h, y);
   y = x + (0.5 * h) * k[1];
-  y[kZ] = half.e * z0 + c * k[1][kZ];
+  y[kZ] = e_half * z0 + c * k[1][kZ];
   k[2] = g(t + 0.5 * h, y);
   y = x + h * k[2];
-  y[kZ] = half.e * z2 + c * (2.0 * k[2][kZ] - k[0][kZ]);
+  y[kZ] = e_half * z2 + c * (2.0 * k[2][kZ] - k[0][kZ]);
   k[3] = g(t + h, y);
   x += (h / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
   const double b1 = full.phi1 - 3.0 * full.phi2 + 4.0 * full.phi3;  // 1/6, 1/3, 1/6 at a0 = 0

@@ -62,8 +62,27 @@ struct ActuatorModel {
     double travel;     ///< x, m
     double V1, V2;     ///< m^3
   };
-  Kinematics KinematicsAt(double q) const {
-    const double c = std::cos(phi0 + q), s = std::sin(phi0 + q);
+  Kinematics KinematicsAt(double q) const { return KinematicsAt(AngleAt(q)); }
+
+  /// The triangle's angle φ0 + q as cos and sin: what the geometry needs of q.
+  struct Angle {
+    double q;     ///< rad, joint angle
+    double c, s;  ///< cos(φ0 + q), sin(φ0 + q)
+  };
+  Angle AngleAt(double q) const { return {q, std::cos(phi0 + q), std::sin(phi0 + q)}; }
+  /// The same at q from a nearby angle, without a sincos: the addition theorem with the
+  /// Taylor series of cos and sin of the difference, which is exact to rounding for
+  /// |q - near.q| ≤ 0.01 rad (first term left out: 3e-22); farther away, AngleAt(q).
+  /// An RK4 step's stages lie within h |q̇| of its start.
+  Angle AngleNear(double q, const Angle& near) const {
+    const double d = q - near.q, d2 = d * d;
+    if (!(std::abs(d) <= 0.01)) return AngleAt(q);
+    const double sin_d = d * (1.0 - d2 / 6.0 * (1.0 - d2 / 20.0 * (1.0 - d2 / 42.0)));
+    const double cos_d = 1.0 - d2 / 2.0 * (1.0 - d2 / 12.0 * (1.0 - d2 / 30.0 * (1.0 - d2 / 56.0)));
+    return {q, near.c * cos_d - near.s * sin_d, near.s * cos_d + near.c * sin_d};
+  }
+  Kinematics KinematicsAt(const Angle& angle) const {
+    const double c = angle.c, s = angle.s;
     const double L = std::sqrt(a * a + b * b - 2.0 * a * b * c);
     const double xp = a * b * s / L;
     const double x = L - L0;

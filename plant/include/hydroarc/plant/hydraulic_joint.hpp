@@ -48,6 +48,9 @@ class HydraulicJoint {
 
   /// dx/dt at time t (s) with the valve command u (V, already saturated and quantised).
   JointState Derivative(double t, const JointState& x, double u, JointOutputs* out = nullptr) const;
+  /// The same with the angle of x[kQ] given (ActuatorModel::AngleNear spares the sincos).
+  JointState Derivative(double t, const JointState& x, double u, const ActuatorModel::Angle& angle,
+                        JointOutputs* out = nullptr) const;
 
   /// An upper bound of the fastest stiff rate (1/s) the state can reach within one period
   /// when the valve is driven towards u: the pressure rate's self-coupling through the
