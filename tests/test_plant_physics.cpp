@@ -102,7 +102,7 @@ TEST(StiffnessBound, BoundsTheStiffRatesOfTheRightHandSide) {
   // (central differences of the right-hand side) wherever the plant can be, including the
   // orifices' laminar region (a chamber at supply or tank with its edge open). The bristles'
   // rate |∂ż/∂z| is integrated exactly instead: BristleRelaxation must be that rate.
-  // (Measured: the bound is 1.1-7x the largest pressure rate in the stiff cases.)
+  // (Measured: the bound is 1.6-2.6x the largest pressure rate in the stiff cases.)
   const HydraulicJoint j(Quiet(), Posture::B);
   const double ps = j.params().fluid.supply_pressure_Pa, pt = j.params().fluid.tank_pressure_Pa;
   struct Case {
