@@ -132,21 +132,31 @@ TEST(Integration, TheExponentialStepIsClassicalRk4WithoutBristles) {
   for (int i = 0; i < kStateSize; ++i) EXPECT_NEAR(end[i], y[i], 1e-12 * (std::abs(y[i]) + 1)) << i;
 }
 
-TEST(Integration, StepFromAnEndStopAtFullSpeedIsRedoneWhenTheBristlesStiffen) {
-  // Starting at rest with the valve wide open, the joint gains speed within the first
-  // intervals; whatever the step control decides, the state must stay finite and the
-  // bristle deflection bounded by its sliding value (no RK4 blow-up on z).
-  const SampledPlant plant(PlantParams{}, Posture::A);
-  SampledState s;
-  s.x = plant.joint().RestState(0.0, 5e6);
-  double z_max = 0;
-  for (int k = 0; k < 300; ++k) {
-    plant.Step(s, 10.0);
+TEST(Integration, AViolentAccelerationWithinAPeriodIsIntegratedAgainWithMoreSteps) {
+  // A 3 kN m torque step accelerates the joint by ~10 rad/s in a millisecond: the bristles'
+  // rate changes by ~4e4 1/s within the interval, far beyond what one step can follow, and
+  // the step control, which looks at the interval's start, sees nothing coming. The check at
+  // the interval's end must catch it and redo the interval (measured: 6 redos); the state
+  // stays finite, the bristles within their sliding deflection, and the speed follows a
+  // fine reference (20 steps per period) to 2% (1.1% measured, 5 ms after the step).
+  PlantParams p;
+  p.disturbance.step_Nm = 3000.0;
+  p.disturbance.step_time_s = 0.0505;
+  PlantParams fine_p = p;
+  fine_p.sampling.substeps = 20;
+  const SampledPlant plant(p, Posture::A), fine(fine_p, Posture::A);
+  SampledState s, r;
+  s.x = r.x = plant.joint().RestState(0.0, 5e6);
+  const double z_limit = 1.01 * plant.joint().params().friction.stiction_ratio * plant.joint().load().coulomb_Nm /
+                         plant.joint().params().friction.bristle_stiffness_Nm_rad;
+  for (int k = 0; k < 56; ++k) {
+    plant.Step(s, 0.0);
+    fine.Step(r, 0.0);
     ASSERT_TRUE(s.x.allFinite()) << k;
-    z_max = std::max(z_max, std::abs(s.x_at_switch[kZ]));
+    ASSERT_LE(std::abs(s.x_at_switch[kZ]), z_limit) << k;
   }
-  const double Fs = plant.joint().params().friction.stiction_ratio * plant.joint().load().coulomb_Nm;
-  EXPECT_LE(z_max, 1.01 * Fs / plant.joint().params().friction.bristle_stiffness_Nm_rad);
+  ASSERT_GT(r.x[kQdot], 2.0);  // it did accelerate
+  EXPECT_NEAR(s.x[kQdot], r.x[kQdot], 0.02 * r.x[kQdot]);
 }
 
 TEST(Determinism, SameConfigAndSeedSameNumbersBitForBit) {

@@ -161,11 +161,14 @@ void SampledPlant::IntegrateChecked(double t, double length, double u, JointStat
   const double a_start = joint_.BristleRelaxation(x0[kQdot]);
   const int n = SubSteps(length, x0, u);
   Integrate(t, length, n, u, x, sample_at, sample);
-  const double h = length / n;
-  if (h > period_ / max_substeps_ && std::abs(joint_.BristleRelaxation(x[kQdot]) - a_start) * h > kRedoLimit) {
-    const int n_end = SubSteps(length, x, u);
+  // Each of n steps sees about 1/n of the interval's change of a, over length/n: λh ≈
+  // |Δa| length / n². Beyond the limit, redo with enough steps to bring it to stiff_step_limit.
+  const double change = std::abs(joint_.BristleRelaxation(x[kQdot]) - a_start) * length;
+  const int n_max = std::max(1, static_cast<int>(std::ceil(max_substeps_ * length / period_ - 1e-9)));
+  if (n < n_max && change > kRedoLimit * n * n) {
+    const int n_needed = static_cast<int>(std::ceil(std::sqrt(change / stiff_step_limit_)));
     x = x0;
-    Integrate(t, length, std::max(n + 1, n_end), u, x, sample_at, sample);
+    Integrate(t, length, std::min(std::max(n + 1, n_needed), n_max), u, x, sample_at, sample);
   }
 }
 
