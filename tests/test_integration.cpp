@@ -110,6 +110,25 @@ TEST(Integration, OneExponentialStepAcrossStiffBristlesMatchesAFineReference) {
   }
 }
 
+TEST(Integration, TheInterpolatedBristleFollowsAFineReference) {
+  // The sample inside a step takes z through its own exponential, e^(-a0 θh): at speed, with
+  // a h = 2.6, the interpolated z 0.8 ms into a 1 ms step must match 80 steps of 10 µs to
+  // 0.1% of the sliding deflection (a wrong sign or scale of the exponent misses by far).
+  const SampledPlant plant(PlantParams{}, Posture::A);
+  const HydraulicJoint& j = plant.joint();
+  for (double v : {0.3, 0.73, 3.0}) {
+    JointState x = j.RestState(0.0, 5e6);
+    x[kQdot] = v;
+    x[kZ] = v / j.BristleRelaxation(v);
+    SampledPlant::Stages stages;
+    JointState end = x, fine = x;
+    plant.Rk4(0.0, 1e-3, 0.0, end, stages);
+    const JointState sample = SampledPlant::Interpolate(x, 1e-3, stages, 0.8);
+    for (int i = 0; i < 80; ++i) plant.Rk4(i * 1e-5, 1e-5, 0.0, fine, stages);
+    EXPECT_NEAR(sample[kZ], fine[kZ], 1e-3 * x[kZ]) << "v = " << v;
+  }
+}
+
 TEST(Integration, TheExponentialStepIsClassicalRk4WithoutBristles) {
   // With the static friction model (no z), the step must be the textbook RK4 bit for bit.
   PlantParams p;

@@ -133,6 +133,32 @@ TEST(StiffnessBound, BoundsTheStiffRatesOfTheRightHandSide) {
   }
 }
 
+TEST(StiffnessBound, BoundsFrictionsDampingOfTheSpeed) {
+  // Friction is stiff in q̇ near standstill: the static model's F tanh(v / v_reg), LuGre's
+  // σ1 ż at a velocity reversal (the bristle still bent against the new motion). The bound
+  // must exceed |∂q̈/∂q̇| (central differences) over speeds around zero and every bristle
+  // deflection up to F_s/σ0, in the lighter posture. (Measured: LuGre's largest rate is
+  // 1.2e3 1/s against a bound of 1.4e3; the static model's 1.47e3 equals its bound.)
+  for (const char* model : {"static", "lugre"}) {
+    PlantParams p = Quiet();
+    p.friction.model = model;
+    const HydraulicJoint j(p, Posture::A);
+    const double z_max = p.friction.stiction_ratio * j.load().coulomb_Nm / p.friction.bristle_stiffness_Nm_rad;
+    for (double v = -0.1; v <= 0.1; v += 0.0025) {
+      for (double zr : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+        JointState x = j.RestState(0.0, 5e6);
+        x[kQdot] = v;
+        x[kZ] = zr * z_max;
+        JointState a = x, b = x;
+        a[kQdot] += 1e-7;
+        b[kQdot] -= 1e-7;
+        const double rate = std::abs((j.Derivative(0, a, 0.0)[kQdot] - j.Derivative(0, b, 0.0)[kQdot]) / 2e-7);
+        EXPECT_GE(j.StiffnessBound(x, 0.0) * (1 + 1e-6), rate) << model << " at v = " << v << ", z = " << zr;
+      }
+    }
+  }
+}
+
 TEST(Gravity, ATiltedAxisPullsTheCentreOfMassTowardsTheTiltAzimuth) {
   // T_g = -g sin(tilt) S sin(q - ψ): ψ is the low side; the torque restores q towards it.
   PlantParams p = Quiet();

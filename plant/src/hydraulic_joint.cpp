@@ -30,11 +30,8 @@ HydraulicJoint::HydraulicJoint(const PlantParams& params, Posture posture)
       inv_command_limit_(1.0 / params.valve.command_limit_V),
       inv_knee_(1.0 / params.fluid.cavitation_knee_Pa) {
   // The smallest volumes the stroke allows (each chamber at its own end): β/V at its largest.
-  const ActuatorModel::Kinematics retracted{0, 0, 0, 0.0, model_.Vh1, model_.Vh2};
-  const ActuatorModel::Kinematics extended{0, 0, 0, model_.stroke, model_.Vh1 + model_.A1 * model_.stroke,
-                                           model_.Vh2 - model_.A2 * model_.stroke};
-  beta_over_min_V1_ = params.fluid.bulk_modulus_Pa / ClampedVolumes(model_, retracted).V1;
-  beta_over_min_V2_ = params.fluid.bulk_modulus_Pa / ClampedVolumes(model_, extended).V2;
+  beta_over_min_V1_ = params.fluid.bulk_modulus_Pa / model_.Vh1;
+  beta_over_min_V2_ = params.fluid.bulk_modulus_Pa / (model_.Vh2 - model_.A2 * model_.stroke);
 }
 
 double HydraulicJoint::BulkModulus(double p) const {
@@ -181,13 +178,18 @@ double HydraulicJoint::StiffnessBound(const JointState& x, double u) const {
   const double lambda2 = beta_over_min_V2_ * (edge_gain_ * opening * (slope(ps - x[kP2]) + slope(x[kP2] - pt)) + leak);
   // The bristles' own rate a(v) is integrated exactly (SampledPlant::Rk4); what RK4 sees is
   // its change within a step, |a(v) - a(v0)| <= σ0 |Δv| / F_c (the end of each interval is
-  // checked). The static model's tanh is stiff in v instead: at most F_s / (v_reg J).
+  // checked). Friction also damps the speed, |∂q̈/∂q̇|: LuGre's σ1 ż through
+  // |∂ż/∂v| <= 1 + F_s/F_c (the bristle at most F_s/σ0 against the motion) plus σ2; the
+  // static model's tanh, F_s / v_reg + σ2 at v = 0.
   constexpr double kSpeedChange_rad_s = 0.05;
   const FrictionParams& fr = params_.friction;
-  const double Fc = load_.coulomb_Nm;
-  const double lambda_f =
-      lugre_ ? (Fc > 0 ? fr.bristle_stiffness_Nm_rad * kSpeedChange_rad_s / Fc : 0.0)
-             : fr.stiction_ratio * Fc / fr.static_regularisation_rad_s * inv_inertia_;
+  const double Fc = load_.coulomb_Nm, Fs = fr.stiction_ratio * Fc;
+  double lambda_f = 0.0;
+  if (!lugre_)
+    lambda_f = (Fs / fr.static_regularisation_rad_s + fr.viscous_Nms_rad) * inv_inertia_;
+  else if (Fc > 0)
+    lambda_f = std::max(fr.bristle_stiffness_Nm_rad * kSpeedChange_rad_s / Fc,
+                        (fr.bristle_damping_Nms_rad * (1.0 + fr.stiction_ratio) + fr.viscous_Nms_rad) * inv_inertia_);
   return std::max({lambda1, lambda2, lambda_f});
 }
 

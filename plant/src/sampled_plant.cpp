@@ -101,10 +101,12 @@ void SampledPlant::Rk4(double t, double h, double u, JointState& x, Stages& s) c
   y[kZ] = e_half * z2 + c * (2.0 * k[2][kZ] - k[0][kZ]);
   k[3] = g(t + h, y);
   x += (h / 6.0) * (k[0] + 2.0 * k[1] + 2.0 * k[2] + k[3]);
-  const double b1 = full.phi1 - 3.0 * full.phi2 + 4.0 * full.phi3;  // 1/6, 1/3, 1/6 at a0 = 0
-  const double b23 = 2.0 * full.phi2 - 4.0 * full.phi3;
-  const double b4 = -full.phi2 + 4.0 * full.phi3;
-  if (a0 > 0) x[kZ] = full.e * z0 + h * (b1 * k[0][kZ] + b23 * (k[1][kZ] + k[2][kZ]) + b4 * k[3][kZ]);
+  if (a0 > 0) {  // ETDRK4's weights for z (RK4's 1/6, 1/3, 1/3, 1/6 at a0 = 0)
+    const double b1 = full.phi1 - 3.0 * full.phi2 + 4.0 * full.phi3;
+    const double b23 = 2.0 * full.phi2 - 4.0 * full.phi3;
+    const double b4 = -full.phi2 + 4.0 * full.phi3;
+    x[kZ] = full.e * z0 + h * (b1 * k[0][kZ] + b23 * (k[1][kZ] + k[2][kZ]) + b4 * k[3][kZ]);
+  }
   s.bristle_relaxation = a0;
 }
 
@@ -134,14 +136,16 @@ void ClampPressures(JointState& x) {
 }
 }  // namespace
 
-void SampledPlant::Integrate(double t, double length, int n, double u, JointState& x, double sample_at,
-                             JointState* sample) const {
+double SampledPlant::Integrate(double t, double length, int n, double u, JointState& x, double sample_at,
+                               JointState* sample) const {
   const double h = length / n;
   Stages k;
+  double first_relaxation = 0;
   for (int i = 0; i < n; ++i) {
     const double start = i * h, end = i + 1 == n ? length : (i + 1) * h;
     const JointState x0 = x;
     Rk4(t + start, h, u, x, k);
+    if (i == 0) first_relaxation = k.bristle_relaxation;
     ClampPressures(x);
     if (sample && sample_at > start && sample_at <= end) {
       if (sample_at == end) {
@@ -153,14 +157,14 @@ void SampledPlant::Integrate(double t, double length, int n, double u, JointStat
       sample = nullptr;
     }
   }
+  return first_relaxation;
 }
 
 void SampledPlant::IntegrateChecked(double t, double length, double u, JointState& x, double sample_at,
                                     JointState* sample) const {
   const JointState x0 = x;
-  const double a_start = joint_.BristleRelaxation(x0[kQdot]);
   const int n = SubSteps(length, x0, u);
-  Integrate(t, length, n, u, x, sample_at, sample);
+  const double a_start = Integrate(t, length, n, u, x, sample_at, sample);
   // Each of n steps sees about 1/n of the interval's change of a, over length/n: λh ≈
   // |Δa| length / n². Beyond the limit, redo with enough steps to bring it to stiff_step_limit.
   const double change = std::abs(joint_.BristleRelaxation(x[kQdot]) - a_start) * length;

@@ -57,7 +57,7 @@ class HydraulicJoint {
   /// orifices, β/V Σ k a g'(Δp), with every |Δp| lowered by a margin (a chamber can swing by
   /// tens of bar in a period) and V the smallest chamber volume of the stroke (so that no
   /// geometry is needed); the change of the bristles' relaxation rate within a step (the rate
-  /// itself is integrated exactly), or the static model's regularised stiction.
+  /// itself is integrated exactly); friction's damping of the speed, |∂q̈/∂q̇|.
   double StiffnessBound(const JointState& x, double u) const;
 
   /// The bristles' relaxation rate a(v) = -∂ż/∂z = σ0 |v| / g(v) of ż = v - a(v) z at speed

@@ -2,12 +2,12 @@
 // The plant as a sampled system: what happens between two controller samples.
 // The command is saturated to +-U_max and quantised by the D/A, held (zero-order hold) and
 // reaches the valve after the loop's input-to-output delay d. The joint is integrated by
-// RK4 (the bristles' stiff relaxation integrated exactly) from one instant the valve's command changes (t_k + d) to the next
-// (t_k+1 + d), so no step straddles a jump of the right-hand side; the sample at t_k+1, which
-// falls inside that interval, is read from RK4's continuous extension (third order, from the
-// four stages already computed: no extra evaluation). The step is the period's remainder cut
-// into equal sub-steps: as few as accuracy allows (SamplingParams::substeps), more where a
-// stiffness bound asks for them.
+// RK4 (the bristles' stiff relaxation integrated exactly) from one instant the valve's
+// command changes (t_k + d) to the next (t_k+1 + d), so no step straddles a jump of the
+// right-hand side; the sample at t_k+1, which falls inside that interval, is read from
+// RK4's continuous extension (third order, from the four stages already computed: no extra
+// evaluation). Each interval is cut into equal steps: as few as accuracy allows
+// (SamplingParams::substeps), more where a stiffness bound asks for them.
 
 #include <array>
 
@@ -72,8 +72,9 @@ class SampledPlant {
 
  private:
   /// Integrate `length` seconds from t with u held, in n equal RK4 steps. If 0 < sample_at
-  /// ≤ length, `sample` receives the state sample_at seconds in.
-  void Integrate(double t, double length, int n, double u, JointState& x, double sample_at,
+  /// ≤ length, `sample` receives the state sample_at seconds in. Returns the bristles'
+  /// relaxation rate (1/s) at the start, as the first step took it.
+  double Integrate(double t, double length, int n, double u, JointState& x, double sample_at,
                  JointState* sample) const;
   /// The same with n chosen by SubSteps, checked against the end state's bound.
   void IntegrateChecked(double t, double length, double u, JointState& x, double sample_at,
