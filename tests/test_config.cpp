@@ -81,5 +81,26 @@ TEST(Config, PrintedConfigReadsBackToTheSameValues) {
   EXPECT_EQ(d.controllers.arc.gamma[3], 1.5e-6);
 }
 
+TEST(ModelTable, DefaultsToTheNominalPlantButTheControllersBulkModulus) {
+  const StudyConfig c;
+  ModelParams expected = ModelOf(c.plant);
+  expected.bulk_modulus_Pa = 1.5e9;  // the paper's βe; the plant's effective 1.4 GPa is truth
+  EXPECT_EQ(ToToml(c.model, false), ToToml(expected, false));
+}
+
+TEST(ModelTable, APlantPerturbationLeavesTheModelAlone) {
+  StudyConfig c;
+  const std::string before = ToToml(c.model, false);
+  c.plant.valve.rated_flow_m3_s *= 2;
+  c.plant.cylinder.bore_m = 0.045;
+  EXPECT_EQ(ToToml(c.model, false), before);
+}
+
+TEST(ModelTable, InconsistentModelIsRejectedWithItsKey) {
+  EXPECT_NE(ErrorOf("[model]\nrod_m = 0.05\n").find("my.toml: key 'model.rod_m': the rod must be narrower"),
+            std::string::npos)
+      << ErrorOf("[model]\nrod_m = 0.05\n");
+}
+
 }  // namespace
 }  // namespace hydroarc

@@ -100,7 +100,7 @@ TEST(ValveInverse, ReproducesThePlantsFlowForAnIdealValve) {
   p.valve.null_leak_opening = 0;
   p.cylinder.leakage_m3_s_Pa = 0;
   const HydraulicJoint j(p, Posture::B);
-  const ActuatorModel& m = j.model();
+  const ActuatorModel& m = j.geometry();
   for (double QLd : {4e-4, -2.5e-4}) {
     JointState x = j.RestState(0.2, 5e6);
     x[kP1] += 4e5;
@@ -157,6 +157,27 @@ TEST(ArcAdaptation, LearnsAConstantDisturbanceWithTheRightSignAndBeatsDrc) {
   EXPECT_GT(arc.trace.back().theta[3], 5.0);
   EXPECT_LT(arc.metrics.mu_rad, 0.8 * drc.metrics.mu_rad);
   EXPECT_LT(std::abs(arc.metrics.mean_e_rad), std::abs(drc.metrics.mean_e_rad));
+}
+
+}  // namespace
+}  // namespace hydroarc
+
+namespace hydroarc {
+namespace {
+
+TEST(TruthAndModel, TwiceThePlantsValveFlowMovesTheModelBasedControllers) {
+  // The controllers' valve inverse divides by the [model]'s rated flow; doubling the plant's
+  // doubles the loop gain that ARC and FF-PID see (before the split, the model followed the
+  // plant and the perturbation cancelled itself).
+  StudyConfig nominal;
+  StudyConfig doubled = nominal;
+  doubled.plant.valve.rated_flow_m3_s *= 2;
+  for (const char* name : {"arc", "ffpid"}) {
+    const RunResult a = RunClosedLoop(nominal, 3, name, false);
+    const RunResult b = RunClosedLoop(doubled, 3, name, false);
+    ASSERT_FALSE(a.divergence.diverged || b.divergence.diverged) << name;
+    EXPECT_GT(std::abs(b.metrics.mu_rad / a.metrics.mu_rad - 1.0), 0.10) << name;
+  }
 }
 
 }  // namespace

@@ -29,11 +29,11 @@ namespace {
 TEST(NoAllocation, ControlStepsAndPlantPeriods) {
   const StudyConfig c;
   const SampledPlant plant(c.plant, Posture::B);
-  const ActuatorModel model = ActuatorModel::FromParams(c.plant);
+  const ActuatorModel model = ActuatorModel::FromModel(c.model);
   const auto trajectory = MakeSine(c.trajectories.sine);
   Sensors sensors(c.plant.sensors, c.plant.fluid.supply_pressure_Pa);
   for (const auto& entry : Registry()) {
-    const auto ctrl = entry.make({c.controllers, model, c.plant.valve.command_limit_V, plant.period()});
+    const auto ctrl = entry.make({c.controllers, model, c.model.command_limit_V, plant.period()});
     SampledState s;
     s.x = plant.joint().RestState(0.0, 5.15e6);
     ControlLog log;

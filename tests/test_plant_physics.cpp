@@ -47,11 +47,11 @@ TEST(BlockedCylinder, PressureRiseRateIsBetaQOverV) {
   const JointState dx = j.Derivative(0.0, x, u_hold);
   const double Q1 = p.valve.gain_PA * p.valve.rated_flow_m3_s * 0.5 *
                     std::sqrt((p.fluid.supply_pressure_Pa - x[kP1]) / p.valve.rated_dp_Pa);
-  const double V1 = j.model().V1(0.0);
+  const double V1 = j.geometry().V1(0.0);
   EXPECT_NEAR(dx[kP1], j.BulkModulus(x[kP1]) * Q1 / V1, 1e-4 * std::abs(dx[kP1]));
   const double Q2 = p.valve.gain_BT * p.valve.rated_flow_m3_s * 0.5 *
                     std::sqrt((x[kP2] - p.fluid.tank_pressure_Pa) / p.valve.rated_dp_Pa);
-  EXPECT_NEAR(dx[kP2], -j.BulkModulus(x[kP2]) * Q2 / j.model().V2(0.0), 1e-4 * std::abs(dx[kP2]));
+  EXPECT_NEAR(dx[kP2], -j.BulkModulus(x[kP2]) * Q2 / j.geometry().V2(0.0), 1e-4 * std::abs(dx[kP2]));
   EXPECT_DOUBLE_EQ(dx[kXvDot], 0.0);
   EXPECT_GT(dx[kP1], 0.0);
 }
@@ -303,8 +303,8 @@ TEST(EndStop, HoldsTheCylinderNearEitherEndOfItsStroke) {
       s.x = plant.joint().RestState(0.0, 5e6);
       for (int k = 0; k < 4000; ++k) plant.Step(s, u);
       ASSERT_TRUE(s.x.allFinite()) << "u = " << u;
-      const double travel = plant.joint().model().Travel(s.x[kQ]);
-      const double end = u > 0 ? plant.joint().model().stroke : 0.0;
+      const double travel = plant.joint().geometry().Travel(s.x[kQ]);
+      const double end = u > 0 ? plant.joint().geometry().stroke : 0.0;
       EXPECT_NEAR(travel, end, 2e-3) << "u = " << u;
       EXPECT_LT(std::abs(s.x[kQdot]), 1e-2);
       EXPECT_GE(std::min(s.x[kP1], s.x[kP2]), 0.0);

@@ -37,8 +37,8 @@ std::vector<ControlInput> Inputs(std::size_t n) {
 
 void BM_ControlStep(benchmark::State& state, const std::string& name) {
   const StudyConfig& c = Config();
-  const ActuatorModel model = ActuatorModel::FromParams(c.plant);
-  const auto ctrl = FindController(name)->make({c.controllers, model, c.plant.valve.command_limit_V, 1e-3});
+  const ActuatorModel model = ActuatorModel::FromModel(c.model);
+  const auto ctrl = FindController(name)->make({c.controllers, model, c.model.command_limit_V, 1e-3});
   const auto inputs = Inputs(4096);
   ctrl->Reset(inputs.front());
   ControlLog log;
@@ -100,13 +100,13 @@ BENCHMARK(BM_Study)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime(
 
 void BM_IdentifyOls(benchmark::State& state) {
   const IdentificationRecord r = RunExcitation(Config().plant, Config().identification);
-  for (auto _ : state) benchmark::DoNotOptimize(FitOls(BuildRegression(r, Config().plant, Config().identification)));
+  for (auto _ : state) benchmark::DoNotOptimize(FitOls(BuildRegression(r, Config().model, Config().identification)));
 }
 BENCHMARK(BM_IdentifyOls)->Unit(benchmark::kMillisecond);
 
 void BM_IdentifyCeres(benchmark::State& state) {
   const IdentificationRecord r = RunExcitation(Config().plant, Config().identification);
-  const FilteredRegression reg = BuildRegression(r, Config().plant, Config().identification);
+  const FilteredRegression reg = BuildRegression(r, Config().model, Config().identification);
   const Estimate start = FitOls(reg);
   for (auto _ : state) benchmark::DoNotOptimize(FitCeres(reg, start));
 }

@@ -12,7 +12,7 @@ IdentificationSummary Identify(const StudyConfig& c, const std::optional<Identif
   if (seed_from != "ols" && seed_from != "ceres")
     throw std::invalid_argument(fmt::format("--method: '{}' is not ols or ceres", seed_from));
   const IdentificationRecord r = record ? *record : RunExcitation(c.plant, c.identification, Posture::B);
-  const FilteredRegression reg = BuildRegression(r, c.plant, c.identification);
+  const FilteredRegression reg = BuildRegression(r, c.model, c.identification);
   IdentificationSummary s;
   s.samples = r.q.size();
   s.ols = FitOls(reg);
@@ -23,7 +23,7 @@ IdentificationSummary Identify(const StudyConfig& c, const std::optional<Identif
   s.truth.D = c.plant.friction.viscous_Nms_rad;
   s.truth.f = load.coulomb_Nm;
   s.seeded_from = seed_from;
-  s.theta0 = SeedTheta(seed_from == "ols" ? s.ols : s.ceres, c.controllers.arc.theta0[4]);
+  s.theta0 = SeedTheta(seed_from == "ols" ? s.ols : s.ceres, c.model.bulk_modulus_Pa);
   return s;
 }
 

@@ -141,7 +141,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
     if (config->parsed()) {
       StudyConfig c = cfg;
       if (markdown) {
-        std::cout << "| key | value | unit | meaning | source |\n|---|---|---|---|---|\n";
+        std::cout << "| key | value | unit | range | meaning | source |\n|---|---|---|---|---|---|\n";
         MarkdownWriter w(std::cout);
         c.visit(w);
       } else {

@@ -27,10 +27,10 @@ std::string CheckHealth(const SampledPlant& plant, const JointState& x, double u
   const double ps = plant.joint().params().fluid.supply_pressure_Pa;
   if (x[kP1] > 3 * ps || x[kP2] > 3 * ps)
     return fmt::format("chamber pressure out of range (p1 = {:.3g} Pa, p2 = {:.3g} Pa > 3 ps)", x[kP1], x[kP2]);
-  const double travel = plant.joint().model().Travel(x[kQ]);
-  if (travel < 0.0 || travel > plant.joint().model().stroke)
+  const double travel = plant.joint().geometry().Travel(x[kQ]);
+  if (travel < 0.0 || travel > plant.joint().geometry().stroke)
     return fmt::format("end stop hit (piston travel {:.4g} m outside [0, {:.4g}] m)", travel,
-                       plant.joint().model().stroke);
+                       plant.joint().geometry().stroke);
   return {};
 }
 
@@ -43,8 +43,9 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& con
   const SampledPlant plant(c.plant, set.posture);
   const auto trajectory = MakeTrajectory(c, set_id);
   Sensors sensors(c.plant.sensors, c.plant.fluid.supply_pressure_Pa, static_cast<unsigned>(set_id));
-  const ActuatorModel model = ActuatorModel::FromParams(c.plant);  // the controller's (nominal) model
-  const auto ctrl = entry->make({c.controllers, model, c.plant.valve.command_limit_V, plant.period()});
+  // The controller's own nominal model, from the [model] table: never from the plant it runs on.
+  const ActuatorModel model = ActuatorModel::FromModel(c.model);
+  const auto ctrl = entry->make({c.controllers, model, c.model.command_limit_V, plant.period()});
 
   const double T = plant.period();
   const long n = std::lround(trajectory->duration() / T) + 1;

@@ -14,6 +14,7 @@ void CheckStudyConfig(const StudyConfig& c, const std::string& origin) {
   // Each part reports "key: reason" relative to its own section.
   const std::pair<const char*, std::string> checks[] = {
       {"plant.", CheckConsistency(c.plant)},
+      {"model.", CheckConsistency(c.model)},
       {"trajectories.", CheckConsistency(c.trajectories.p2p)},
       {"trajectories.", CheckConsistency(c.trajectories.sine)},
       {"controllers.", CheckConsistency(c.controllers.arc)}};

@@ -48,8 +48,8 @@ IdentificationRecord RunExcitation(const PlantParams& plant_params, const Excita
     plant.Step(s, u);
     if (!s.x.allFinite())
       throw std::runtime_error(fmt::format("excitation run diverged (non-finite state) at t = {:.3f} s", t));
-    const double travel = plant.joint().model().Travel(s.x[kQ]);
-    if (travel < 0 || travel > plant.joint().model().stroke)
+    const double travel = plant.joint().geometry().Travel(s.x[kQ]);
+    if (travel < 0 || travel > plant.joint().geometry().stroke)
       throw std::runtime_error(fmt::format("excitation left the stroke at t = {:.3f} s; lower the amplitudes", t));
   }
   return r;

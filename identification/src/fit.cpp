@@ -41,12 +41,12 @@ Filtered FilterSignal(const std::vector<double>& u, double wn, double xi, double
 
 }  // namespace
 
-FilteredRegression BuildRegression(const IdentificationRecord& r, const PlantParams& plant, const ExcitationParams& ex) {
+FilteredRegression BuildRegression(const IdentificationRecord& r, const ModelParams& model, const ExcitationParams& ex) {
   const double min_duration = 5.0 * 2.0 * M_PI / ex.filter_wn_rad_s + 2.0;
   if (r.q.size() < 10 || static_cast<double>(r.q.size()) * r.period_s < min_duration)
     throw std::runtime_error(fmt::format("record too short: {} samples ({:.3g} s); at least {:.3g} s are needed",
                                          r.q.size(), static_cast<double>(r.q.size()) * r.period_s, min_duration));
-  const ActuatorModel m = ActuatorModel::FromParams(plant);
+  const ActuatorModel m = ActuatorModel::FromModel(model);  // what the identifier knows of the geometry
   const std::size_t n = r.q.size();
   std::vector<double> eta(n), sign(n), ones(n, 1.0);
   const Filtered qf = FilterSignal(r.q, ex.filter_wn_rad_s, ex.filter_xi, r.period_s);

@@ -81,7 +81,7 @@ void SampledPlant::Rk4(double t, double h, double u, JointState& x, Stages& s) c
   // The half step's e^(x/2) and φ1(x/2) follow from the full step's without cancellation:
   // φ1(x) = φ1(x/2) (1 + e^(x/2)) / 2.
   const double e_half = std::sqrt(full.e), phi1_half = 2.0 * full.phi1 / (1.0 + e_half);
-  const ActuatorModel& model = joint_.model();
+  const ActuatorModel& model = joint_.geometry();
   const ActuatorModel::Angle start = model.AngleAt(x[kQ]);  // the stages' angles follow from it
   auto g = [&](double ts, const JointState& y) {
     JointState d = joint_.Derivative(ts, y, u, model.AngleNear(y[kQ], start));

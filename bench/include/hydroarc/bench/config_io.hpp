@@ -27,6 +27,15 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The admissible range of a field as printed: "[0, 10]", "(0, 1e+10]", "any".
+inline std::string RangeText(const ParamMeta& m) {
+  if (m.min == -kInf && m.max == kInf) return "any";
+  if (m.min == 0 && m.max == 0) return "see meaning";  // strings: checked by CheckConsistency
+  const std::string lo = m.min == kPositive ? "(0" : m.min == -kInf ? "(-inf" : fmt::format("[{}", m.min);
+  const std::string hi = m.max == kInf ? "inf)" : fmt::format("{}]", m.max);
+  return lo + ", " + hi;
+}
+
 /// Checks every field against its ParamMeta range (NaN and infinities fail).
 class RangeChecker {
  public:
@@ -164,7 +173,8 @@ class TomlWriter {
   }
   void Line(std::string_view key, const std::string& value, const ParamMeta& m) {
     if (comments_)
-      os_ << fmt::format("{:<34} # [{}] {}; {}\n", fmt::format("{} = {}", key, value), m.unit, m.doc, m.source);
+      os_ << fmt::format("{:<34} # [{}] {}; {}; range {}\n", fmt::format("{} = {}", key, value), m.unit, m.doc,
+                         m.source, RangeText(m));
     else
       os_ << key << " = " << value << "\n";
   }
@@ -195,7 +205,8 @@ class MarkdownWriter {
     return s;
   }
   void Row(std::string_view key, const std::string& value, const ParamMeta& m) {
-    os_ << fmt::format("| `{}{}` | {} | {} | {} | {} |\n", prefix_, key, value, Cell(m.unit), Cell(m.doc), Cell(m.source));
+    os_ << fmt::format("| `{}{}` | {} | {} | {} | {} | {} |\n", prefix_, key, value, Cell(m.unit), Cell(RangeText(m)),
+                       Cell(m.doc), Cell(m.source));
   }
   std::ostream& os_;
   std::string prefix_;

@@ -6,6 +6,7 @@
 
 #include "hydroarc/controllers/registry.hpp"
 #include "hydroarc/identification/identification.hpp"
+#include "hydroarc/plant/actuator_model.hpp"
 #include "hydroarc/plant/params.hpp"
 #include "hydroarc/plant/posture.hpp"
 #include "hydroarc/trajectories/trajectory.hpp"
@@ -13,13 +14,15 @@
 namespace hydroarc {
 
 struct StudyConfig {
-  PlantParams plant;
+  PlantParams plant;   ///< the truth: what is simulated
+  ModelParams model;   ///< what the controllers and the identification are told of it
   TrajectoryParams trajectories;
   ControllerParams controllers;
   ExcitationParams identification;
 
   template <class V> void visit(V& v) {
     v.section("plant", plant);
+    v.section("model", model);
     v.section("trajectories", trajectories);
     v.section("controllers", controllers);
     v.section("identification", identification);

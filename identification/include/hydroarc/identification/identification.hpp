@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "hydroarc/plant/actuator_model.hpp"
 #include "hydroarc/plant/params.hpp"
 #include "hydroarc/plant/posture.hpp"
 
@@ -81,7 +82,7 @@ struct Estimate {
 struct FilteredRegression {
   std::vector<double> qddot_f, qdot_f, sign_f, eta_f, ones_f;
 };
-FilteredRegression BuildRegression(const IdentificationRecord& r, const PlantParams& plant, const ExcitationParams& ex);
+FilteredRegression BuildRegression(const IdentificationRecord& r, const ModelParams& model, const ExcitationParams& ex);
 
 /// Throws std::runtime_error("regressor rank-deficient: ...") or ("record too short: ...").
 Estimate FitOls(const FilteredRegression& reg);

@@ -1,15 +1,72 @@
 #pragma once
 // The actuator as the paper models it, (2)-(5): mounting geometry x_L(q), its lever
 // x'(q) = dx_L/dq and x''(q), cylinder areas and chamber volumes, and the nominal valve
-// flow law. Both the emulated plant and the model-based controllers use it: this is the
-// part the paper calls "computable with precision". Templated on the scalar so that tests
-// (and anyone) can differentiate it with ceres::Jet.
+// flow law. This is the part the paper calls "computable with precision". Two instances
+// exist in every run and they are never the same object: the plant builds one from its own
+// (true) parameters, the controllers and the identification one from ModelParams, the
+// `[model]` table of a config, which a plant perturbation (tuning margin, sweep) leaves
+// alone. Templated on the scalar so that tests (and anyone) can differentiate it with
+// ceres::Jet.
 
 #include <cmath>
 
 #include "hydroarc/plant/params.hpp"
 
 namespace hydroarc {
+
+/// What a controller is told about its actuator: the nominal geometry, areas, hose
+/// volumes, valve size and supply, as a data sheet and a tape measure give them. Each
+/// default is the nominal plant's default (read from the plant's own structs, so the two
+/// cannot drift apart), except βe, where the controller keeps the paper's 1.5 GPa. A run
+/// never derives it from the plant it simulates.
+struct ModelParams {
+  double base_arm_m = MountingParams{}.base_arm_m;
+  double link_arm_m = MountingParams{}.link_arm_m;
+  double angle_at_zero_rad = MountingParams{}.angle_at_zero_rad;
+  double bore_m = CylinderParams{}.bore_m;
+  double rod_m = CylinderParams{}.rod_m;
+  double stroke_m = CylinderParams{}.stroke_m;
+  double x_at_zero_m = CylinderParams{}.x_at_zero_m;
+  double hose_diameter_m = LineParams{}.hose_diameter_m;
+  double length_a_m = LineParams{}.length_a_m;
+  double length_b_m = LineParams{}.length_b_m;
+  double rated_flow_m3_s = ValveParams{}.rated_flow_m3_s;
+  double rated_dp_Pa = ValveParams{}.rated_dp_Pa;
+  double command_limit_V = ValveParams{}.command_limit_V;
+  double bulk_modulus_Pa = 1.5e9;
+  double supply_pressure_Pa = FluidParams{}.supply_pressure_Pa;
+  double tank_pressure_Pa = FluidParams{}.tank_pressure_Pa;
+
+  template <class V> void visit(V& v) {
+    v("base_arm_m", base_arm_m, {"m", "nominal a of the mounting triangle", "nominal plant: plant.mounting.base_arm_m", 1e-3, 10});
+    v("link_arm_m", link_arm_m, {"m", "nominal b of the mounting triangle", "nominal plant: plant.mounting.link_arm_m", 1e-3, 10});
+    v("angle_at_zero_rad", angle_at_zero_rad, {"rad", "nominal angle between the arms at q = 0", "nominal plant", 0.1, 3.0});
+    v("bore_m", bore_m, {"m", "nominal piston diameter (A1)", "nominal plant: plant.cylinder.bore_m", 1e-3, 1});
+    v("rod_m", rod_m, {"m", "nominal rod diameter (A2)", "nominal plant: plant.cylinder.rod_m", 1e-3, 1});
+    v("stroke_m", stroke_m, {"m", "nominal stroke x_max", "nominal plant", 1e-3, 5});
+    v("x_at_zero_m", x_at_zero_m, {"m", "nominal piston travel at q = 0", "nominal plant", 0, 5});
+    v("hose_diameter_m", hose_diameter_m, {"m", "nominal hose bore (A_p)", "nominal plant: plant.lines.hose_diameter_m", 1e-3, 0.1});
+    v("length_a_m", length_a_m, {"m", "nominal hose length l1p", "nominal plant", 0, 20});
+    v("length_b_m", length_b_m, {"m", "nominal hose length l2p", "nominal plant", 0, 20});
+    v("rated_flow_m3_s", rated_flow_m3_s, {"m^3/s", "the valve's catalogue flow per edge at rated_dp (the inverse (26) divides by it)",
+      "nominal plant: plant.valve.rated_flow_m3_s (4WRPEH6, 12 L/min)", 1e-6, 1e-2});
+    v("rated_dp_Pa", rated_dp_Pa, {"Pa", "pressure drop per edge of the catalogue flow", "4WRPEH6 data: 35 bar", 1e4, 1e7});
+    v("command_limit_V", command_limit_V, {"V", "the valve's command range +-U_max", "nominal plant", 0.1, 100});
+    v("bulk_modulus_Pa", bulk_modulus_Pa, {"Pa", "nominal effective bulk modulus βe, seeds θ̂5(0)",
+      "paper: 1.5 GPa (the plant's effective 1.4 GPa includes hose softening the controller does not know)", 1e8, 3e9});
+    v("supply_pressure_Pa", supply_pressure_Pa, {"Pa", "nominal supply pressure (absolute; the controllers use the measured ps)",
+      "nominal plant", 1e6, 4e7});
+    v("tank_pressure_Pa", tank_pressure_Pa, {"Pa", "nominal return pressure pr (absolute), used by the valve inverse",
+      "nominal plant", 1e4, 5e6});
+  }
+};
+
+/// The plant's parameters as a data sheet would state them: the ModelParams of a controller
+/// that knew this plant exactly (tests, and the plant's own geometry).
+ModelParams ModelOf(const PlantParams& p);
+
+/// "key: reason" for a model that cannot be built (rod wider than bore...); empty if fine.
+std::string CheckConsistency(const ModelParams& m);
 
 struct ActuatorModel {
   double a = 0;       ///< m, base arm of the mounting triangle
@@ -25,7 +82,9 @@ struct ActuatorModel {
   double ps = 0;      ///< Pa, nominal supply pressure
   double pr = 0;      ///< Pa, nominal return pressure
 
-  static ActuatorModel FromParams(const PlantParams& p);
+  static ActuatorModel FromModel(const ModelParams& p);
+  /// The plant's own (true) actuator: FromModel(ModelOf(p)).
+  static ActuatorModel FromParams(const PlantParams& p) { return FromModel(ModelOf(p)); }
 
   /// x_L(q) = sqrt(a^2 + b^2 - 2 a b cos(phi0 + q)), m.
   template <class T> T CylinderLength(const T& q) const {

@@ -42,7 +42,8 @@ class HydraulicJoint {
   HydraulicJoint(const PlantParams& params, Posture posture);
 
   const PlantParams& params() const { return params_; }
-  const ActuatorModel& model() const { return model_; }
+  /// The plant's own (true) actuator geometry; controllers get theirs from ModelParams.
+  const ActuatorModel& geometry() const { return model_; }
   const PostureLoad& load() const { return load_; }
   Posture posture() const { return posture_; }
 
