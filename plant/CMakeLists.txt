@@ -1,8 +1,13 @@
 # plant: the emulated hydraulic swing joint, its sensors and its sampled integration.
 add_library(hydroarc_plant
   src/actuator_model.cpp
+  src/components/friction.cpp
+  src/components/structure.cpp
+  src/components/supply.cpp
+  src/components/valve.cpp
   src/consistency.cpp
   src/hydraulic_joint.cpp
+  src/profiles.cpp
   src/posture.cpp
   src/sampled_plant.cpp
   src/sensors.cpp)

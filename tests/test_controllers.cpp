@@ -4,6 +4,8 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/controllers/arc.hpp"
 #include "hydroarc/controllers/pid.hpp"
@@ -95,7 +97,7 @@ TEST(ArcProjection, KeepsThetaInsideItsBoundsUnderAggressiveAdaptation) {
 TEST(ValveInverse, ReproducesThePlantsFlowForAnIdealValve) {
   // (26) inverts (5); with equal edge gains, no leakage and a settled spool the emulated
   // valve must deliver Q_L = (A1/V1) Q1 + (A2/V2) Q2 equal to the wanted one.
-  PlantParams p;
+  PlantParams p = IdealPlant();
   p.valve.gain_PA = p.valve.gain_AT = p.valve.gain_PB = p.valve.gain_BT = 1.0;
   p.valve.null_leak_opening = 0;
   p.cylinder.leakage_m3_s_Pa = 0;

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/identify.hpp"
 
@@ -15,6 +17,7 @@ StudyConfig NoiseFreeModelClass() {
   // Noise-free sensors and the friction structure the regression assumes (static Coulomb +
   // viscous, no Stribeck breakaway, no pre-sliding): the estimators must then be exact.
   StudyConfig c;
+  c.plant = IdealPlant();
   c.plant.sensors.angle_noise_rad = 0;
   c.plant.sensors.angle_resolution_rad = 0;
   c.plant.sensors.pressure_noise_Pa = 0;
@@ -40,8 +43,11 @@ TEST(Identification, NoiseFreeDataOfTheModelsStructureIsRecoveredWithinHalfAPerc
 TEST(Identification, DefaultPlantAndSensorsWithinTheMeasuredTolerance) {
   // Measured on the default plant (LuGre, sensor noise): J -7.5%, D_f -0.5%, f +2.7%.
   // The J bias is the bristles' pre-sliding compliance aliasing into inertia (it shrinks as
-  // the bristle stiffness grows: see identification/README.md).
-  const IdentificationSummary s = Identify(StudyConfig{}, std::nullopt);
+  // the bristle stiffness grows: see identification/README.md). The ideal profile: the rig's
+  // effects bias it further (identification/README.md).
+  StudyConfig c;
+  c.plant = IdealPlant();
+  const IdentificationSummary s = Identify(c, std::nullopt);
   ExpectWithin(s.ols, s.truth, 0.10, 0.02, 0.05);
   ExpectWithin(s.ceres, s.truth, 0.10, 0.02, 0.05);
   EXPECT_GT(s.ols.se_J, 0.0);
@@ -52,6 +58,7 @@ TEST(Identification, CeresRecoversAConstantDisturbanceThatBiasesThePapersOls) {
   // The paper's regression has no offset: a constant torque during the record goes into D_f
   // and f. Ceres carries D1n as a parameter and recovers it, and with it D_f and f.
   StudyConfig c;
+  c.plant = IdealPlant();
   c.plant.disturbance.bias_Nm = 20.0;
   const IdentificationSummary s = Identify(c, std::nullopt);
   EXPECT_NEAR(s.ceres.offset_Nm, 20.0, 0.2);
@@ -105,7 +112,7 @@ TEST(Identification, DegenerateRecordsGiveAClearErrorNotNumbers) {
 }
 
 TEST(IdentificationRecordFile, RoundTripsAndRejectsMalformedRows) {
-  const IdentificationRecord r = RunExcitation(PlantParams{}, ExcitationParams{});
+  const IdentificationRecord r = RunExcitation(IdealPlant(), ExcitationParams{});
   const std::string path = testing::TempDir() + "/record.csv";
   WriteRecordCsv(path, r);
   const IdentificationRecord back = ReadRecordCsv(path);

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include "hydroarc/bench/runner.hpp"
 
 namespace hydroarc {
@@ -24,7 +26,7 @@ struct TraceDiff {
 
 // `fine` halves both what sets the step: the accuracy sub-step and the stiff λh limit.
 TraceDiff Compare(int coarse, int fine) {
-  PlantParams a, b;
+  PlantParams a = IdealPlant(), b = IdealPlant();
   a.sampling.substeps = coarse;
   b.sampling.substeps = fine;
   b.sampling.stiff_step_limit = a.sampling.stiff_step_limit * coarse / fine;
@@ -48,7 +50,7 @@ TEST(Integration, HalvingTheDefaultSubStepChangesA10sTraceByLessThanTolerance) {
   // 3 V pulse (measured 1.3e-6 rad and 2.9 kPa, half of that with no delay: the sample is
   // interpolated inside the interval). Tolerance: 2e-6 rad (2% of an encoder count) and
   // 5 kPa (the pressure noise); the closed loop's metrics move by < 1e-4 (plant/README.md).
-  const TraceDiff d = Compare(PlantParams{}.sampling.substeps, 2 * PlantParams{}.sampling.substeps);
+  const TraceDiff d = Compare(IdealPlant().sampling.substeps, 2 * IdealPlant().sampling.substeps);
   std::cout << "default vs half the step: " << d.q_rad << " rad, " << d.p_Pa << " Pa\n";
   EXPECT_LT(d.q_rad, 2e-6);
   EXPECT_LT(d.p_Pa, 5e3);
@@ -95,7 +97,7 @@ TEST(Integration, OneExponentialStepAcrossStiffBristlesMatchesAFineReference) {
   // takes it at any a h; against 100 steps of 10 µs it must keep z within 0.1% of its
   // sliding value. The closed valve locks the moving joint, so the speed falls by 0.04 to
   // 1 rad/s in this millisecond: the step must follow that change to 0.5% (0.14% measured).
-  const SampledPlant plant(PlantParams{}, Posture::A);
+  const SampledPlant plant(IdealPlant(), Posture::A);
   const HydraulicJoint& j = plant.joint();
   for (double v : {0.05, 0.73, 3.0}) {
     JointState x = j.RestState(0.0, 5e6);
@@ -114,7 +116,7 @@ TEST(Integration, TheInterpolatedBristleFollowsAFineReference) {
   // The sample inside a step takes z through its own exponential, e^(-a0 θh): at speed, with
   // a h = 2.6, the interpolated z 0.8 ms into a 1 ms step must match 80 steps of 10 µs to
   // 0.1% of the sliding deflection (a wrong sign or scale of the exponent misses by far).
-  const SampledPlant plant(PlantParams{}, Posture::A);
+  const SampledPlant plant(IdealPlant(), Posture::A);
   const HydraulicJoint& j = plant.joint();
   for (double v : {0.3, 0.73, 3.0}) {
     JointState x = j.RestState(0.0, 5e6);
@@ -131,7 +133,7 @@ TEST(Integration, TheInterpolatedBristleFollowsAFineReference) {
 
 TEST(Integration, TheExponentialStepIsClassicalRk4WithoutBristles) {
   // With the static friction model (no z), the step must be the textbook RK4 bit for bit.
-  PlantParams p;
+  PlantParams p = IdealPlant();
   p.friction.model = "static";
   const SampledPlant plant(p, Posture::B);
   const HydraulicJoint& j = plant.joint();
@@ -158,7 +160,7 @@ TEST(Integration, AViolentAccelerationWithinAPeriodIsIntegratedAgainWithMoreStep
   // the interval's end must catch it and redo the interval (measured: 6 redos); the state
   // stays finite, the bristles within their sliding deflection, and the speed follows a
   // fine reference (20 steps per period) to 2% (1.1% measured, 5 ms after the step).
-  PlantParams p;
+  PlantParams p = IdealPlant();
   p.disturbance.step_Nm = 3000.0;
   p.disturbance.step_time_s = 0.0505;
   PlantParams fine_p = p;

@@ -31,7 +31,7 @@ TEST(NoAllocation, ControlStepsAndPlantPeriods) {
   const SampledPlant plant(c.plant, Posture::B);
   const ActuatorModel model = ActuatorModel::FromModel(c.model);
   const auto trajectory = MakeSine(c.trajectories.sine);
-  Sensors sensors(c.plant.sensors, c.plant.fluid.supply_pressure_Pa);
+  Sensors sensors(c.plant.sensors);
   for (const auto& entry : Registry()) {
     const auto ctrl = entry.make({c.controllers, model, c.model.command_limit_V, plant.period()});
     SampledState s;

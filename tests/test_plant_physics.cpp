@@ -4,19 +4,21 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include "hydroarc/plant/sampled_plant.hpp"
 
 namespace hydroarc {
 namespace {
 
 PlantParams Quiet() {
-  PlantParams p;
+  PlantParams p = IdealPlant();
   p.disturbance = {};
   return p;
 }
 
 TEST(PostureLoad, PostureBCarriesThePapersIdentifiedValues) {
-  const PlantParams p;
+  const PlantParams p = IdealPlant();
   const PostureLoad b = ComputePostureLoad(p.links, p.posture_b);
   const PostureLoad a = ComputePostureLoad(p.links, p.posture_a);
   EXPECT_NEAR(b.inertia_kgm2, 0.8, 0.01);   // paper: J = 4/5

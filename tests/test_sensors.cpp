@@ -10,7 +10,7 @@ namespace {
 TEST(Sensors, AngleQuantisationStepIsTheEncodersResolution) {
   SensorParams p;
   p.angle_noise_rad = 0;
-  Sensors s(p, 10e6);
+  Sensors s(p);
   const double step = 2 * M_PI / 65536.0;
   ASSERT_NEAR(p.angle_resolution_rad, 9.5874e-5, 1e-9);
   JointState x = JointState::Zero();
@@ -33,7 +33,7 @@ TEST(Sensors, AngleQuantisationStepIsTheEncodersResolution) {
 
 TEST(Sensors, PressureQuantisationAndNoiseLevel) {
   SensorParams p;
-  Sensors s(p, 10e6);
+  Sensors s(p);
   EXPECT_NEAR(s.pressure_step(), 25e6 / 65536.0, 1e-9);
   JointState x = JointState::Zero();
   x[kP1] = 5e6;
@@ -51,7 +51,7 @@ TEST(Sensors, PressureQuantisationAndNoiseLevel) {
 
 TEST(Sensors, SameSeedSameNumbersOtherSeedOthers) {
   SensorParams p;
-  Sensors a(p, 10e6), b(p, 10e6), c(p, 10e6, 1);
+  Sensors a(p), b(p), c(p, 1);
   JointState x = JointState::Zero();
   x[kP1] = 3e6;
   bool differs = false;

@@ -2,6 +2,8 @@
 // reproduce_check): ARC's max |e| < 5e-3 rad in every set, no run diverges, θ̂ in bounds.
 #include <gtest/gtest.h>
 
+#include "test_util.hpp"
+
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/runner.hpp"
 
@@ -57,6 +59,7 @@ TEST_F(DefaultStudy, ParallelStudyEqualsSerialRuns) {
 
 TEST(Divergence, IsAReportedResultNotACrash) {
   StudyConfig c;
+  c.plant = IdealPlant();  // (on the rig the spool's slew limit bounds this loop to a limit cycle)
   c.controllers.pid.kp_V_rad = 5000;  // far beyond the hydraulic mode: the loop goes unstable
   const RunResult r = RunClosedLoop(c, 4, "pid", false);
   EXPECT_TRUE(r.divergence.diverged);

@@ -42,7 +42,7 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& con
 
   const SampledPlant plant(c.plant, set.posture);
   const auto trajectory = MakeTrajectory(c, set_id);
-  Sensors sensors(c.plant.sensors, c.plant.fluid.supply_pressure_Pa, static_cast<unsigned>(set_id));
+  Sensors sensors(c.plant.sensors, static_cast<unsigned>(set_id));
   // The controller's own nominal model, from the [model] table: never from the plant it runs on.
   const ActuatorModel model = ActuatorModel::FromModel(c.model);
   const auto ctrl = entry->make({c.controllers, model, c.model.command_limit_V, plant.period()});
@@ -112,7 +112,7 @@ void ParallelFor(std::size_t n, unsigned threads, const std::function<void(std::
 
 OpenLoopResult RunOpenLoop(const PlantParams& p, Posture posture, const std::vector<double>& volts, double q0) {
   const SampledPlant plant(p, posture);
-  Sensors sensors(p.sensors, p.fluid.supply_pressure_Pa);
+  Sensors sensors(p.sensors);
   OpenLoopResult r;
   r.rows.reserve(volts.size());
   SampledState s;

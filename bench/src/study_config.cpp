@@ -25,20 +25,36 @@ void CheckStudyConfig(const StudyConfig& c, const std::string& origin) {
   }
 }
 
+namespace {
+// A file that names a plant profile starts from that profile's switches; its other keys
+// then apply on top (so `profile = "ideal"` with one effect switched back on works).
+void ApplyProfileOf(const toml::table& t, const std::string& file, StudyConfig& c) {
+  const toml::node* node = t.at_path("plant.profile").node();
+  if (!node) return;
+  const auto name = node->value_exact<std::string>();
+  if (!name) throw ConfigError(fmt::format("{}: key 'plant.profile': expected a string", file));
+  if (!ApplyProfile(c.plant, *name))
+    throw ConfigError(fmt::format("{}: key 'plant.profile': '{}' is not {}", file, *name, kProfiles));
+}
+}  // namespace
+
+void ApplyConfigToml(const toml::table& t, const std::string& file, StudyConfig& c) {
+  StudyConfig copy = c;
+  ApplyProfileOf(t, file, copy);
+  ApplyToml(t, file, copy);
+  c = copy;
+}
+
 StudyConfig LoadStudyConfig(const std::string& path) {
   StudyConfig c;
-  if (!path.empty()) {
-    const toml::table t = ParseTomlFile(path);
-    ApplyToml(t, path, c);
-  }
+  if (!path.empty()) ApplyConfigToml(ParseTomlFile(path), path, c);
   CheckStudyConfig(c, path.empty() ? "defaults" : path);
   return c;
 }
 
 void ApplyOverlay(StudyConfig& c, const std::string& path) {
-  const toml::table t = ParseTomlFile(path);
   StudyConfig copy = c;
-  ApplyToml(t, path, copy);
+  ApplyConfigToml(ParseTomlFile(path), path, copy);
   CheckStudyConfig(copy, path);
   c = copy;
 }

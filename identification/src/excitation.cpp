@@ -12,7 +12,7 @@ namespace hydroarc {
 
 IdentificationRecord RunExcitation(const PlantParams& plant_params, const ExcitationParams& ex, Posture posture) {
   const SampledPlant plant(plant_params, posture);
-  Sensors sensors(plant_params.sensors, plant_params.fluid.supply_pressure_Pa, 100);
+  Sensors sensors(plant_params.sensors, 100);
   const double T = plant.period();
   const std::size_t n = static_cast<std::size_t>(std::lround(ex.duration_s / T)) + 1;
   const std::size_t m = ex.frequencies_Hz.size();

@@ -23,6 +23,20 @@ std::string CheckConsistency(const PlantParams& p) {
     return "sampling.delay_s: the delay must be shorter than the period";
   if (p.friction.model != "lugre" && p.friction.model != "static")
     return fmt::format("friction.model: '{}' is not \"lugre\" or \"static\"", p.friction.model);
+  if (p.profile != "rig" && p.profile != "ideal")
+    return fmt::format("profile: '{}' is not {}", p.profile, kProfiles);
+  if (p.supply.enabled) {
+    const double crack = p.fluid.supply_pressure_Pa - p.supply.relief_override_Pa;
+    if (!(crack > p.fluid.tank_pressure_Pa))
+      return fmt::format("supply.relief_override_Pa: {} Pa leaves the relief cracking at {} Pa, at or below the return pressure",
+                         p.supply.relief_override_Pa, crack);
+    if (p.supply.accumulator_volume_m3 > 0 && !(p.supply.precharge_Pa < crack))
+      return fmt::format("supply.precharge_Pa: the accumulator's precharge ({} Pa) must lie below the relief's cracking "
+                         "pressure ({} Pa = fluid.supply_pressure_Pa - supply.relief_override_Pa), else it never takes oil",
+                         p.supply.precharge_Pa, crack);
+  }
+  if (p.valve_imperfections.enabled && p.valve_imperfections.overlap + std::abs(p.valve_imperfections.null_offset) >= 1)
+    return "valve_imperfections.overlap: overlap and null offset leave no metering travel";
   const ActuatorModel m = ActuatorModel::FromParams(p);
   if (!(m.L0 > 0))
     return "cylinder.x_at_zero_m: the retracted cylinder length would be <= 0 for this mounting";

@@ -22,41 +22,21 @@ HydraulicJoint::HydraulicJoint(const PlantParams& params, Posture posture)
     : params_(params),
       posture_(posture),
       model_(ActuatorModel::FromParams(params)),
-      load_(ComputePostureLoad(params.links, PostureOf(params, posture))),
-      edge_gain_(params.valve.rated_flow_m3_s / std::sqrt(params.valve.rated_dp_Pa)),
-      spool_wn_(2 * std::numbers::pi * params.valve.natural_frequency_Hz),
-      lugre_(params.friction.model != "static"),
-      inv_inertia_(1.0 / load_.inertia_kgm2),
-      inv_command_limit_(1.0 / params.valve.command_limit_V),
-      inv_knee_(1.0 / params.fluid.cavitation_knee_Pa) {
+      load_(LoadOf(params, posture)),
+      oil_(params.fluid),
+      valve_(params.valve, params.valve_imperfections),
+      supply_(params.supply, params.fluid),
+      friction_(params.friction, params.friction_memory, load_.coulomb_Nm),
+      flexible_(params.flexibility.enabled && load_.link_inertia_kgm2 > 0),
+      hoses_on_(params.hoses.enabled),
+      hose_k_(params.hoses.stiffness_Nm_rad),
+      ps_set_(params.fluid.supply_pressure_Pa),
+      pt_(params.fluid.tank_pressure_Pa),
+      inv_inertia_(1.0 / (flexible_ ? load_.turret_inertia_kgm2 : load_.inertia_kgm2)) {
+  if (flexible_) inv_link_inertia_ = 1.0 / load_.link_inertia_kgm2;
   // The smallest volumes the stroke allows (each chamber at its own end): β/V at its largest.
   beta_over_min_V1_ = params.fluid.bulk_modulus_Pa / model_.Vh1;
   beta_over_min_V2_ = params.fluid.bulk_modulus_Pa / (model_.Vh2 - model_.A2 * model_.stroke);
-}
-
-double HydraulicJoint::BulkModulus(double p) const {
-  return params_.fluid.bulk_modulus_Pa * (1.0 - std::exp(-std::max(p, 0.0) * inv_knee_));
-}
-
-namespace {
-// exp(-x^2) below 2e-16 for |x| > 6: skipped, the result is the same to the last bit.
-double Gauss(double x) { return std::abs(x) > 6.0 ? 0.0 : std::exp(-x * x); }
-}  // namespace
-
-double HydraulicJoint::SlidingTorque(double qdot) const {
-  const double Fc = load_.coulomb_Nm;
-  const FrictionParams& fr = params_.friction;
-  return Fc + (fr.stiction_ratio * Fc - Fc) * Gauss(qdot / fr.stribeck_velocity_rad_s);
-}
-
-double HydraulicJoint::BristleRelaxation(double qdot) const {
-  if (!lugre_ || load_.coulomb_Nm <= 0) return 0.0;
-  return params_.friction.bristle_stiffness_Nm_rad * std::abs(qdot) / SlidingTorque(qdot);
-}
-
-double HydraulicJoint::OrificeRoot(double dp) const {
-  const double t = params_.valve.transition_dp_Pa;
-  return dp / std::sqrt(std::sqrt(dp * dp + t * t));
 }
 
 double HydraulicJoint::ExternalTorque(double t) const {
@@ -68,6 +48,14 @@ double HydraulicJoint::ExternalTorque(double t) const {
   return torque;
 }
 
+double HydraulicJoint::GravityTorque(double q_link) const {
+  // A tilted axis: gravity pulls the links' centre of mass (at azimuth q) downhill.
+  const LinkParams& lp = params_.links;
+  return lp.axis_tilt_rad == 0.0 ? 0.0
+                                 : -kGravity * std::sin(lp.axis_tilt_rad) * load_.first_moment_kgm *
+                                       std::sin(q_link - lp.axis_tilt_direction_rad);
+}
+
 JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, JointOutputs* out) const {
   return Derivative(t, x, u, model_.AngleAt(x[kQ]), out);
 }
@@ -76,83 +64,60 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, c
                                       JointOutputs* out) const {
   const double q = x[kQ], qd = x[kQdot], p1 = x[kP1], p2 = x[kP2];
   const ActuatorModel& m = model_;
-  const ValveParams& vp = params_.valve;
-  const FluidParams& fp = params_.fluid;
-  const FrictionParams& fr = params_.friction;
 
-  // Kinematics.
+  // Cylinder: geometry, volumes, forces on the piston (hydraulic and, outside the stroke,
+  // the end-stop contact).
   const ActuatorModel::Kinematics kin = m.KinematicsAt(angle);
-  const double travel = kin.travel;
   const double lever = kin.lever;
   const double travel_rate = lever * qd;
   const auto [V1, V2] = ClampedVolumes(m, kin);
-
-  // Valve: the spool travel is limited by its stops to |xv| <= 1. Each edge's metering notch
-  // opens with the spool on its side (with that edge's gain); the radial clearance leaks the
-  // same on all four edges, so a centred spool is a symmetric null.
-  const double xv = std::clamp(x[kXv], -1.0, 1.0);
-  const double on = std::max(xv, 0.0), off = std::max(-xv, 0.0), leak = vp.null_leak_opening;
-  const double ps = fp.supply_pressure_Pa, pt = fp.tank_pressure_Pa;
-  const double q_pa = edge_gain_ * (vp.gain_PA * on + leak) * OrificeRoot(ps - p1);
-  const double q_at = edge_gain_ * (vp.gain_AT * off + leak) * OrificeRoot(p1 - pt);
-  const double q_pb = edge_gain_ * (vp.gain_PB * off + leak) * OrificeRoot(ps - p2);
-  const double q_bt = edge_gain_ * (vp.gain_BT * on + leak) * OrificeRoot(p2 - pt);
-  const double Q1 = q_pa - q_at;
-  const double Q2 = q_bt - q_pb;
+  const double F_L = p1 * m.A1 - p2 * m.A2;
+  const double F_stop = EndStopForce(params_.cylinder, m.stroke, kin.travel, travel_rate);
   const double q_leak = params_.cylinder.leakage_m3_s_Pa * (p1 - p2);
 
-  // Forces on the piston: hydraulic and, outside [0, stroke], the end-stop contact.
-  const double F_L = p1 * m.A1 - p2 * m.A2;
-  const CylinderParams& cp = params_.cylinder;
-  double F_stop = 0.0;
-  if (travel < 0.0)
-    F_stop = std::max(-cp.endstop_stiffness_N_m * travel - cp.endstop_damping_N_s_m * travel_rate, 0.0);
-  else if (travel > m.stroke)
-    F_stop = std::min(-cp.endstop_stiffness_N_m * (travel - m.stroke) -
-                          cp.endstop_damping_N_s_m * travel_rate, 0.0);
+  // Valve and supply.
+  const double ps = supply_.enabled() ? x[kPs] : ps_set_;
+  const Valve::EdgeFlows flows = valve_.Flows(x[kXv], p1, p2, ps, pt_);
+  const double Q1 = flows.Q1(), Q2 = flows.Q2();
 
-  // Friction: the sliding torque of the Stribeck curve, then LuGre or the static model.
-  const double sliding = SlidingTorque(qd);  // N m; g(v) = sliding / sigma0
-  const double z = x[kZ];
-  double zdot = 0.0, T_fric = 0.0;
-  if (lugre_) {
-    // Without dry friction (F_c = 0) there are no bristles to deflect: LuGre is viscous only.
-    zdot = load_.coulomb_Nm > 0.0 ? qd - std::abs(qd) * z * fr.bristle_stiffness_Nm_rad / sliding : 0.0;
-    const double vd = qd / fr.bristle_damping_velocity_rad_s;
-    T_fric = fr.bristle_stiffness_Nm_rad * z + fr.bristle_damping_Nms_rad * Gauss(vd) * zdot +
-             fr.viscous_Nms_rad * qd;
-  } else {
-    T_fric = sliding * std::tanh(qd / fr.static_regularisation_rad_s) +
-             fr.viscous_Nms_rad * qd;
-  }
-
-  // Gravity torque of a tilted axis on the links' centre of mass (at azimuth q) and the
-  // external disturbance.
-  const LinkParams& lp = params_.links;
-  const double T_grav = lp.axis_tilt_rad == 0.0 ? 0.0
-                                                : -kGravity * std::sin(lp.axis_tilt_rad) * load_.first_moment_kgm *
-                                                      std::sin(q - lp.axis_tilt_direction_rad);
-  const double T_ext = ExternalTorque(t) + T_grav;
+  // Friction, hoses, gravity and the external load.
+  const Friction::Result fr = friction_.Evaluate(qd, x[kZ], x[kAge]);
+  const double T_hose = HoseTorque(q);
+  const double T_ext = ExternalTorque(t) + GravityTorque(flexible_ ? x[kQLink] : q);
 
   JointState dx;
   dx[kQ] = qd;
-  dx[kQdot] = (lever * (F_L + F_stop) - T_fric + T_ext) * inv_inertia_;
+  double T_twist = 0.0;
+  if (flexible_) {  // the links on the structure's spring; the load acts on them
+    T_twist = load_.torsion_Nm_rad * (q - x[kQLink]) + load_.torsion_damping_Nms_rad * (qd - x[kQLinkDot]);
+    dx[kQdot] = (lever * (F_L + F_stop) - fr.torque - T_hose - T_twist) * inv_inertia_;
+    dx[kQLink] = x[kQLinkDot];
+    dx[kQLinkDot] = (T_twist + T_ext) * inv_link_inertia_;
+  } else {  // one rigid body; the link states follow the joint's
+    dx[kQdot] = (lever * (F_L + F_stop) - fr.torque + T_ext - T_hose) * inv_inertia_;
+    dx[kQLink] = x[kQLinkDot];
+    dx[kQLinkDot] = dx[kQdot];
+  }
   dx[kP1] = BulkModulus(p1) / V1 * (Q1 - q_leak - m.A1 * travel_rate);
   dx[kP2] = BulkModulus(p2) / V2 * (q_leak - Q2 + m.A2 * travel_rate);
   dx[kXv] = x[kXvDot];
-  dx[kXvDot] = spool_wn_ * spool_wn_ * (u * inv_command_limit_ - x[kXv]) -
-               2.0 * vp.damping_ratio * spool_wn_ * x[kXvDot];
-  dx[kZ] = zdot;
+  dx[kXvDot] = valve_.SpoolAcceleration(u, x[kXv], x[kXvDot]);
+  dx[kZ] = fr.zdot;
+  dx[kAge] = fr.age_dot;
+  dx[kPs] = supply_.enabled() ? supply_.Rate(ps, flows.supply(), oil_) : 0.0;
 
   if (out) {
-    out->travel_m = travel;
+    out->travel_m = kin.travel;
     out->lever_m_rad = lever;
     out->force_N = F_L;
     out->endstop_force_N = F_stop;
-    out->friction_Nm = T_fric;
+    out->friction_Nm = fr.torque;
     out->q1_m3_s = Q1;
     out->q2_m3_s = Q2;
+    out->supply_m3_s = flows.supply();
     out->leak_m3_s = q_leak;
+    out->hose_Nm = T_hose;
+    out->twist_Nm = T_twist;
     out->disturbance_Nm = T_ext;
   }
   return dx;
@@ -160,37 +125,17 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, c
 
 double HydraulicJoint::StiffnessBound(const JointState& x, double u) const {
   constexpr double kPressureMargin_Pa = 20e5;
-  const ValveParams& vp = params_.valve;
-  const FluidParams& fp = params_.fluid;
-  const double t2 = vp.transition_dp_Pa * vp.transition_dp_Pa;
-  // d g / d dp = (dp^2/2 + t^2) / (dp^2 + t^2)^(5/4), largest at dp = 0.
-  auto slope = [&](double dp) {
-    const double d = std::max(std::abs(dp) - kPressureMargin_Pa, 0.0);
-    const double s2 = d * d + t2;
-    return (0.5 * d * d + t2) / (s2 * std::sqrt(std::sqrt(s2)));
-  };
-  const double gain = std::max({vp.gain_PA, vp.gain_AT, vp.gain_PB, vp.gain_BT});
-  const double opening =
-      gain * std::min(std::max(std::abs(x[kXv]), std::abs(u) * inv_command_limit_), 1.0) + vp.null_leak_opening;
-  const double ps = fp.supply_pressure_Pa, pt = fp.tank_pressure_Pa;
+  const double opening = valve_.OpeningBound(x[kXv], u);
+  const double ps = supply_.enabled() ? x[kPs] : ps_set_;
   const double leak = params_.cylinder.leakage_m3_s_Pa;
-  const double lambda1 = beta_over_min_V1_ * (edge_gain_ * opening * (slope(ps - x[kP1]) + slope(x[kP1] - pt)) + leak);
-  const double lambda2 = beta_over_min_V2_ * (edge_gain_ * opening * (slope(ps - x[kP2]) + slope(x[kP2] - pt)) + leak);
-  // The bristles' own rate a(v) is integrated exactly (SampledPlant::Rk4); what RK4 sees is
-  // its change within a step, |a(v) - a(v0)| <= σ0 |Δv| / F_c (the end of each interval is
-  // checked). Friction also damps the speed, |∂q̈/∂q̇|: LuGre's σ1 ż through
-  // |∂ż/∂v| <= 1 + F_s/F_c (the bristle at most F_s/σ0 against the motion) plus σ2; the
-  // static model's tanh, F_s / v_reg + σ2 at v = 0.
-  constexpr double kSpeedChange_rad_s = 0.05;
-  const FrictionParams& fr = params_.friction;
-  const double Fc = load_.coulomb_Nm, Fs = fr.stiction_ratio * Fc;
-  double lambda_f = 0.0;
-  if (!lugre_)
-    lambda_f = (Fs / fr.static_regularisation_rad_s + fr.viscous_Nms_rad) * inv_inertia_;
-  else if (Fc > 0)
-    lambda_f = std::max(fr.bristle_stiffness_Nm_rad * kSpeedChange_rad_s / Fc,
-                        (fr.bristle_damping_Nms_rad * (1.0 + fr.stiction_ratio) + fr.viscous_Nms_rad) * inv_inertia_);
-  return std::max({lambda1, lambda2, lambda_f});
+  const double k = valve_.edge_gain() * opening;
+  auto slope = [&](double dp) { return valve_.OrificeSlopeBound(dp, kPressureMargin_Pa); };
+  const double lambda1 = beta_over_min_V1_ * (k * (slope(ps - x[kP1]) + slope(x[kP1] - pt_)) + leak);
+  const double lambda2 = beta_over_min_V2_ * (k * (slope(ps - x[kP2]) + slope(x[kP2] - pt_)) + leak);
+  double lambda = std::max({lambda1, lambda2, friction_.StiffnessBound(x[kQdot], x[kAge], inv_inertia_)});
+  if (supply_.enabled())
+    lambda = std::max(lambda, supply_.StiffnessBound(ps, k * (slope(ps - x[kP1]) + slope(ps - x[kP2])), oil_));
+  return lambda;
 }
 
 JointState HydraulicJoint::RestState(double q) const {
@@ -198,14 +143,25 @@ JointState HydraulicJoint::RestState(double q) const {
 }
 
 JointState HydraulicJoint::RestState(double q, double mean_pressure_Pa) const {
-  // Zero net force at rest (friction holds nothing at exactly zero bristle deflection):
-  // p1 A1 = p2 A2 and (p1 + p2)/2 = p_mean.
+  // The pressures hold the static torques (friction holds nothing at exactly zero bristle
+  // deflection): x' (p1 A1 − p2 A2) = T_hose − T_g and (p1 + p2)/2 = p_mean.
   const double A1 = model_.A1, A2 = model_.A2;
+  const double T_gravity = GravityTorque(q);
+  const double F = (HoseTorque(q) - T_gravity) / model_.Lever(q);
   JointState x = JointState::Zero();
   x[kQ] = q;
-  x[kP2] = 2.0 * mean_pressure_Pa * A1 / (A1 + A2);
-  x[kP1] = x[kP2] * A2 / A1;
+  x[kP2] = (2.0 * mean_pressure_Pa * A1 - F) / (A1 + A2);
+  x[kP1] = (x[kP2] * A2 + F) / A1;
+  x[kAge] = friction_.initial_age();
+  x[kPs] = ps_set_;
+  x[kQLink] = flexible_ ? q + T_gravity / load_.torsion_Nm_rad : q;  // k (q − q2) = −T_g
   return x;
+}
+
+double HydraulicJoint::RestStiffness(double q) const {
+  const double xp = model_.Lever(q);
+  const double oil = oil_.beta0() * model_.StiffnessFactor(q) * xp * xp;
+  return oil + (friction_.lugre() && friction_.coulomb() > 0 ? params_.friction.bristle_stiffness_Nm_rad : 0.0);
 }
 
 }  // namespace hydroarc

@@ -76,7 +76,7 @@ void SampledPlant::Rk4(double t, double h, double u, JointState& x, Stages& s) c
   // does not: its stages start far from the quasi-static bristle and spoil the torque).
   // The other states take classical RK4, which is ETDRK4 at a0 = 0; with a0 = 0 (at rest, or
   // the static friction model) the whole step is classical RK4.
-  const double a0 = joint_.BristleRelaxation(x[kQdot]);
+  const double a0 = joint_.BristleRelaxation(x);
   const PhiFunctions full = Phi(-a0 * h);
   // The half step's e^(x/2) and φ1(x/2) follow from the full step's without cancellation:
   // φ1(x) = φ1(x/2) (1 + e^(x/2)) / 2.
@@ -167,7 +167,7 @@ void SampledPlant::IntegrateChecked(double t, double length, double u, JointStat
   const double a_start = Integrate(t, length, n, u, x, sample_at, sample);
   // Each of n steps sees about 1/n of the interval's change of a, over length/n: λh ≈
   // |Δa| length / n². Beyond the limit, redo with enough steps to bring it to stiff_step_limit.
-  const double change = std::abs(joint_.BristleRelaxation(x[kQdot]) - a_start) * length;
+  const double change = std::abs(joint_.BristleRelaxation(x) - a_start) * length;
   const int n_max = std::max(1, static_cast<int>(std::ceil(max_substeps_ * length / period_ - 1e-9)));
   if (n < n_max && change > kRedoLimit * n * n) {
     const int n_needed = static_cast<int>(std::ceil(std::sqrt(change / stiff_step_limit_)));
@@ -180,12 +180,14 @@ void SampledPlant::Step(SampledState& s, double u_volts) const {
   const double u_new = DacOutput(u_volts);
   if (!s.switch_ready) {  // first period: bring the integration to the first command change
     s.x_at_switch = s.x;
-    if (delay_ > 0) IntegrateChecked(s.t, delay_, s.u_applied, s.x_at_switch, 0.0, nullptr);
+    s.u_drive = s.u_applied;
+    if (delay_ > 0) IntegrateChecked(s.t, delay_, s.u_drive, s.x_at_switch, 0.0, nullptr);
     s.switch_ready = true;
   }
   // From this command's arrival at the valve to the next one's; the sample at t + period is
   // period - delay into it.
-  IntegrateChecked(s.t + delay_, period_, u_new, s.x_at_switch, period_ - delay_, &s.x);
+  s.u_drive = joint_.valve().Play(s.u_drive, u_new);
+  IntegrateChecked(s.t + delay_, period_, s.u_drive, s.x_at_switch, period_ - delay_, &s.x);
   s.u_applied = u_new;
   s.t += period_;
 }

@@ -2,12 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace hydroarc {
 
-Sensors::Sensors(const SensorParams& params, double supply_pressure_Pa, unsigned seed_offset)
+Sensors::Sensors(const SensorParams& params, unsigned seed_offset)
     : params_(params),
-      supply_pressure_(supply_pressure_Pa),
       pressure_step_(params.pressure_range_Pa / std::ldexp(1.0, params.pressure_bits)),
       rng_(static_cast<std::uint64_t>(params.seed) * 0x9E3779B97F4A7C15ULL + seed_offset) {}
 
@@ -25,7 +25,7 @@ Measurement Sensors::Sample(const JointState& x) {
   m.q_rad = Quantise(x[kQ] + params_.angle_noise_rad * unit_normal_(rng_), params_.angle_resolution_rad);
   m.p1_Pa = NoisyPressure(x[kP1]);
   m.p2_Pa = NoisyPressure(x[kP2]);
-  m.ps_Pa = NoisyPressure(supply_pressure_);
+  m.ps_Pa = NoisyPressure(x[kPs]);
   return m;
 }
 

@@ -51,6 +51,7 @@ class RangeChecker {
     for (std::size_t i = 0; i < N; ++i) Check(fmt::format("{}[{}]", key, i), v[i], m);
   }
   void operator()(std::string_view, std::string&, const ParamMeta&) {}  // checked by CheckConsistency
+  void operator()(std::string_view, bool&, const ParamMeta&) {}
   bool ok() const { return key_.empty(); }
   const std::string& key() const { return key_; }        ///< dotted path of the first bad field
   const std::string& reason() const { return reason_; }
@@ -104,6 +105,14 @@ class TomlReader {
     if (*i < std::numeric_limits<int>::min() || *i > std::numeric_limits<int>::max())
       Fail(key, "integer out of range");
     v = static_cast<int>(*i);
+  }
+  void operator()(std::string_view key, bool& v, const ParamMeta&) {
+    seen_.push_back(std::string(key));
+    const toml::node* node = table_.get(key);
+    if (!node) return;
+    auto b = node->value_exact<bool>();
+    if (!b) Fail(key, "expected true or false");
+    v = *b;
   }
   void operator()(std::string_view key, std::string& v, const ParamMeta&) {
     seen_.push_back(std::string(key));
@@ -160,6 +169,7 @@ class TomlWriter {
   void operator()(std::string_view key, double& v, const ParamMeta& m) { Line(key, Number(v), m); }
   void operator()(std::string_view key, int& v, const ParamMeta& m) { Line(key, fmt::format("{}", v), m); }
   void operator()(std::string_view key, std::string& v, const ParamMeta& m) { Line(key, "\"" + v + "\"", m); }
+  void operator()(std::string_view key, bool& v, const ParamMeta& m) { Line(key, v ? "true" : "false", m); }
   template <std::size_t N> void operator()(std::string_view key, std::array<double, N>& v, const ParamMeta& m) {
     std::string s = "[";
     for (std::size_t i = 0; i < N; ++i) s += fmt::format("{}{}", i ? ", " : "", Number(v[i]));
@@ -173,10 +183,14 @@ class TomlWriter {
   }
   void Line(std::string_view key, const std::string& value, const ParamMeta& m) {
     if (comments_)
-      os_ << fmt::format("{:<34} # [{}] {}; {}; range {}\n", fmt::format("{} = {}", key, value), m.unit, m.doc,
-                         m.source, RangeText(m));
+      os_ << fmt::format("{:<34} # [{}] {}; {}; {}\n", fmt::format("{} = {}", key, value), m.unit, m.doc,
+                         m.source, Admissible(value, m));
     else
       os_ << key << " = " << value << "\n";
+  }
+  static std::string Admissible(const std::string& value, const ParamMeta& m) {
+    if (value == "true" || value == "false") return "true or false";
+    return "range " + RangeText(m);
   }
   std::ostream& os_;
   std::string prefix_;
@@ -197,6 +211,7 @@ class MarkdownWriter {
     Row(key, fmt::format("{:.4g}", fmt::join(v, ", ")), m);
   }
   void operator()(std::string_view key, std::string& v, const ParamMeta& m) { Row(key, "\"" + v + "\"", m); }
+  void operator()(std::string_view key, bool& v, const ParamMeta& m) { Row(key, v ? "true" : "false", m); }
 
  private:
   static std::string Cell(std::string_view text) {  // a '|' would end the cell
@@ -205,7 +220,9 @@ class MarkdownWriter {
     return s;
   }
   void Row(std::string_view key, const std::string& value, const ParamMeta& m) {
-    os_ << fmt::format("| `{}{}` | {} | {} | {} | {} | {} |\n", prefix_, key, value, Cell(m.unit), Cell(RangeText(m)),
+    const bool flag = value == "true" || value == "false";
+    os_ << fmt::format("| `{}{}` | {} | {} | {} | {} | {} |\n", prefix_, key, value, Cell(m.unit),
+                       Cell(flag ? "true/false" : RangeText(m)),
                        Cell(m.doc), Cell(m.source));
   }
   std::ostream& os_;

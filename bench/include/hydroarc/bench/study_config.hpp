@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include <toml++/toml.h>
+
 #include "hydroarc/controllers/registry.hpp"
 #include "hydroarc/identification/identification.hpp"
 #include "hydroarc/plant/actuator_model.hpp"
@@ -32,6 +34,10 @@ struct StudyConfig {
 /// Defaults, overridden by `path` when it is non-empty. Throws ConfigError naming the file,
 /// the key and the reason (unknown key, wrong type, out of range, inconsistent values).
 StudyConfig LoadStudyConfig(const std::string& path);
+
+/// Applies a parsed TOML table to `c` (a `plant.profile` key first sets that profile's
+/// switches), all or nothing; throws ConfigError naming `file`, the key and the reason.
+void ApplyConfigToml(const toml::table& t, const std::string& file, StudyConfig& c);
 
 /// Applies a further overlay (e.g. the --identified file) on top of `c`, checked the same way.
 void ApplyOverlay(StudyConfig& c, const std::string& path);

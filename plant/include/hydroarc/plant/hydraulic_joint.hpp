@@ -1,28 +1,23 @@
 #pragma once
-// The emulated swing joint: rigid body + LuGre friction + single-rod cylinder through the
-// mounting triangle + two compressible chambers + a four-way valve with 2nd-order spool.
+// The emulated swing joint: the components of components/*.hpp assembled into one
+// right-hand side. Each component owns its parameters, its slice of the state (state.hpp)
+// and its part of the stiffness bound; this class only connects them:
 //
-//   J q̈   = x'(q) (F_L + F_stop) - T_friction(q̇, z) + T_gravity(q) + d(t)
-//   F_L   = p1 A1 - p2 A2
-//   ṗ1    = beta(p1)/V1 (Q1 - Q_leak - A1 x' q̇)
-//   ṗ2    = beta(p2)/V2 (Q_leak - Q2 + A2 x' q̇)
-//   ẍv    = wv^2 (u/U_max - xv) - 2 zeta wv ẋv
-//   ż     = q̇ - sigma0 |q̇| z / g(q̇)                                  (LuGre bristles)
+//   structure  J q̈ = x'(q) (F_L + F_stop) − T_f − T_hose + T_g + d     (or the two-mass form)
+//   cylinder   F_L = p1 A1 − p2 A2,  ṗ1, ṗ2 from the valve's flows, the leakage and x' q̇
+//   valve      Q1, Q2, Q_P from the spool xv and the pressures; ẍv from the command
+//   supply     ṗs from the pump, the relief, the accumulator and Q_P (or ps constant)
+//   friction   T_f, ż, θ̇ (LuGre with memory, or the static curve)
 //
 // The object holds only constants (parameters and what follows from them); the changing
 // state lives in JointState, so one joint can run any number of simulations.
 
-#include <Eigen/Core>
-
 #include "hydroarc/plant/actuator_model.hpp"
 #include "hydroarc/plant/params.hpp"
 #include "hydroarc/plant/posture.hpp"
+#include "hydroarc/plant/state.hpp"
 
 namespace hydroarc {
-
-/// State vector indices.
-enum StateIndex : int { kQ = 0, kQdot, kP1, kP2, kXv, kXvDot, kZ, kStateSize };
-using JointState = Eigen::Matrix<double, kStateSize, 1>;
 
 /// Everything the right-hand side computes on the way, for logging and tests.
 struct JointOutputs {
@@ -33,7 +28,10 @@ struct JointOutputs {
   double friction_Nm = 0;
   double q1_m3_s = 0;        ///< flow into the head side
   double q2_m3_s = 0;        ///< flow out of the rod side
+  double supply_m3_s = 0;    ///< flow drawn from the valve's P port
   double leak_m3_s = 0;      ///< cross-port leakage head -> rod
+  double hose_Nm = 0;        ///< the hoses' torque on the joint (opposing positive q when positive)
+  double twist_Nm = 0;       ///< the structure's torque between joint and links
   double disturbance_Nm = 0; ///< external + gravity torque
 };
 
@@ -46,54 +44,72 @@ class HydraulicJoint {
   const ActuatorModel& geometry() const { return model_; }
   const PostureLoad& load() const { return load_; }
   Posture posture() const { return posture_; }
+  const Valve& valve() const { return valve_; }
+  const Friction& friction() const { return friction_; }
+  const Supply& supply() const { return supply_; }
+  const Oil& oil() const { return oil_; }
+  bool flexible() const { return flexible_; }
 
-  /// dx/dt at time t (s) with the valve command u (V, already saturated and quantised).
+  /// dx/dt at time t (s) with the valve command u (V, after the D/A and the hysteresis).
   JointState Derivative(double t, const JointState& x, double u, JointOutputs* out = nullptr) const;
   /// The same with the angle of x[kQ] given (ActuatorModel::AngleNear spares the sincos).
   JointState Derivative(double t, const JointState& x, double u, const ActuatorModel::Angle& angle,
                         JointOutputs* out = nullptr) const;
 
   /// An upper bound of the fastest stiff rate (1/s) the state can reach within one period
-  /// when the valve is driven towards u: the pressure rate's self-coupling through the
-  /// orifices, β/V Σ k a g'(Δp), with every |Δp| lowered by a margin (a chamber can swing by
-  /// tens of bar in a period) and V the smallest chamber volume of the stroke (so that no
-  /// geometry is needed); the change of the bristles' relaxation rate within a step (the rate
-  /// itself is integrated exactly); friction's damping of the speed, |∂q̈/∂q̇|.
+  /// when the valve is driven towards u: the largest of the components' parts — the chambers'
+  /// self-coupling through the orifices, β/V Σ k a g'(Δp), with every |Δp| lowered by a margin
+  /// (a chamber can swing by tens of bar in a period) and V the smallest chamber volume of
+  /// the stroke; the supply's, (relief + P edges)/C; friction's (the change of the bristles'
+  /// relaxation within a step, its damping of the speed, the age's relaxation).
   double StiffnessBound(const JointState& x, double u) const;
 
-  /// The bristles' relaxation rate a(v) = -∂ż/∂z = σ0 |v| / g(v) of ż = v - a(v) z at speed
-  /// q̇ (rad/s), 1/s; 0 for the static friction model. Stiff at speed (σ0 |v| / F_c: 2.6e3 1/s
-  /// at 0.73 rad/s), but linear in z: the sampled plant integrates it exactly.
-  double BristleRelaxation(double qdot) const;
+  /// The bristles' relaxation rate a = -∂ż/∂z (1/s) at the state x (speed and contact age);
+  /// linear in z, integrated exactly by the sampled plant.
+  double BristleRelaxation(const JointState& x) const { return friction_.BristleRelaxation(x[kQdot], x[kAge]); }
+  /// The same at speed q̇ (rad/s) and contact age (s).
+  double BristleRelaxation(double qdot, double age = 0) const { return friction_.BristleRelaxation(qdot, age); }
 
-  /// The Stribeck curve F_c + (F_s - F_c) exp(-(v/v_s)^2), N m, at speed q̇ (rad/s).
-  double SlidingTorque(double qdot) const;
-
-  /// Rest at angle q: centred spool, relaxed bristles, chamber pressures that balance the
-  /// static load with the given mean pressure (Pa).
+  /// Rest at angle q: centred spool, relaxed bristles, the supply at its set pressure, the
+  /// contact aged by the rest before the run, the links untwisted by all but gravity, and
+  /// chamber pressures with the given mean (Pa) that balance the static torques (hoses,
+  /// gravity).
   JointState RestState(double q, double mean_pressure_Pa) const;
   /// The same around the middle of supply and return, where every run starts.
   JointState RestState(double q) const;
 
   /// Effective bulk modulus beta(p) = beta0 (1 - exp(-p / p_knee)), Pa.
-  double BulkModulus(double p) const;
-
+  double BulkModulus(double p) const { return oil_.BulkModulus(p); }
   /// The orifice law of one edge without its gain: g(dp) = dp / (dp^2 + dp_t^2)^(1/4).
-  double OrificeRoot(double dp) const;
-
+  double OrificeRoot(double dp) const { return valve_.OrificeRoot(dp); }
   /// External torque d(t) from DisturbanceParams, N m.
   double ExternalTorque(double t) const;
+  /// The hoses' torque at q (rad), N m (opposing positive q when positive; 0 when off).
+  double HoseTorque(double q) const { return hoses_on_ ? hose_k_ * (q - params_.hoses.neutral_angle_rad) : 0.0; }
+  /// Gravity's torque on the links (tilted axis) at the links' angle, N m.
+  double GravityTorque(double q_link) const;
+
+  /// The stiffness holding the joint at rest at q (N m/rad): the oil column,
+  /// β0 (A1²/V1 + A2²/V2) x'², plus the seals' pre-sliding σ0 (LuGre).
+  double RestStiffness(double q) const;
+  /// The lowest modes at rest at q (Hz): the structure on the rest stiffness.
+  Modes ModesAtRest(double q) const { return StructuralModes(load_, RestStiffness(q), flexible_); }
 
  private:
   PlantParams params_;
   Posture posture_;
   ActuatorModel model_;
   PostureLoad load_;
-  double edge_gain_ = 0;   ///< m^3/(s sqrt(Pa)) at full opening
-  double spool_wn_ = 0;    ///< rad/s
-  bool lugre_ = true;      ///< friction model: LuGre, else the regularised static curve
-  double inv_inertia_ = 0, inv_command_limit_ = 0, inv_knee_ = 0;  ///< divisions done once
-  double beta_over_min_V1_ = 0, beta_over_min_V2_ = 0;              ///< β0 / V_min, Pa/m^3
+  Oil oil_;
+  Valve valve_;
+  Supply supply_;
+  Friction friction_;
+  bool flexible_, hoses_on_;
+  double hose_k_;
+  double ps_set_, pt_;
+  double inv_inertia_;                        ///< 1/J (rigid) or 1/J1 (flexible, the joint side)
+  double inv_link_inertia_ = 0;               ///< 1/J2
+  double beta_over_min_V1_ = 0, beta_over_min_V2_ = 0;  ///< β0 / V_min, Pa/m^3
 };
 
 }  // namespace hydroarc

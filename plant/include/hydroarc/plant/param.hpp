@@ -21,7 +21,7 @@ struct ParamMeta {
 };
 
 /// A struct's visit(V& v) calls v(key, field, meta) for each field, and v.section(key, sub)
-/// for a nested struct. Fields are double, int, std::string, or std::array<double, N> (the
+/// for a nested struct. Fields are double, int, bool (an effect's switch), std::string, or std::array<double, N> (the
 /// seven θ of the ARC law, say), whose elements all share the meta's range; strings are
 /// checked by the owner's CheckConsistency.
 

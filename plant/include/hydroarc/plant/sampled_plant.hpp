@@ -1,7 +1,9 @@
 #pragma once
 // The plant as a sampled system: what happens between two controller samples.
 // The command is saturated to +-U_max and quantised by the D/A, held (zero-order hold) and
-// reaches the valve after the loop's input-to-output delay d. The joint is integrated by
+// reaches the valve after the loop's input-to-output delay d, where the spool's drive takes
+// it through its hysteresis (a play operator: exact once per period, since the command is
+// constant in between). The joint is integrated by
 // RK4 (the bristles' stiff relaxation integrated exactly) from one instant the valve's
 // command changes (t_k + d) to the next (t_k+1 + d), so no step straddles a jump of the
 // right-hand side; the sample at t_k+1, which falls inside that interval, is read from
@@ -21,6 +23,7 @@ struct SampledState {
   JointState x = JointState::Zero();  ///< the joint at the sample time t (what sensors see)
   double t = 0;                       ///< s, time of the next sample
   double u_applied = 0;               ///< V, command at the valve at t (after D/A)
+  double u_drive = 0;                 ///< V, what the spool's drive follows (after the hysteresis)
 
   /// Where the integration stands: the joint at t + delay, the instant the next command
   /// reaches the valve. Computed from x by the first Step; not to be set by hand.

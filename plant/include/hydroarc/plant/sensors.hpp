@@ -2,11 +2,35 @@
 // What the controller sees: quantised, noisy measurements, drawn from a seeded generator
 // that belongs to the run (no global state), so a run is reproduced from its seed.
 
+#include <concepts>
+#include <numbers>
 #include <random>
 
-#include "hydroarc/plant/hydraulic_joint.hpp"
+#include "hydroarc/plant/param.hpp"
+#include "hydroarc/plant/state.hpp"
 
 namespace hydroarc {
+
+/// What the controller can measure. Angle: 16-bit encoder counts plus white noise below
+/// one count; pressures: 16-bit over [0, range] plus white noise.
+struct SensorParams {
+  double angle_resolution_rad = 2 * std::numbers::pi / 65536.0;
+  double angle_noise_rad = 2e-5;
+  double pressure_range_Pa = 25e6;
+  int pressure_bits = 16;
+  double pressure_noise_Pa = 5e3;
+  int seed = 1;
+
+  template <class V> void visit(V& v) {
+    v("angle_resolution_rad", angle_resolution_rad, {"rad", "angle quantisation step", "paper: 16-bit, 2 pi / 2^16 = 9.59e-5", 0, 0.1});
+    v("angle_noise_rad", angle_noise_rad, {"rad", "angle noise (std. dev.) before quantisation", "chosen: 0.2 count", 0, 0.1});
+    v("pressure_range_Pa", pressure_range_Pa, {"Pa", "pressure transducer full scale",
+      "chosen: 250 bar (GEFRAN KS range); the paper's '1.5 Pa' would be a 1 bar range, implausible", 1e5, 1e9});
+    v("pressure_bits", pressure_bits, {"bit", "pressure A/D resolution", "paper: 16-bit A/D", 4, 24});
+    v("pressure_noise_Pa", pressure_noise_Pa, {"Pa", "pressure noise (std. dev.)", "chosen: 0.02% of full scale", 0, 1e6});
+    v("seed", seed, {"-", "seed of the sensor-noise generator (a run's noise is fixed by it)", "default", 0, 2147483647});
+  }
+};
 
 /// One sample of the sensors. Pressures absolute, Pa.
 struct Measurement {
@@ -18,9 +42,11 @@ struct Measurement {
 
 class Sensors {
  public:
-  Sensors(const SensorParams& params, double supply_pressure_Pa, unsigned seed_offset = 0);
+  explicit Sensors(const SensorParams& params, unsigned seed_offset = 0);
+  template <class T> requires std::floating_point<T> Sensors(const SensorParams&, T) = delete;  // not a seed
 
-  /// Sample the sensors at the true state x. Advances the generator.
+  /// Sample the sensors at the true state x (the supply pressure is x[kPs]). Advances the
+  /// generator.
   Measurement Sample(const JointState& x);
 
   /// Quantise a value to a step, as an A/D or an encoder does (round to nearest).
@@ -32,7 +58,6 @@ class Sensors {
   double NoisyPressure(double p);
 
   SensorParams params_;
-  double supply_pressure_;
   double pressure_step_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> unit_normal_{0.0, 1.0};

@@ -1,0 +1,51 @@
+#include "hydroarc/plant/components/friction.hpp"
+
+#include <algorithm>
+
+namespace hydroarc {
+
+Friction::Friction(const FrictionParams& f, const FrictionMemoryParams& m, double coulomb_Nm)
+    : f_(f),
+      m_(m),
+      Fc_(coulomb_Nm),
+      Fs_inf_((m.enabled ? m.stiction_ratio : f.stiction_ratio) * coulomb_Nm),
+      inv_memory_distance_(1.0 / m.memory_distance_rad),
+      lugre_(f.model != "static"),
+      memory_(m.enabled) {}
+
+Friction::Result Friction::Evaluate(double v, double z, double age) const {
+  const double sliding = SlidingTorque(v, age);  // N m; g(v) = sliding / σ0
+  Result r;
+  if (lugre_) {
+    // Without dry friction (F_c = 0) there are no bristles to deflect: LuGre is viscous only.
+    r.zdot = Fc_ > 0.0 ? v - std::abs(v) * z * f_.bristle_stiffness_Nm_rad / sliding : 0.0;
+    const double vd = v / f_.bristle_damping_velocity_rad_s;
+    r.torque = f_.bristle_stiffness_Nm_rad * z + f_.bristle_damping_Nms_rad * Gauss(vd) * r.zdot + f_.viscous_Nms_rad * v;
+  } else {
+    r.torque = sliding * std::tanh(v / f_.static_regularisation_rad_s) + f_.viscous_Nms_rad * v;
+  }
+  if (memory_) r.age_dot = 1.0 - std::abs(v) * age * inv_memory_distance_;
+  return r;
+}
+
+double Friction::StiffnessBound(double v, double age, double inv_inertia) const {
+  // The bristles' own rate a(v) is integrated exactly (SampledPlant::Rk4); what RK4 sees is
+  // its change within a step, |a(v) - a(v0)| <= σ0 |Δv| / F_c (the end of each interval is
+  // checked). Friction also damps the speed, |∂q̈/∂q̇|: LuGre's σ1 ż through
+  // |∂ż/∂v| <= 1 + F_s/F_c (the bristle at most F_s/σ0 against the motion) plus σ2; the
+  // static model's tanh, F_s / v_reg + σ2 at v = 0. The age relaxes at |v|/D_c (RK4).
+  // With memory the breakaway is the one the contact can reach within the period (≤ 1 ms
+  // older): in motion the age is small and the bound with it.
+  constexpr double kSpeedChange_rad_s = 0.05, kPeriod_s = 1e-3;
+  const double ratio = (memory_ ? Breakaway(age + kPeriod_s) : Fs_inf_) / std::max(Fc_, 1e-300);
+  double lambda = 0.0;
+  if (!lugre_)
+    lambda = (Fs_inf_ / f_.static_regularisation_rad_s + f_.viscous_Nms_rad) * inv_inertia;
+  else if (Fc_ > 0)
+    lambda = std::max(f_.bristle_stiffness_Nm_rad * kSpeedChange_rad_s / Fc_,
+                      (f_.bristle_damping_Nms_rad * (1.0 + ratio) + f_.viscous_Nms_rad) * inv_inertia);
+  if (memory_) lambda = std::max(lambda, (std::abs(v) + kSpeedChange_rad_s) * inv_memory_distance_);
+  return lambda;
+}
+
+}  // namespace hydroarc
