@@ -11,11 +11,17 @@ add_library(hydroarc_bench
 target_include_directories(hydroarc_bench PUBLIC include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hydroarc_bench PRIVATE hydroarc_reports)
 
-# The paper's gains ship as a TOML file; the program embeds it so it runs from anywhere.
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/configs/paper_gains.toml HYDROARC_PAPER_GAINS)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/paper_gains_toml.hpp
-  "#pragma once\n// Generated from bench/configs/paper_gains.toml by CMake.\ninline constexpr const char* kPaperGainsToml = R\"toml(${HYDROARC_PAPER_GAINS})toml\";\n")
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS configs/paper_gains.toml)
+# The configs the report runs ship as TOML files; the program embeds them so it runs from
+# anywhere. configure_file rewrites the header only when a config changed (no relink else).
+set(embedded "#pragma once\n// Generated from bench/configs/*.toml by CMake.\n")
+foreach(name paper_gains ideal_profile ideal_first_study)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/configs/${name}.toml text)
+  string(APPEND embedded "inline constexpr const char* k_${name}_toml = R\"toml(${text})toml\";\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS configs/${name}.toml)
+endforeach()
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/configs_toml.hpp.in "${embedded}")
+configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/configs_toml.hpp.in
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/configs_toml.hpp COPYONLY)
 
 # The commit the report names; configure runs on every `make build`, so it stays current.
 execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty --abbrev=12

@@ -1,5 +1,6 @@
 # Unit, physics and property tests (GoogleTest, discovered by CTest), plus CLI checks.
 include(GoogleTest)
+add_compile_definitions(HYDROARC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 function(hydroarc_test name)
   add_executable(${name} ${name}.cpp)
@@ -9,6 +10,7 @@ endfunction()
 
 hydroarc_test(test_actuator_model hydroarc_plant Ceres::ceres)
 hydroarc_test(test_plant_physics hydroarc_plant)
+hydroarc_test(test_rig_effects hydroarc_plant)
 hydroarc_test(test_sensors hydroarc_plant)
 hydroarc_test(test_trajectories hydroarc_trajectories)
 hydroarc_test(test_config hydroarc_bench)

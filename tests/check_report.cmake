@@ -1,11 +1,12 @@
 # Checks what `hydroarc reproduce` wrote: the report, every figure it links, and the data, and
 # what the report CONTAINS. Structure, not values (the plant changes; the numbers with it):
-#   - study/metrics.csv, study_paper_gains/metrics.csv: the header reports/src/study_data.cpp
-#     reads, one row per (set, controller), finite mu/max/sigma/rms/mean_e;
-#   - REPORT.md §3: for both studies, the μ, M and σ tables have a row for every set of that
-#     study's metrics.csv and a number in every controller column (labels as ControllerLabel);
-#   - REPORT.md §5: a row for every claim id reports/src/claims.cpp emits, verdict "pass" or
-#     "**fail**" for the default study and for the paper's gains;
+#   - the four studies' metrics.csv (study, study_paper_gains, study_ideal, study_ideal_first):
+#     the header reports/src/study_data.cpp reads, one row per (set, controller), finite
+#     mu/max/sigma/rms/mean_e;
+#   - REPORT.md §3: for each study (a "### " heading, in that order), the μ, M and σ tables have
+#     a row for every set of its metrics.csv and a number in every controller column;
+#   - REPORT.md §5: a row for every claim id reports/src/claims.cpp emits, with a measurement and
+#     a verdict "pass" or "**fail**" (optionally " (gate)") for every study;
 #   - REPORT.md §2: the truth, OLS and Ceres rows of the identification table carry numbers.
 # Usage: cmake -DDIR=<reproduce --out dir> -P check_report.cmake
 cmake_minimum_required(VERSION 3.25)
@@ -14,7 +15,9 @@ if(NOT DEFINED DIR)
 endif()
 
 # ---- files exist, and every linked figure is non-trivial ------------------------------------
-foreach(f REPORT.md study/metrics.csv study_paper_gains/metrics.csv identification/record.csv identification/identified.toml)
+set(study_dirs study study_paper_gains study_ideal study_ideal_first)
+foreach(f REPORT.md study/metrics.csv study_paper_gains/metrics.csv study_ideal/metrics.csv study_ideal_first/metrics.csv
+          identification/record.csv identification/identified.toml)
   if(NOT EXISTS ${DIR}/${f})
     message(FATAL_ERROR "missing ${DIR}/${f}")
   endif()
@@ -35,7 +38,7 @@ foreach(l ${links})
   endif()
 endforeach()
 foreach(section "## 1. What was run" "## 2. Identification" "## 3. Mean, maximum" "## 4. Tracking errors" "## 5. The paper's claims" "## 6. What differs"
-                "### Default study" "### Second study")
+                "### Default study")
   string(FIND "${report}" "${section}" pos)
   if(pos EQUAL -1)
     message(FATAL_ERROR "REPORT.md lacks the section '${section}'")
@@ -310,15 +313,32 @@ function(check_metric_tables study sec_var csv sets ctrls)
 endfunction()
 
 # ---- run the checks ----------------------------------------------------------------------------
-check_metrics(study/metrics.csv default_sets default_ctrls)
-check_metrics(study_paper_gains/metrics.csv paper_sets paper_ctrls)
+foreach(d IN LISTS study_dirs)
+  check_metrics(${d}/metrics.csv ${d}_sets ${d}_ctrls)
+endforeach()
 
 read_lines(${DIR}/REPORT.md md)
 
-section_lines(md "^### Default study" "^##" default_sec)
-check_metric_tables("default study (§3)" default_sec study/metrics.csv "${default_sets}" "${default_ctrls}")
-section_lines(md "^### Second study" "^##" paper_sec)
-check_metric_tables("paper's-gains study (§3)" paper_sec study_paper_gains/metrics.csv "${paper_sets}" "${paper_ctrls}")
+# §3: the studies' headings, in the order of study_dirs; each section to the next heading.
+set(headings "")
+foreach(line IN LISTS md)
+  if(line MATCHES "^### ")
+    list(APPEND headings "${line}")
+  endif()
+endforeach()
+list(LENGTH headings n_headings)
+list(LENGTH study_dirs n_studies)
+if(n_headings LESS n_studies)
+  fail("REPORT.md §3: ${n_headings} study headings ('### '), expected ${n_studies} (${study_dirs})")
+else()
+  foreach(i RANGE 0 3)
+    list(GET headings ${i} h)
+    list(GET study_dirs ${i} d)
+    string(REGEX REPLACE "([][+*?()^$.|\\])" "\\\\\\1" h_re "${h}")
+    section_lines(md "^${h_re}$" "^##" sec_${i})
+    check_metric_tables("${d} (§3, '${h}')" sec_${i} ${d}/metrics.csv "${${d}_sets}" "${${d}_ctrls}")
+  endforeach()
+endif()
 
 # ---- REPORT.md §5: the claims ------------------------------------------------------------------
 # The ids the code emits: those known today, plus any `out.push_back({"<id>", ...` in claims.cpp.
@@ -349,15 +369,17 @@ foreach(line IN LISTS claims_sec)
     set(claims_header "${cells}")
     list(LENGTH cells ncells)
     set(verdict_cols "")
-    foreach(study "default study" "paper's gains")
-      list(FIND cells "measured, ${study}" idx)
-      if(idx EQUAL -1)
-        fail("${where}: no column 'measured, ${study}'")
-      else()
-        math(EXPR idx "${idx} + 1")
+    set(idx 0)
+    foreach(h IN LISTS cells)
+      math(EXPR idx "${idx} + 1")
+      if(h MATCHES "^measured, ")
         list(APPEND verdict_cols ${idx})
       endif()
     endforeach()
+    list(LENGTH verdict_cols n_verdicts)
+    if(NOT n_verdicts EQUAL n_studies)
+      fail("${where}: ${n_verdicts} 'measured, ...' columns, expected one per study (${n_studies})")
+    endif()
     continue()
   endif()
   if(first MATCHES "^-+$")
@@ -392,8 +414,8 @@ foreach(line IN LISTS claims_sec)
     if(measured STREQUAL "")
       fail("${where}, claim ${id}: the '${h}' cell is empty")
     endif()
-    if(NOT verdict MATCHES "^(pass|\\*\\*fail\\*\\*)$")
-      fail("${where}, claim ${id}: the verdict after '${h}' is '${verdict}', expected 'pass' or '**fail**'")
+    if(NOT verdict MATCHES "^(pass|\\*\\*fail\\*\\*)( \\(gate\\))?$")
+      fail("${where}, claim ${id}: the verdict after '${h}' is '${verdict}', expected 'pass' or '**fail**' (and ' (gate)')")
     endif()
   endforeach()
 endforeach()
@@ -513,8 +535,8 @@ get_property(errors GLOBAL PROPERTY report_check_errors)
 if(errors)
   message(FATAL_ERROR "${DIR}: the reproduce outputs are incomplete:\n${errors}")
 endif()
-list(LENGTH default_ctrls nc)
-list(LENGTH default_sets ns)
+list(LENGTH study_ctrls nc)
+list(LENGTH study_sets ns)
 list(LENGTH found_ids nclaims)
-message(STATUS "report and ${nlinks} linked figure files present; metric tables of both studies complete "
+message(STATUS "report and ${nlinks} linked figure files present; metric tables of the ${n_studies} studies complete "
                "(${ns} sets x ${nc} controllers), ${nclaims} claims with verdicts, identification rows complete")

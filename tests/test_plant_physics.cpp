@@ -264,16 +264,48 @@ TEST(Friction, SteadySlidingTorqueIsTheStribeckCurve) {
 }
 
 TEST(Friction, StandstillHoldsATorqueBelowBreakaway) {
-  // Pre-sliding: below the breakaway torque the joint only deflects the bristles.
-  PlantParams p = Quiet();
-  p.cylinder.leakage_m3_s_Pa = 0;
-  p.valve.null_leak_opening = 0;
-  p.disturbance.bias_Nm = 0.8 * p.friction.stiction_ratio * 9.0;
-  const SampledPlant plant(p, Posture::B);
-  SampledState s;
-  s.x = plant.joint().RestState(0.0, 5e6);
-  for (int k = 0; k < 2000; ++k) plant.Step(s, 0.0);
-  EXPECT_LT(std::abs(s.x[kQ]), 5e-4);  // a few encoder counts of pre-sliding at most
+  // Pre-sliding: below the breakaway torque F_s the joint only deflects the bristles. For this
+  // to test friction the hydraulics must not hold the load (a closed, leak-free valve on the
+  // 40 mm bore holds it by itself: 1.6e-5 rad with F_c = σ2 = 0). So the bore is 2 mm (1 mm
+  // rod): the oil column's stiffness β0 (A1²/V1 + A2²/V2) x'² is 1.3 N m/rad, and friction alone
+  // holds the torque. T rises as a quarter sine to 0.8 F_s (above F_c) in 2 s, slowly enough
+  // for the loading to be quasi-static: LuGre's pre-sliding curve at v → 0, dz/dq =
+  // 1 − σ0 z/F_s with σ0 z = T, gives the travel q = −(F_s/σ0) ln(1 − T/F_s), 6.3e-4 rad (6.5
+  // encoder counts; measured within 0.02%, asserted 3%). Without dry friction (F_c = 0, σ2
+  // kept) the same torque moves the joint 0.21 rad (asserted > 0.1 rad): the first half fails
+  // without friction.
+  struct Run {
+    double q, v, bristle_Nm;
+  };
+  auto run = [](bool dry_friction) {
+    PlantParams p = Quiet();
+    p.cylinder.bore_m = 0.002;
+    p.cylinder.rod_m = 0.001;
+    p.cylinder.leakage_m3_s_Pa = 0;
+    p.valve.null_leak_opening = 0;
+    if (!dry_friction) {
+      p.links.base_coulomb_Nm = 0;
+      p.links.bearing_friction_coefficient = 0;
+    }
+    const double Fc = HydraulicJoint(Quiet(), Posture::B).load().coulomb_Nm;  // with friction
+    p.disturbance.sine_amplitude_Nm = 0.8 * p.friction.stiction_ratio * Fc;
+    p.disturbance.sine_frequency_Hz = 0.125;  // the peak at t = 2 s
+    const SampledPlant plant(p, Posture::B);
+    SampledState s;
+    s.x = plant.joint().RestState(0.0, 5e6);
+    for (int k = 0; k < 2000; ++k) plant.Step(s, 0.0);
+    return Run{s.x[kQ], s.x[kQdot], p.friction.bristle_stiffness_Nm_rad * s.x[kZ]};
+  };
+  const PlantParams p = Quiet();
+  const double Fc = HydraulicJoint(p, Posture::B).load().coulomb_Nm;
+  const double Fs = p.friction.stiction_ratio * Fc, T = 0.8 * Fs;
+  const double presliding = -Fs / p.friction.bristle_stiffness_Nm_rad * std::log(1 - T / Fs);
+  const Run held = run(true);
+  EXPECT_NEAR(held.q, presliding, 0.03 * presliding);
+  EXPECT_NEAR(held.bristle_Nm, T, 0.01 * T);  // the bristles carry the torque
+  EXPECT_LT(std::abs(held.v), 1e-4);
+  const Run free = run(false);
+  EXPECT_GT(free.q, 0.1);  // without dry friction it slides, ~300 pre-sliding lengths
 }
 
 TEST(Cavitation, PressuresStayNonNegativeWhenAChamberIsPulled) {

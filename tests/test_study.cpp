@@ -1,5 +1,9 @@
 // The paper's bounds on the default study, in-process (the CLI check runs in
 // reproduce_check): ARC's max |e| < 5e-3 rad in every set, no run diverges, θ̂ in bounds.
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "test_util.hpp"
@@ -55,6 +59,29 @@ TEST_F(DefaultStudy, ParallelStudyEqualsSerialRuns) {
   const RunResult serial = RunClosedLoop(*config_, 3, "arc", false);
   EXPECT_EQ(serial.metrics.mu_rad, Run(3, "arc").metrics.mu_rad);
   EXPECT_EQ(serial.metrics.max_rad, Run(3, "arc").metrics.max_rad);
+}
+
+TEST(IdealProfile, ReproducesTheStudyOfThePlantBeforeTheRigBitForBit) {
+  // The rig's effects switched off, the old gains: identification, then the 4 x 4 study, must
+  // give the metrics.csv of commit aa9da77 (to its printed 7 digits; in fact byte for byte).
+  StudyConfig c = LoadStudyConfig(HYDROARC_SOURCE_DIR "/bench/configs/ideal_first_study.toml");
+  c.controllers.arc.theta0 = Identify(c, std::nullopt).theta0;
+  const auto runs = RunStudy(c, {"arc", "drc", "pid", "ffpid"}, false);
+  std::ifstream in(HYDROARC_TEST_DATA "/ideal_profile_metrics.csv");
+  std::string line;
+  std::getline(in, line);  // header
+  for (const RunResult& r : runs) {
+    ASSERT_TRUE(std::getline(in, line));
+    std::stringstream row(line);
+    std::string cell;
+    std::vector<std::string> cells;
+    while (std::getline(row, cell, ',')) cells.push_back(cell);
+    ASSERT_EQ(std::stoi(cells[0]), r.set);
+    ASSERT_EQ(cells[3], r.controller);
+    EXPECT_EQ(fmt::format("{:.6e}", r.metrics.mu_rad), cells[4]) << line;
+    EXPECT_EQ(fmt::format("{:.6e}", r.metrics.max_rad), cells[5]) << line;
+    EXPECT_EQ(fmt::format("{:.6e}", r.metrics.sigma_rad), cells[6]) << line;
+  }
 }
 
 TEST(Divergence, IsAReportedResultNotACrash) {

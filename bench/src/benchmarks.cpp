@@ -82,13 +82,15 @@ BENCHMARK(BM_PlantPeriod);
 // A whole closed-loop run of ARC on one set, on one core; real-time factor as a counter.
 void BM_ClosedLoopArc(benchmark::State& state) {
   const int set = static_cast<int>(state.range(0));
-  double simulated = 0;
+  double simulated = 0, steps = 0;
   for (auto _ : state) {
     const RunResult r = RunClosedLoop(Config(), set, "arc", false);
     benchmark::DoNotOptimize(r.metrics.mu_rad);
     simulated += MakeTrajectory(Config(), set)->duration();
+    steps = r.rk4_steps_per_period;
   }
   state.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["rk4_steps_per_period"] = steps;
 }
 BENCHMARK(BM_ClosedLoopArc)->DenseRange(1, 4)->Unit(benchmark::kMillisecond);
 

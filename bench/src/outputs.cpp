@@ -9,11 +9,11 @@ namespace hydroarc {
 
 void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run) {
   WriteFileAtomically(path, [&](std::ostream& os) {
-    os << "t_s,qd_rad,q_rad,q_meas_rad,e_rad,e_true_rad,u_V,p1_Pa,p2_Pa,xv,ff_m2_s,fb_m2_s,"
+    os << "t_s,qd_rad,q_rad,q_meas_rad,e_rad,e_true_rad,u_V,p1_Pa,p2_Pa,ps_Pa,xv,q_link_rad,ff_m2_s,fb_m2_s,"
           "theta1,theta2,theta3,theta4,theta5,theta6,theta7\n";
     for (const TraceRow& r : run.trace) {
-      fmt::print(os, "{:.4f},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.7g},{:.7g},{:.6g},{:.6g},{:.6g}", r.t, r.qd,
-                 r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.xv, r.feedforward, r.feedback);
+      fmt::print(os, "{:.4f},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.7g},{:.7g},{:.7g},{:.6g},{:.9g},{:.6g},{:.6g}", r.t,
+                 r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link, r.feedforward, r.feedback);
       for (double th : r.theta) fmt::print(os, ",{:.8g}", th);
       os << '\n';
     }

@@ -13,9 +13,11 @@
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/outputs.hpp"
 #include "hydroarc/bench/runner.hpp"
+#include "hydroarc/bench/study_config.hpp"
+#include "hydroarc/plant/hydraulic_joint.hpp"
 #include "hydroarc/plant/posture.hpp"
 #include "hydroarc/reports/report.hpp"
-#include "paper_gains_toml.hpp"
+#include "configs_toml.hpp"
 
 #ifndef HYDROARC_COMMIT
 #define HYDROARC_COMMIT "unknown"
@@ -23,7 +25,7 @@
 
 namespace hydroarc {
 
-const char* PaperGainsToml() { return kPaperGainsToml; }
+const char* PaperGainsToml() { return k_paper_gains_toml; }
 
 namespace {
 
@@ -42,9 +44,25 @@ std::string UtcNow() {
   return buf;
 }
 
+std::string OnOff(bool on) { return on ? "on" : "off"; }
+
+std::string ProfileNote(const PlantParams& p) {
+  return fmt::format(
+      "**Plant profile: `{}`.** The rig's effects (plant/README.md): flexible links {}, spool overlap, hysteresis, slew "
+      "limit and null offset {}, pump + relief + accumulator supply {}, friction memory {}, hose torque {}. The "
+      "controllers know only their nominal `[model]` and the sensors, never the plant they run on.",
+      p.profile, OnOff(p.flexibility.enabled), OnOff(p.valve_imperfections.enabled), OnOff(p.supply.enabled),
+      OnOff(p.friction_memory.enabled), OnOff(p.hoses.enabled));
+}
+
 Table PlantTable(const PlantParams& p) {
   const ActuatorModel m = ActuatorModel::FromParams(p);
-  const PostureLoad a = ComputePostureLoad(p.links, p.posture_a), b = ComputePostureLoad(p.links, p.posture_b);
+  const PostureLoad a = LoadOf(p, Posture::A), b = LoadOf(p, Posture::B);
+  const HydraulicJoint ja(p, Posture::A), jb(p, Posture::B);
+  const Modes ma = ja.ModesAtRest(0.0), mb = jb.ModesAtRest(0.0);
+  const SpoolImperfectionParams& vi = p.valve_imperfections;
+  const SupplyParams& sp = p.supply;
+  const FrictionMemoryParams& fm = p.friction_memory;
   auto omega_h = [&](const PostureLoad& l) {  // hydraulic natural frequency at q = 0
     const double k = p.fluid.bulk_modulus_Pa * m.StiffnessFactor(0.0) * m.Lever(0.0) * m.Lever(0.0);
     return std::sqrt(k / l.inertia_kgm2) / (2 * M_PI);
@@ -73,6 +91,25 @@ Table PlantTable(const PlantParams& p) {
       {"angle resolution / noise", fmt::format("{:.3e} / {:.1e}", p.sensors.angle_resolution_rad, p.sensors.angle_noise_rad), "rad"},
       {"pressure quantisation / noise", fmt::format("{:.0f} / {:.0f}", p.sensors.pressure_range_Pa / std::ldexp(1.0, p.sensors.pressure_bits),
                                                     p.sensors.pressure_noise_Pa), "Pa"},
+      {"first structural mode at rest, q = 0, A / B (the links on the foot and their bending; the joint held by oil and seals)",
+       p.flexibility.enabled ? fmt::format("{:.1f} / {:.1f} (J2 = {:.3f} / {:.3f} kg m^2 of J on k = {:.3g} / {:.3g} N m/rad)",
+                                           ma.first_Hz, mb.first_Hz, a.link_inertia_kgm2, b.link_inertia_kgm2,
+                                           a.torsion_Nm_rad, b.torsion_Nm_rad)
+                             : "rigid links", "Hz"},
+      {"spool overlap / hysteresis / 0-100% slew time / null offset",
+       vi.enabled ? fmt::format("{:.1f}% / {:.2f}% / {:.0f} ms / {:+.1f}%", 100 * vi.overlap, 100 * vi.hysteresis,
+                                1e3 * vi.slew_time_s, 100 * vi.null_offset)
+                  : "off (ideal spool)", ""},
+      {"supply: pump / relief override / accumulator V0 at p0",
+       sp.enabled ? fmt::format("{:.1f} L/min / {:.1f} bar / {:.2f} L at {:.0f} bar", sp.pump_flow_m3_s * 60000,
+                                sp.relief_override_Pa / 1e5, sp.accumulator_volume_m3 * 1e3, sp.precharge_Pa / 1e5)
+                  : "off (constant ps)", ""},
+      {"friction memory: F_s after a long rest / ageing time / memory distance",
+       fm.enabled ? fmt::format("{:.2f} F_c / {:.2f} s / {:.1e} rad", fm.stiction_ratio, fm.ageing_time_s, fm.memory_distance_rad)
+                  : fmt::format("off (F_s = {:.2f} F_c always)", p.friction.stiction_ratio), ""},
+      {"hose torque: stiffness about the neutral angle",
+       p.hoses.enabled ? fmt::format("{:.1f} N m/rad about {:+.2f} rad", p.hoses.stiffness_Nm_rad, p.hoses.neutral_angle_rad)
+                       : "off", ""},
       {"control period / RK4 sub-steps / delay", fmt::format("{:.1f} ms / {} / {:.2f} ms", 1e3 * p.sampling.period_s,
                                                              p.sampling.substeps, 1e3 * p.sampling.delay_s), ""},
   };
@@ -155,8 +192,9 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   StudyConfig cfg = LoadStudyConfig(config_path);
+  const std::string profile = cfg.plant.profile;
 
-  fmt::print("[1/5] identification on the emulated plant (Posture B) ...\n");
+  fmt::print("[1/6] identification on the emulated plant ({} profile, Posture B) ...\n", profile);
   const IdentificationRecord record = RunExcitation(cfg.plant, cfg.identification, Posture::B);
   const IdentificationSummary id = Identify(cfg, record);
   WriteRecordCsv(out / "identification" / "record.csv", record);
@@ -165,26 +203,50 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   fmt::print("      J = {:.4f}, D_f = {:.3f}, f = {:.3f} (truth {:.4f}, {:.3f}, {:.3f})   [{:.1f} s]\n", id.ols.J, id.ols.D,
              id.ols.f, id.truth.J, id.truth.D, id.truth.f, elapsed());
 
-  fmt::print("[2/5] default study: 4 controllers x 4 sets ...\n");
-  const auto runs = RunStudy(cfg, ControllerNameList(), true, threads);
-  for (const auto& r : runs)
-    fmt::print("      set {} {:<6} M = {:.2e} rad{}\n", r.set, r.controller, r.metrics.max_rad,
-               r.divergence.diverged ? " DIVERGED: " + r.divergence.reason : "");
-  WriteStudyCsv(out / "study", runs);
-  fmt::print("      [{:.1f} s]\n", elapsed());
-
-  fmt::print("[3/5] second study with the paper's gains ...\n");
+  // The studies of the report. The user's config applies to each; the overlays change only
+  // the profile and the gains. The default study comes first.
   StudyConfig paper = cfg;
-  ApplyToml(toml::parse(PaperGainsToml()), "bench/configs/paper_gains.toml", paper);
-  WriteStudyCsv(out / "study_paper_gains", RunStudy(paper, ControllerNameList(), true, threads));
-  fmt::print("      [{:.1f} s]\n", elapsed());
+  ApplyConfigToml(toml::parse(PaperGainsToml()), "bench/configs/paper_gains.toml", paper);
+  StudyConfig ideal = cfg;
+  ApplyConfigToml(toml::parse(k_ideal_profile_toml), "bench/configs/ideal_profile.toml", ideal);
+  ideal.controllers.arc.theta0 = Identify(ideal, std::nullopt).theta0;  // the ideal plant's own seed
+  StudyConfig first = cfg;
+  ApplyConfigToml(toml::parse(k_ideal_first_study_toml), "bench/configs/ideal_first_study.toml", first);
+  first.controllers.arc.theta0 = ideal.controllers.arc.theta0;
+  struct Planned {
+    const StudyConfig* config;
+    reports::StudyEntry entry;
+  };
+  const std::vector<std::string> bounds = {"1", "θ"}, all_bounds = {"1", "2", "θ"};
+  const std::vector<Planned> plan = {
+      {&cfg, {fmt::format("Default study: {} profile, every family tuned by the same procedure", profile),
+              fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds}},
+      {&paper, {fmt::format("{} profile, the paper's gains", profile), fmt::format("{}, paper's gains", profile),
+                out / "study_paper_gains", "paper", false, bounds}},
+      {&ideal, {"Ideal profile, every family tuned on it by the same procedure (bench/configs/ideal_profile.toml)",
+                "ideal, tuned", out / "study_ideal", "ideal", false, bounds}},
+      {&first, {"Ideal profile, the first study's gains: ARC tuned without a valve-gain margin "
+                "(bench/configs/ideal_first_study.toml)",
+                "ideal, first study's gains", out / "study_ideal_first", "first", false, all_bounds}},
+  };
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    fmt::print("[{}/6] {} ...\n", k + 2, plan[k].entry.title);
+    const auto runs = RunStudy(*plan[k].config, ControllerNameList(), true, threads);
+    for (const auto& r : runs)
+      if (k == 0 || r.divergence.diverged)
+        fmt::print("      set {} {:<6} M = {:.2e} rad{}\n", r.set, r.controller, r.metrics.max_rad,
+                   r.divergence.diverged ? " DIVERGED: " + r.divergence.reason : "");
+    WriteStudyCsv(plan[k].entry.dir, runs);
+    fmt::print("      [{:.1f} s]\n", elapsed());
+  }
 
-  fmt::print("[4/5] report and figures (gnuplot) ...\n");
+  fmt::print("[6/6] report and figures (gnuplot) ...\n");
   reports::ReportInputs in;
   in.commit = HYDROARC_COMMIT;
   in.date = UtcNow();
   in.config_digest = Digest(ToToml(cfg, false));  // values only: a doc edit leaves it
   in.seed = fmt::format("{}", cfg.plant.sensors.seed);
+  in.profile = ProfileNote(cfg.plant);
   in.plant = PlantTable(cfg.plant);
   in.gains = GainsTable(cfg, paper);
   in.identification = IdentificationTableOf(id);
@@ -192,11 +254,12 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
       "Excitation: {} s of a sum of sines ({} Hz) on a weak centring loop, recorded through the sensors. Filter "
       "ωn = {} rad/s, ξ = {}. Condition number of the column-scaled regressor {:.2f}. Ceres: {}, torque offset D1n = "
       "{:.3f} ± {:.3f} N m. θ̂(0) = [1/J, D_f/J, f/J, 0, βe, 0, 0] from the OLS fit seeds ARC and DRC; PID and FF-PID use "
-      "no model parameter. Record: `identification/record.csv`.",
+      "no model parameter. Record: `identification/record.csv`. The ideal profile's studies are seeded from an "
+      "identification on the ideal plant: θ̂(0) = [{:.4g}].",
       cfg.identification.duration_s, fmt::join(cfg.identification.frequencies_Hz, ", "), cfg.identification.filter_wn_rad_s,
-      cfg.identification.filter_xi, id.ols.condition_number, id.ceres.termination, id.ceres.offset_Nm, id.ceres.se_offset);
-  in.study_dir = out / "study";
-  in.paper_study_dir = out / "study_paper_gains";
+      cfg.identification.filter_xi, id.ols.condition_number, id.ceres.termination, id.ceres.offset_Nm, id.ceres.se_offset,
+      fmt::join(ideal.controllers.arc.theta0, ", "));
+  for (const Planned& p : plan) in.studies.push_back(p.entry);
   in.claim_context.encoder_resolution_rad = cfg.plant.sensors.angle_resolution_rad;
   in.claim_context.theta_min = cfg.controllers.arc.theta_min;
   in.claim_context.theta_max = cfg.controllers.arc.theta_max;
@@ -204,14 +267,19 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   const reports::ReportResult rep = reports::WriteReport(in, out);
   fmt::print("      [{:.1f} s]\n", elapsed());
 
-  fmt::print("[5/5] the paper's claims on the default study:\n");
-  for (const auto& c : rep.claims)
-    fmt::print("      {:<4} {:<5} {}{}\n", c.id, c.pass ? "pass" : "FAIL", c.text, c.gating ? "  [gate]" : "");
+  fmt::print("the paper's claims ({}):\n", fmt::join([&] {
+               std::vector<std::string> labels;
+               for (const auto& p : plan) labels.push_back(p.entry.label);
+               return labels;
+             }(), " | "));
+  for (std::size_t i = 0; i < rep.claims.front().size(); ++i) {
+    std::string verdicts;
+    for (const auto& study : rep.claims) verdicts += fmt::format("{:<5} ", study[i].pass ? "pass" : "FAIL");
+    fmt::print("      {:<4} {} {}\n", rep.claims.front()[i].id, verdicts, rep.claims.front()[i].text);
+  }
   fmt::print("report: {}\n", rep.report.string());
-  if (check && !rep.gating_ok) {
-    for (const auto& c : rep.claims)
-      if (c.gating && !c.pass)
-        fmt::print(stderr, "hydroarc: claim {} failed: {} (claimed {}; measured {})\n", c.id, c.text, c.claimed, c.measured);
+  if (check && !rep.gating_ok()) {
+    for (const auto& f : rep.gate_failures) fmt::print(stderr, "hydroarc: {}\n", f);
     return 1;
   }
   return 0;

@@ -69,7 +69,7 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& con
     errors.push_back(e);
     if (keep_trace)
       r.trace.push_back({t, in.ref.q, s.x[kQ], in.y.q_rad, e, s.x[kQ] - in.ref.q, plant.DacOutput(u), s.x[kP1],
-                         s.x[kP2], s.x[kXv], log.feedforward, log.feedback, log.theta});
+                         s.x[kP2], s.x[kPs], s.x[kXv], s.x[kQLink], log.feedforward, log.feedback, log.theta});
     plant.Step(s, u);
     std::string why = CheckHealth(plant, s.x, u);
     if (why.empty() && std::abs(e) > kFollowingErrorLimit_rad)
@@ -80,6 +80,7 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& con
     }
   }
   r.metrics = ComputeMetrics(errors);
+  r.rk4_steps_per_period = static_cast<double>(s.rk4_steps) / static_cast<double>(std::max<std::size_t>(errors.size(), 1));
   return r;
 }
 

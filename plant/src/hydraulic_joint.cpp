@@ -132,7 +132,7 @@ double HydraulicJoint::StiffnessBound(const JointState& x, double u) const {
   auto slope = [&](double dp) { return valve_.OrificeSlopeBound(dp, kPressureMargin_Pa); };
   const double lambda1 = beta_over_min_V1_ * (k * (slope(ps - x[kP1]) + slope(x[kP1] - pt_)) + leak);
   const double lambda2 = beta_over_min_V2_ * (k * (slope(ps - x[kP2]) + slope(x[kP2] - pt_)) + leak);
-  double lambda = std::max({lambda1, lambda2, friction_.StiffnessBound(x[kQdot], x[kAge], inv_inertia_)});
+  double lambda = std::max({lambda1, lambda2, friction_.StiffnessBound(x[kQdot], x[kZ], x[kAge], inv_inertia_)});
   if (supply_.enabled())
     lambda = std::max(lambda, supply_.StiffnessBound(ps, k * (slope(ps - x[kP1]) + slope(ps - x[kP2])), oil_));
   return lambda;

@@ -160,7 +160,7 @@ double SampledPlant::Integrate(double t, double length, int n, double u, JointSt
   return first_relaxation;
 }
 
-void SampledPlant::IntegrateChecked(double t, double length, double u, JointState& x, double sample_at,
+int SampledPlant::IntegrateChecked(double t, double length, double u, JointState& x, double sample_at,
                                     JointState* sample) const {
   const JointState x0 = x;
   const int n = SubSteps(length, x0, u);
@@ -172,8 +172,11 @@ void SampledPlant::IntegrateChecked(double t, double length, double u, JointStat
   if (n < n_max && change > kRedoLimit * n * n) {
     const int n_needed = static_cast<int>(std::ceil(std::sqrt(change / stiff_step_limit_)));
     x = x0;
-    Integrate(t, length, std::min(std::max(n + 1, n_needed), n_max), u, x, sample_at, sample);
+    const int redo = std::min(std::max(n + 1, n_needed), n_max);
+    Integrate(t, length, redo, u, x, sample_at, sample);
+    return n + redo;
   }
+  return n;
 }
 
 void SampledPlant::Step(SampledState& s, double u_volts) const {
@@ -181,13 +184,13 @@ void SampledPlant::Step(SampledState& s, double u_volts) const {
   if (!s.switch_ready) {  // first period: bring the integration to the first command change
     s.x_at_switch = s.x;
     s.u_drive = s.u_applied;
-    if (delay_ > 0) IntegrateChecked(s.t, delay_, s.u_drive, s.x_at_switch, 0.0, nullptr);
+    if (delay_ > 0) s.rk4_steps += IntegrateChecked(s.t, delay_, s.u_drive, s.x_at_switch, 0.0, nullptr);
     s.switch_ready = true;
   }
   // From this command's arrival at the valve to the next one's; the sample at t + period is
   // period - delay into it.
   s.u_drive = joint_.valve().Play(s.u_drive, u_new);
-  IntegrateChecked(s.t + delay_, period_, s.u_drive, s.x_at_switch, period_ - delay_, &s.x);
+  s.rk4_steps += IntegrateChecked(s.t + delay_, period_, s.u_drive, s.x_at_switch, period_ - delay_, &s.x);
   s.u_applied = u_new;
   s.t += period_;
 }

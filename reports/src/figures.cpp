@@ -52,8 +52,16 @@ void Plot(const std::filesystem::path& dir, const std::string& name, const std::
   std::filesystem::remove(dir / (name + ".log"));
 }
 
+namespace {
+// Inside gnuplot's '...' a single quote is written twice.
+std::string GnuplotQuoted(std::string text) {
+  for (std::size_t p = 0; (p = text.find('\'', p)) != std::string::npos; p += 2) text.insert(p, 1, '\'');
+  return text;
+}
+}  // namespace
+
 std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesystem::path& dir,
-                                          const std::string& prefix, bool all, double enc) {
+                                          const std::string& prefix, const std::string& title, bool all, double enc) {
   std::vector<std::string> names;
   // Figures 8-10: grouped bars of μ, M, σ.
   const std::pair<const char*, const char*> stats[] = {{"mu", "mean |e|  mu (rad)"}, {"max", "max |e|  M (rad)"},
@@ -74,7 +82,7 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
         "set style data histogram\nset style histogram clustered gap 1\nset style fill solid 0.85 border -1\n"
         "set boxwidth 0.9\nset logscale y\nset format y '%.0e'\nset ylabel '{}'\nset key top left\n"
         "set title '{}: {} per set and controller (log scale)'\nplot ",
-        ylabel, prefix == "fig" ? "Default study" : "With the paper gains", stat);
+        ylabel, GnuplotQuoted(title), stat);
     for (std::size_t i = 0; i < s.controllers.size(); ++i)
       plot += fmt::format("{}'{}_{}.csv' using {}:xtic(1) lc rgb '{}'", i ? ", " : "", prefix, stat, i + 2, kColors[i % 4]);
     Plot(dir, fmt::format("{}_{}", prefix, stat), csv, plot);

@@ -1,5 +1,6 @@
 #include "hydroarc/reports/report.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 
@@ -31,12 +32,28 @@ std::string MetricTable(const StudyData& s, double MetricsRow::*field) {
   return MarkdownTable(t);
 }
 
-std::string ClaimsTable(const std::vector<Claim>& a, const std::vector<Claim>& b) {
+bool Gates(const StudyEntry& s, const Claim& c) {
+  return c.gating && std::find(s.gates.begin(), s.gates.end(), c.id) != s.gates.end();
+}
+
+// One row per claim; per study its measurement and verdict ("gate" where it gates there).
+std::string ClaimsTable(const std::vector<StudyEntry>& studies, const std::vector<std::vector<Claim>>& claims) {
   Table t;
-  t.header = {"#", "the paper claims", "claimed", "measured, default study", "", "measured, paper's gains", ""};
-  for (std::size_t i = 0; i < a.size(); ++i)
-    t.rows.push_back({a[i].id + (a[i].gating ? " (gate)" : ""), a[i].text, a[i].claimed, a[i].measured,
-                      a[i].pass ? "pass" : "**fail**", b[i].measured, b[i].pass ? "pass" : "**fail**"});
+  t.header = {"#", "the paper claims", "claimed"};
+  for (const auto& s : studies) {
+    t.header.push_back("measured, " + s.label);
+    t.header.push_back("");
+  }
+  for (std::size_t i = 0; i < claims.front().size(); ++i) {
+    const Claim& c = claims.front()[i];
+    std::vector<std::string> row = {c.id, c.text, c.claimed};
+    for (std::size_t k = 0; k < studies.size(); ++k) {
+      const Claim& m = claims[k][i];
+      row.push_back(m.measured);
+      row.push_back(std::string(m.pass ? "pass" : "**fail**") + (Gates(studies[k], m) ? " (gate)" : ""));
+    }
+    t.rows.push_back(row);
+  }
   return MarkdownTable(t);
 }
 
@@ -66,17 +83,23 @@ std::string MarkdownTable(const Table& t) {
 }
 
 ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& out_dir) {
-  const StudyData s = ReadStudy(in.study_dir);
-  const StudyData p = ReadStudy(in.paper_study_dir);
+  if (in.studies.empty()) throw std::invalid_argument("WriteReport: no study given");
+  std::vector<StudyData> data;
+  for (const StudyEntry& e : in.studies) data.push_back(ReadStudy(e.dir));
+  const StudyData& s = data.front();
   const auto fig_dir = out_dir / "figures";
   const double enc = in.claim_context.encoder_resolution_rad;
-  DrawStudyFigures(s, fig_dir, "fig", true, enc);
-  DrawStudyFigures(p, fig_dir, "paper", false, enc);
+  for (std::size_t k = 0; k < data.size(); ++k)
+    DrawStudyFigures(data[k], fig_dir, in.studies[k].figure_prefix, in.studies[k].label, in.studies[k].all_figures, enc);
 
   ReportResult r;
-  r.claims = EvaluateClaims(s, in.claim_context);
-  r.paper_claims = EvaluateClaims(p, in.claim_context);
-  for (const Claim& c : r.claims) r.gating_ok = r.gating_ok && (c.pass || !c.gating);
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    r.claims.push_back(EvaluateClaims(data[k], in.claim_context));
+    for (const Claim& c : r.claims.back())
+      if (!c.pass && Gates(in.studies[k], c))
+        r.gate_failures.push_back(fmt::format("claim {} on {}: {} (claimed {}; measured {})", c.id, in.studies[k].label,
+                                              c.text, c.claimed, c.measured));
+  }
 
   std::string md;
   md += "# hydroarc: the comparative study of Xia et al. (2022) on an emulated hydraulic swing joint\n\n";
@@ -84,11 +107,12 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
         "track a point-to-point S-curve and a sine with the arm in two postures (Sets 1-4 of the paper's Table 1). "
         "Errors are e = q_measured - q_d over the whole run, in rad.\n\n";
   md += "## 1. What was run\n\n";
-  md += MarkdownTable({{"item", "value"},
-                       {{"commit", in.commit}, {"date", in.date}, {"config digest (FNV-1a of the effective values)", in.config_digest},
-                        {"sensor-noise seed", in.seed},
-                        {"default study", "every controller family tuned by the same grid search (`hydroarc tune`)"},
-                        {"second study", "the paper's gains (`bench/configs/paper_gains.toml`)"}}});
+  Table run = {{"item", "value"},
+               {{"commit", in.commit}, {"date", in.date}, {"config digest (FNV-1a of the effective values)", in.config_digest},
+                {"sensor-noise seed", in.seed}}};
+  for (const StudyEntry& e : in.studies) run.rows.push_back({"study", e.title});
+  md += MarkdownTable(run);
+  md += in.profile + "\n\n";
   md += "Key parameters of the emulated plant (all of them, with sources: `plant/README.md`, `hydroarc config`):\n\n";
   md += MarkdownTable(in.plant);
   md += "Controller gains, the paper's and those of the default study:\n\n";
@@ -100,32 +124,39 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
 
   md += "## 3. Mean, maximum and standard deviation of the tracking error (Figures 8-10)\n\n";
   md += "Best of each set in bold. σ is taken as the paper prints it, about the mean *absolute* error μ.\n\n";
-  md += "### Default study: every controller tuned by the same procedure\n\n";
   const std::pair<const char*, double MetricsRow::*> tables[] = {
       {"μ = mean |e| (rad)", &MetricsRow::mu}, {"M = max |e| (rad)", &MetricsRow::max}, {"σ (rad)", &MetricsRow::sigma}};
-  for (const auto& [title, field] : tables) md += fmt::format("**{}**\n\n", title) + MetricTable(s, field);
-  md += Figure("fig_mu", "Figure 8 redrawn: μ per set and controller") +
-        Figure("fig_max", "Figure 9 redrawn: M per set and controller") +
-        Figure("fig_sigma", "Figure 10 redrawn: σ per set and controller");
-  md += "### Second study: the paper's gains\n\n";
-  for (const auto& [title, field] : tables) md += fmt::format("**{}**\n\n", title) + MetricTable(p, field);
-  md += Figure("paper_mu", "μ with the paper's gains") + Figure("paper_max", "M with the paper's gains");
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    const StudyEntry& e = in.studies[k];
+    md += "### " + e.title + "\n\n";
+    for (const auto& [title, field] : tables) md += fmt::format("**{}**\n\n", title) + MetricTable(data[k], field);
+    const std::string p = e.figure_prefix;
+    if (k == 0)
+      md += Figure(p + "_mu", "Figure 8 redrawn: μ per set and controller") +
+            Figure(p + "_max", "Figure 9 redrawn: M per set and controller") +
+            Figure(p + "_sigma", "Figure 10 redrawn: σ per set and controller");
+    else
+      md += Figure(p + "_mu", "μ, " + e.label) + Figure(p + "_max", "M, " + e.label);
+  }
 
-  md += "## 4. Tracking errors, ARC's error, feedforward and feedback, θ̂ (default study)\n\n";
+  const std::string p0 = in.studies.front().figure_prefix;
+  md += "## 4. Tracking errors, ARC's error, feedforward and feedback, θ̂ (" + in.studies.front().label + ")\n\n";
   for (int set = 1; set <= 4; ++set)
-    md += Figure(fmt::format("fig_error_set{}", set),
+    md += Figure(fmt::format("{}_error_set{}", p0, set),
                  fmt::format("Figure {} redrawn: {}, reference above, the four errors below on one scale", set + 3,
                              SetTitle(s, set, true)));
-  md += Figure("fig_arc_error", "Figure 13 redrawn: ARC's error per set; dashed lines at +-1 encoder count");
-  md += Figure("fig_ff_fb_p2p", "Figure 11 redrawn: feedforward and feedback parts of ARC (Q_Lda, Q_Lds) and FF-PID (Kf q̇_d, PID), Set 2");
-  md += Figure("fig_ff_fb_sine", "Figure 12 redrawn: the same for the sine, Set 4");
-  md += Figure("fig_theta", "ARC's θ̂ in Sets 1-4 (θ5 = βe is not adapted: Γ5 = 0)");
+  md += Figure(p0 + "_arc_error", "Figure 13 redrawn: ARC's error per set; dashed lines at +-1 encoder count");
+  md += Figure(p0 + "_ff_fb_p2p", "Figure 11 redrawn: feedforward and feedback parts of ARC (Q_Lda, Q_Lds) and FF-PID (Kf q̇_d, PID), Set 2");
+  md += Figure(p0 + "_ff_fb_sine", "Figure 12 redrawn: the same for the sine, Set 4");
+  md += Figure(p0 + "_theta", "ARC's θ̂ in Sets 1-4 (θ5 = βe is not adapted: Γ5 = 0)");
 
   md += "## 5. The paper's claims\n\n";
-  md += "Rows marked *gate* are bounds (and the projection property): `hydroarc reproduce --check` fails when one of "
-        "them fails on the default study. The other rows are comparisons; they depend on how the baselines are "
-        "tuned, so they are shown on both studies and do not gate.\n\n";
-  md += ClaimsTable(r.claims, r.paper_claims);
+  md += "Each claim on every study. A verdict marked *(gate)* is a bound (or the projection property) that "
+        "`hydroarc reproduce --check` holds on that study: it exits non-zero when one fails. The comparisons depend "
+        "on how the baselines are tuned and on the plant; they are findings and do not gate. The bounds gate on the "
+        "ideal profile, where hydroarc reproduces the paper's plant; on the rig, claim 1 gates and claim 2 is a "
+        "finding (section 6).\n\n";
+  md += ClaimsTable(in.studies, r.claims);
 
   md += "## 6. What differs from the paper, and why\n\n";
   for (const auto& d : in.differences) md += "- " + d + "\n";

@@ -24,11 +24,13 @@ Friction::Result Friction::Evaluate(double v, double z, double age) const {
   } else {
     r.torque = sliding * std::tanh(v / f_.static_regularisation_rad_s) + f_.viscous_Nms_rad * v;
   }
-  if (memory_) r.age_dot = 1.0 - std::abs(v) * age * inv_memory_distance_;
+  // The contact renews only where it slides: v − ż, the speed less the bristles' elastic
+  // (pre-sliding) deflection rate (for the static model, v itself).
+  if (memory_) r.age_dot = 1.0 - std::abs(v - r.zdot) * age * inv_memory_distance_;
   return r;
 }
 
-double Friction::StiffnessBound(double v, double age, double inv_inertia) const {
+double Friction::StiffnessBound(double v, double z, double age, double inv_inertia) const {
   // The bristles' own rate a(v) is integrated exactly (SampledPlant::Rk4); what RK4 sees is
   // its change within a step, |a(v) - a(v0)| <= σ0 |Δv| / F_c (the end of each interval is
   // checked). Friction also damps the speed, |∂q̈/∂q̇|: LuGre's σ1 ż through
@@ -37,14 +39,26 @@ double Friction::StiffnessBound(double v, double age, double inv_inertia) const 
   // With memory the breakaway is the one the contact can reach within the period (≤ 1 ms
   // older): in motion the age is small and the bound with it.
   constexpr double kSpeedChange_rad_s = 0.05, kPeriod_s = 1e-3;
-  const double ratio = (memory_ ? Breakaway(age + kPeriod_s) : Fs_inf_) / std::max(Fc_, 1e-300);
+  const double Fs = memory_ ? Breakaway(age + kPeriod_s) : Fs_inf_;
+  // |∂ż/∂v| <= 1 + σ0 |z| / F_c, with |z| what the bristle can reach within the period (it
+  // grows at most at 2|v|), never beyond F_s/σ0.
+  const double z_reach = std::min(std::abs(z) * f_.bristle_stiffness_Nm_rad + 2.0 * (std::abs(v) + kSpeedChange_rad_s) *
+                                                                                kPeriod_s * f_.bristle_stiffness_Nm_rad,
+                                  Fs);
+  const double ratio = z_reach / std::max(Fc_, 1e-300);
   double lambda = 0.0;
   if (!lugre_)
     lambda = (Fs_inf_ / f_.static_regularisation_rad_s + f_.viscous_Nms_rad) * inv_inertia;
-  else if (Fc_ > 0)
+  else if (Fc_ > 0) {
+    // σ1's weight e^{-(v/v_d)²} is below 2e-16 beyond 6 v_d: a step that cannot reach that
+    // band within the period is not damped by it.
+    const bool bristle_damping = std::abs(v) <= 6.0 * f_.bristle_damping_velocity_rad_s + kSpeedChange_rad_s;
     lambda = std::max(f_.bristle_stiffness_Nm_rad * kSpeedChange_rad_s / Fc_,
-                      (f_.bristle_damping_Nms_rad * (1.0 + ratio) + f_.viscous_Nms_rad) * inv_inertia);
-  if (memory_) lambda = std::max(lambda, (std::abs(v) + kSpeedChange_rad_s) * inv_memory_distance_);
+                      ((bristle_damping ? f_.bristle_damping_Nms_rad * (1.0 + ratio) : 0.0) + f_.viscous_Nms_rad) *
+                          inv_inertia);
+  }
+  // |v − ż| = a(v)|z| <= |v| F_s/F_c: the age's relaxation rate.
+  if (memory_) lambda = std::max(lambda, (std::abs(v) + kSpeedChange_rad_s) * (Fs_inf_ / std::max(Fc_, 1e-300)) * inv_memory_distance_);
   return lambda;
 }
 

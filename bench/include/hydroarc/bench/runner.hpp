@@ -16,7 +16,8 @@ namespace hydroarc {
 /// One logged sample of a closed-loop run.
 struct TraceRow {
   double t = 0, qd = 0, q = 0, q_meas = 0, e = 0, e_true = 0;
-  double u_V = 0, p1 = 0, p2 = 0, xv = 0;
+  double u_V = 0, p1 = 0, p2 = 0, ps = 0, xv = 0;
+  double q_link = 0;  ///< rad, the links' angle (flexible arm; = q when rigid)
   double feedforward = 0, feedback = 0;
   std::array<double, 7> theta{};
 };
@@ -33,6 +34,7 @@ struct RunResult {
   std::string controller;
   Metrics metrics;
   Divergence divergence;
+  double rk4_steps_per_period = 0;  ///< the integration's cost (1: one RK4 step per period)
   std::vector<TraceRow> trace;  ///< empty unless asked for
 };
 

@@ -15,16 +15,16 @@ namespace hydroarc {
 
 struct PidParams {
   double kp_V_rad = 70.0;
-  double ti_s = 0.01;
-  double td_s = 0.0;
+  double ti_s = 0.02;
+  double td_s = 0.003;
   double velocity_filter_wn_rad_s = 300.0;
   double velocity_filter_xi = 0.707;
 
   template <class V> void visit(V& v) {
     v("kp_V_rad", kp_V_rad, {"V/rad", "proportional gain Kp1",
-      "paper: 0.013 (no plausible valve makes it usable); tuned: 70 (hydroarc tune --controller pid)", 0, 1e5});
-    v("ti_s", ti_s, {"s", "integral time Ti1", "paper: 1.2; tuned: 0.01", 1e-4, 1e6});
-    v("td_s", td_s, {"s", "derivative time Td1", "paper: 0.03; tuned: 0", 0, 10});
+      "paper: 0.013 (no plausible valve makes it usable); tuned on the rig: 70 (hydroarc tune --controller pid)", 0, 1e5});
+    v("ti_s", ti_s, {"s", "integral time Ti1", "paper: 1.2; tuned on the rig: 0.02", 1e-4, 1e6});
+    v("td_s", td_s, {"s", "derivative time Td1", "paper: 0.03; tuned on the rig: 0.003", 0, 10});
     v("velocity_filter_wn_rad_s", velocity_filter_wn_rad_s, {"rad/s", "differentiator ωn for ż1", "paper: 300", 1, 1e5});
     v("velocity_filter_xi", velocity_filter_xi, {"-", "differentiator ξ", "paper: 0.707", 0.05, 5});
   }
@@ -32,7 +32,7 @@ struct PidParams {
 
 struct FfPidParams {
   double kf_m2_rad = 0.0012;
-  double kp_m2_s_rad = 0.06;
+  double kp_m2_s_rad = 0.02;
   double ti_s = 0.02;
   double td_s = 0.0;
   double velocity_filter_wn_rad_s = 300.0;
@@ -40,9 +40,9 @@ struct FfPidParams {
 
   template <class V> void visit(V& v) {
     v("kf_m2_rad", kf_m2_rad, {"m^2/rad", "velocity feedforward Kf (ideal: (A1^2/V1 + A2^2/V2) x')", "paper: 0.0012", 0, 1});
-    v("kp_m2_s_rad", kp_m2_s_rad, {"m^2/(s rad)", "proportional gain Kp2", "paper: 0.005; tuned: 0.06 (hydroarc tune --controller ffpid)", 0, 10});
-    v("ti_s", ti_s, {"s", "integral time Ti2", "paper: 2.4; tuned: 0.02", 1e-4, 1e6});
-    v("td_s", td_s, {"s", "derivative time Td2", "paper: 0.006; tuned: 0", 0, 10});
+    v("kp_m2_s_rad", kp_m2_s_rad, {"m^2/(s rad)", "proportional gain Kp2", "paper: 0.005; tuned on the rig: 0.02 (hydroarc tune --controller ffpid)", 0, 10});
+    v("ti_s", ti_s, {"s", "integral time Ti2", "paper: 2.4; tuned on the rig: 0.02", 1e-4, 1e6});
+    v("td_s", td_s, {"s", "derivative time Td2", "paper: 0.006; tuned on the rig: 0", 0, 10});
     v("velocity_filter_wn_rad_s", velocity_filter_wn_rad_s, {"rad/s", "differentiator ωn for ż1", "paper: 300", 1, 1e5});
     v("velocity_filter_xi", velocity_filter_xi, {"-", "differentiator ξ", "paper: 0.707", 0.05, 5});
   }

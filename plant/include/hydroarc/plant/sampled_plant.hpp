@@ -29,6 +29,7 @@ struct SampledState {
   /// reaches the valve. Computed from x by the first Step; not to be set by hand.
   JointState x_at_switch = JointState::Zero();
   bool switch_ready = false;
+  long rk4_steps = 0;  ///< RK4 steps taken so far (redone intervals included): the cost
 };
 
 /// e^x and the φ-functions of exponential integrators, φ1 = (e^x - 1)/x,
@@ -79,8 +80,9 @@ class SampledPlant {
   /// relaxation rate (1/s) at the start, as the first step took it.
   double Integrate(double t, double length, int n, double u, JointState& x, double sample_at,
                  JointState* sample) const;
-  /// The same with n chosen by SubSteps, checked against the end state's bound.
-  void IntegrateChecked(double t, double length, double u, JointState& x, double sample_at,
+  /// The same with n chosen by SubSteps, checked against the end state's bound. Returns the
+  /// steps taken.
+  int IntegrateChecked(double t, double length, double u, JointState& x, double sample_at,
                         JointState* sample) const;
 
   HydraulicJoint joint_;

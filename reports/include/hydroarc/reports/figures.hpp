@@ -16,6 +16,7 @@ void Plot(const std::filesystem::path& dir, const std::string& name, const std::
 
 /// The figures of a study. Returns the figure names written (without extension).
 std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesystem::path& dir,
-                                          const std::string& prefix, bool all, double encoder_resolution_rad);
+                                          const std::string& prefix, const std::string& title, bool all,
+                                          double encoder_resolution_rad);
 
 }  // namespace hydroarc::reports

@@ -16,22 +16,33 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
 };
 
+/// One study of the report: its files, how it is titled and drawn, and which of its claims
+/// gate `reproduce --check`.
+struct StudyEntry {
+  std::string title;               ///< section heading, e.g. "Rig profile, tuned gains (the default study)"
+  std::string label;               ///< short, for the claims table's columns, e.g. "rig, tuned"
+  std::filesystem::path dir;       ///< metrics.csv and the traces
+  std::string figure_prefix;       ///< "fig", "paper", ...
+  bool all_figures = false;        ///< the traces' figures too (Figures 4-7, 11-13, θ̂), not only the bars
+  std::vector<std::string> gates;  ///< ids of the gating claims (bounds) that gate on this study
+};
+
 struct ReportInputs {
   std::string commit, date, config_digest, seed;
+  std::string profile;   ///< what the default study ran on, one paragraph
   Table plant;           ///< key parameters with units
   Table gains;           ///< every controller's gains, the paper's value and the one used
   Table identification;  ///< truth, OLS, Ceres
   std::string identification_note;
-  std::filesystem::path study_dir;        ///< the default study (tuned gains)
-  std::filesystem::path paper_study_dir;  ///< the same with the paper's gains
+  std::vector<StudyEntry> studies;        ///< the default study first
   ClaimContext claim_context;
   std::vector<std::string> differences;   ///< section 6, one paragraph each
 };
 
 struct ReportResult {
-  std::vector<Claim> claims;        ///< on the default study
-  std::vector<Claim> paper_claims;  ///< on the paper-gains study
-  bool gating_ok = true;            ///< every gating claim passed on the default study
+  std::vector<std::vector<Claim>> claims;  ///< per study, in the order of ReportInputs::studies
+  std::vector<std::string> gate_failures;  ///< "claim 2 on rig, tuned: ..." for each gating claim that failed
+  bool gating_ok() const { return gate_failures.empty(); }
   std::filesystem::path report;
 };
 

@@ -5,14 +5,16 @@
 //   Stribeck curve:              F_s*(v) = F_c + (F_s(θ) − F_c) e^{−(v/v_s)²}
 //   static alternative:          T_f = F_s*(v) tanh(v/v_reg) + σ2 v
 //   memory (contact age θ, Dieterich's ageing law, Dieterich 1979, Ruina 1983):
-//                                θ̇ = 1 − |v| θ / D_c,   F_s(θ) = F_c + (F_s∞ − F_c) θ / (θ + γ)
+//                                θ̇ = 1 − |v − ż| θ / D_c,   F_s(θ) = F_c + (F_s∞ − F_c) θ / (θ + γ)
+//   (v − ż is the contact's sliding speed: the bristles' elastic pre-sliding does not renew it;
+//   for the static model, v)
 //
 // At rest θ grows as the dwell time, so breakaway rises from F_c towards F_s∞ = ratio · F_c;
 // sliding a few D_c erases it (θ → D_c/|v|). A start after a long rest therefore jerks more
 // than a velocity reversal, which rests for milliseconds. Memory off: F_s = F_s∞ always.
 // Stiff parts: the bristles' relaxation σ0|v|/F_s* (linear in z, integrated exactly by the
 // sampled plant: only its change within a step counts), friction's damping of the speed
-// (σ1 (1 + F_s/F_c) + σ2)/J, and the age's relaxation |v|/D_c.
+// (σ1 (1 + F_s/F_c) + σ2)/J, and the age's relaxation |v − ż|/D_c.
 
 #include <cmath>
 #include <string>
@@ -69,7 +71,7 @@ struct FrictionMemoryParams {
     v("ageing_time_s", ageing_time_s, {"s", "γ: the dwell time at which half of the rise F_s∞ − F_c is reached",
       "chosen: 0.5 s (seal-friction measurements show most of the rise within 0.1-10 s)", 1e-3, 1e3});
     v("memory_distance_rad", memory_distance_rad, {"rad", "D_c: sliding distance that erases the memory (ageing law)",
-      "chosen: 1e-3 rad = 55 um at the rod, a few pre-sliding lengths", 1e-6, 1});
+      "chosen: 1e-3 rad = 55 um at the rod, about twice the pre-sliding length F_s/σ0 (rate-and-state: D_c of the order of the contact size)", 1e-6, 1});
     v("initial_rest_s", initial_rest_s, {"s", "how long the arm rested before a run (contact age at t = 0)",
       "chosen: 10 s", 0, 1e6});
   }
@@ -93,8 +95,6 @@ class Friction {
     if (!lugre_ || Fc_ <= 0) return 0.0;
     return f_.bristle_stiffness_Nm_rad * std::abs(v) / SlidingTorque(v, age);
   }
-  /// The contact age's relaxation rate |v|/D_c of θ̇ = 1 − (|v|/D_c) θ, 1/s (0: memory off).
-  double AgeRelaxation(double v) const { return memory_ ? std::abs(v) * inv_memory_distance_ : 0.0; }
 
   struct Result {
     double torque = 0;  ///< N m, opposing positive motion when positive
@@ -103,9 +103,9 @@ class Friction {
   };
   Result Evaluate(double v, double z, double age) const;
 
-  /// The stiff rates within a step (1/s) at speed v (rad/s) and contact age (s), for the
-  /// inertia 1/J = inv_inertia (1/(kg m²)) that friction acts on.
-  double StiffnessBound(double v, double age, double inv_inertia) const;
+  /// The stiff rates within a step (1/s) at speed v (rad/s), bristle deflection z (rad) and
+  /// contact age (s), for the inertia 1/J = inv_inertia (1/(kg m²)) that friction acts on.
+  double StiffnessBound(double v, double z, double age, double inv_inertia) const;
   /// Contact age at the start of a run, s.
   double initial_age() const { return memory_ ? m_.initial_rest_s : 0.0; }
 

@@ -77,16 +77,16 @@ struct PostureParams {
 /// The links as a second inertia on a torsional spring-damper. Off: one rigid body.
 struct FlexibilityParams {
   bool enabled = true;
-  double foot_stiffness_Nm_rad = 2.0e4;
-  double bending_stiffness_Nm2 = 1.2e3;
+  double foot_stiffness_Nm_rad = 5.0e4;
+  double bending_stiffness_Nm2 = 3.4e3;
   double damping_ratio = 0.03;
 
   template <class V> void visit(V& v) {
     v("enabled", enabled, {"-", "flexible links: a two-mass model (off: one rigid body)", "rig profile: on; ideal: off", 0, 1});
     v("foot_stiffness_Nm_rad", foot_stiffness_Nm_rad, {"N m/rad", "torsional stiffness of the boom foot, pins and turret about the swing axis",
-      "chosen: 2e4 (lab arms: 1e4-1e5; pin clearances make it the softer part)", kPositive, 1e9});
+      "chosen: 5e4 (lab arms 1e4-1e5; with the links: first mode 22 Hz in Posture B, see plant/README.md)", kPositive, 1e9});
     v("bending_stiffness_Nm2", bending_stiffness_Nm2, {"N m^2", "lateral bending stiffness EI of the boom and arm (seen from above as one cantilever of the reach R)",
-      "chosen: 1.2e3 (aluminium tube 30x30x2 mm: 1.7e3; range 3e2-3e4)", kPositive, 1e9});
+      "chosen: 3.4e3 (aluminium tube 40x40x2 mm: 5.1e3; 30x30x2 mm: 2.0e3; range 3e2-3e4)", kPositive, 1e9});
     v("damping_ratio", damping_ratio, {"-", "damping ratio of the structural mode",
       "chosen: 3% (bolted steel/aluminium structures 1-5%)", 0, 1});
   }

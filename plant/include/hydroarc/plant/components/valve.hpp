@@ -3,7 +3,8 @@
 // and the four metering edges P-A, A-T, P-B, B-T.
 //
 //   drive:  r = play_w(u)/U_max + x_0            (hysteresis of width w, null offset x_0)
-//   spool:  ẍv = ωv² sat(r − xv, e_s) − 2 ζv ωv ẋv   (e_s sets the largest spool speed: the slew limit)
+//   spool:  ẍv = ωv² sat(r − xv, e_s) − 2 ζv ωv ẋv   (e_s sets the largest spool speed,
+//           ωv e_s / (2 ζv) = 1/T_slew: the slew limit)
 //   edge:   Q = k · opening · g(Δp),  k = Q_n / √Δp_n,
 //           opening = k_edge · max(±xv − o, 0)/(1 − o) + x_null    (overlap o; the null leak
 //           x_null is on every edge and is not scaled by the edge gain)
@@ -61,17 +62,17 @@ struct SpoolImperfectionParams {
   bool enabled = true;
   double overlap = 0.01;
   double hysteresis = 0.001;
-  double slew_time_s = 0.011;
+  double slew_time_s = 0.008;
   double null_offset = 0.002;
 
   template <class V> void visit(V& v) {
     v("enabled", enabled, {"-", "overlap, hysteresis, slew limit and null offset of the spool", "rig profile: on; ideal: off", 0, 1});
     v("overlap", overlap, {"-", "spool overlap o, fraction of the travel per side: |xv| < o meters nothing (dead band)",
-      "chosen: 1%; servo-solenoid valves 0-3% (4WRPEH is zero-lapped: 0...0.5% in practice; proportional valves with overlap 5-20%)", 0, 0.3});
+      "chosen: 1% (calibrated: the rig's start-up error, plant/README.md); valves with electrical spool feedback 0-3%, not checked against the 4WRPEH6 sheet; proportional valves without feedback 5-20%", 0, 0.3});
     v("hysteresis", hysteresis, {"-", "width of the command's hysteresis loop, fraction of U_max",
       "Rexroth 4WRPEH6 data sheet: hysteresis <= 0.2%; chosen 0.1%", 0, 0.05});
-    v("slew_time_s", slew_time_s, {"s", "spool travel time 0 -> 100% on a full step (sets the largest spool speed)",
-      "4WRPEH6 class: step response 0-100% about 10-12 ms; chosen 11 ms", 1e-4, 1});
+    v("slew_time_s", slew_time_s, {"s", "full travel at the spool's largest speed (1/slew_time_s, 1/s); a full step then takes ~1.4x as long 0 -> 100% (its approach is 2nd order)",
+      "chosen: 8 ms, so a full step takes ~11 ms 0 -> 100% (4WRPEH6 class: about 10-12 ms)", 1e-4, 1});
     v("null_offset", null_offset, {"-", "spool position at 0 V, fraction of the travel",
       "chosen: 0.2%; a factory-adjusted null drifts by a few 0.1% with temperature", -0.05, 0.05});
   }
