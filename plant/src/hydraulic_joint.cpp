@@ -124,6 +124,11 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, c
 }
 
 double HydraulicJoint::StiffnessBound(const JointState& x, double u) const {
+  const StiffRates r = StiffnessParts(x, u);
+  return std::max(r.estimated, r.damping);
+}
+
+HydraulicJoint::StiffRates HydraulicJoint::StiffnessParts(const JointState& x, double u) const {
   constexpr double kPressureMargin_Pa = 20e5;
   const double opening = valve_.OpeningBound(x[kXv], u);
   const double ps = supply_.enabled() ? x[kPs] : ps_set_;
@@ -132,10 +137,13 @@ double HydraulicJoint::StiffnessBound(const JointState& x, double u) const {
   auto slope = [&](double dp) { return valve_.OrificeSlopeBound(dp, kPressureMargin_Pa); };
   const double lambda1 = beta_over_min_V1_ * (k * (slope(ps - x[kP1]) + slope(x[kP1] - pt_)) + leak);
   const double lambda2 = beta_over_min_V2_ * (k * (slope(ps - x[kP2]) + slope(x[kP2] - pt_)) + leak);
-  double lambda = std::max({lambda1, lambda2, friction_.StiffnessBound(x[kQdot], x[kZ], x[kAge], inv_inertia_)});
+  const Friction::StiffRates f = friction_.StiffnessBound(x[kQdot], x[kZ], x[kAge], inv_inertia_);
+  StiffRates r;
+  r.estimated = std::max({lambda1, lambda2, f.relaxation});
   if (supply_.enabled())
-    lambda = std::max(lambda, supply_.StiffnessBound(ps, k * (slope(ps - x[kP1]) + slope(ps - x[kP2])), oil_));
-  return lambda;
+    r.estimated = std::max(r.estimated, supply_.StiffnessBound(ps, k * (slope(ps - x[kP1]) + slope(ps - x[kP2])), oil_));
+  r.damping = f.damping;
+  return r;
 }
 
 JointState HydraulicJoint::RestState(double q) const {

@@ -30,36 +30,36 @@ Friction::Result Friction::Evaluate(double v, double z, double age) const {
   return r;
 }
 
-double Friction::StiffnessBound(double v, double z, double age, double inv_inertia) const {
+Friction::StiffRates Friction::StiffnessBound(double v, double z, double age, double inv_inertia) const {
   // The bristles' own rate a(v) is integrated exactly (SampledPlant::Rk4); what RK4 sees is
   // its change within a step, |a(v) - a(v0)| <= σ0 |Δv| / F_c (the end of each interval is
-  // checked). Friction also damps the speed, |∂q̈/∂q̇|: LuGre's σ1 ż through
-  // |∂ż/∂v| <= 1 + F_s/F_c (the bristle at most F_s/σ0 against the motion) plus σ2; the
-  // static model's tanh, F_s / v_reg + σ2 at v = 0. The age relaxes at |v|/D_c (RK4).
-  // With memory the breakaway is the one the contact can reach within the period (≤ 1 ms
-  // older): in motion the age is small and the bound with it.
+  // checked). The age relaxes at |v − ż|/D_c (RK4). Friction also damps the speed, |∂q̈/∂q̇|:
+  // LuGre's σ1 ż through |∂ż/∂v| <= 1 + σ0 |z| / F_c plus σ2; the static model's tanh,
+  // F_s / v_reg + σ2 at v = 0. With memory the breakaway is the one the contact can reach
+  // within the period (≤ 1 ms older): in motion the age is small and the bound with it.
   constexpr double kSpeedChange_rad_s = 0.05, kPeriod_s = 1e-3;
   const double Fs = memory_ ? Breakaway(age + kPeriod_s) : Fs_inf_;
-  // |∂ż/∂v| <= 1 + σ0 |z| / F_c, with |z| what the bristle can reach within the period (it
-  // grows at most at 2|v|), never beyond F_s/σ0.
+  // |z| is what the bristle can reach within the period (it grows at most at 2|v|), never
+  // beyond F_s/σ0.
   const double z_reach = std::min(std::abs(z) * f_.bristle_stiffness_Nm_rad + 2.0 * (std::abs(v) + kSpeedChange_rad_s) *
                                                                                 kPeriod_s * f_.bristle_stiffness_Nm_rad,
                                   Fs);
   const double ratio = z_reach / std::max(Fc_, 1e-300);
-  double lambda = 0.0;
-  if (!lugre_)
-    lambda = (Fs_inf_ / f_.static_regularisation_rad_s + f_.viscous_Nms_rad) * inv_inertia;
-  else if (Fc_ > 0) {
+  StiffRates r;
+  if (!lugre_) {
+    r.damping = (Fs_inf_ / f_.static_regularisation_rad_s + f_.viscous_Nms_rad) * inv_inertia;
+  } else if (Fc_ > 0) {
     // σ1's weight e^{-(v/v_d)²} is below 2e-16 beyond 6 v_d: a step that cannot reach that
     // band within the period is not damped by it.
     const bool bristle_damping = std::abs(v) <= 6.0 * f_.bristle_damping_velocity_rad_s + kSpeedChange_rad_s;
-    lambda = std::max(f_.bristle_stiffness_Nm_rad * kSpeedChange_rad_s / Fc_,
-                      ((bristle_damping ? f_.bristle_damping_Nms_rad * (1.0 + ratio) : 0.0) + f_.viscous_Nms_rad) *
-                          inv_inertia);
+    r.relaxation = f_.bristle_stiffness_Nm_rad * kSpeedChange_rad_s / Fc_;
+    r.damping = ((bristle_damping ? f_.bristle_damping_Nms_rad * (1.0 + ratio) : 0.0) + f_.viscous_Nms_rad) * inv_inertia;
   }
   // |v − ż| = a(v)|z| <= |v| F_s/F_c: the age's relaxation rate.
-  if (memory_) lambda = std::max(lambda, (std::abs(v) + kSpeedChange_rad_s) * (Fs_inf_ / std::max(Fc_, 1e-300)) * inv_memory_distance_);
-  return lambda;
+  if (memory_)
+    r.relaxation = std::max(r.relaxation, (std::abs(v) + kSpeedChange_rad_s) * (Fs_inf_ / std::max(Fc_, 1e-300)) *
+                                              inv_memory_distance_);
+  return r;
 }
 
 }  // namespace hydroarc

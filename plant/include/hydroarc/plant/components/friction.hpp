@@ -103,9 +103,14 @@ class Friction {
   };
   Result Evaluate(double v, double z, double age) const;
 
-  /// The stiff rates within a step (1/s) at speed v (rad/s), bristle deflection z (rad) and
-  /// contact age (s), for the inertia 1/J = inv_inertia (1/(kg m²)) that friction acts on.
-  double StiffnessBound(double v, double z, double age, double inv_inertia) const;
+  /// Bounds of the stiff rates (1/s) within a step at speed v (rad/s), bristle deflection z
+  /// (rad) and contact age (s), for the inertia 1/J = inv_inertia (1/(kg m²)) friction acts on:
+  /// `relaxation`, the change of the bristles' rate and the age's rate; `damping`, friction's
+  /// damping of the speed |∂q̈/∂q̇|, a rigorous bound of a real, decaying rate.
+  struct StiffRates {
+    double relaxation = 0, damping = 0;
+  };
+  StiffRates StiffnessBound(double v, double z, double age, double inv_inertia) const;
   /// Contact age at the start of a run, s.
   double initial_age() const { return memory_ ? m_.initial_rest_s : 0.0; }
 
