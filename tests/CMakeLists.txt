@@ -35,6 +35,20 @@ add_test(NAME cli_config_rod_wider COMMAND ${cli} config --config ${data}/rod_wi
 set_tests_properties(cli_config_rod_wider PROPERTIES PASS_REGULAR_EXPRESSION "rod_wider_than_bore.toml: key 'plant.cylinder.rod_m': rod \\(0.05 m\\) must be narrower than the bore")
 add_test(NAME cli_config_exit_code COMMAND ${cli} config --config ${data}/rod_wider_than_bore.toml)
 set_tests_properties(cli_config_exit_code PROPERTIES WILL_FAIL TRUE)
+# A rig effect switched on with nonsense: refused with the file, the key and the reason.
+foreach(bad IN ITEMS
+    "negative_overlap|key 'plant.valve_imperfections.overlap': -0.01 is outside the admissible range \\[0, 0.3\\]"
+    "precharge_above_relief|key 'plant.supply.precharge_Pa': the accumulator's precharge \\(9800000 Pa\\) must lie below the relief's cracking pressure"
+    "zero_hose_stiffness|key 'plant.hoses.stiffness_Nm_rad': 0 N m/rad is outside the admissible range \\(0, 10000\\]"
+    "unknown_profile|key 'plant.profile': 'bench' is not \"rig\" or \"ideal\"")
+  string(REPLACE "|" ";" parts "${bad}")
+  list(GET parts 0 name)
+  list(GET parts 1 message)
+  add_test(NAME cli_config_${name} COMMAND ${cli} config --config ${data}/${name}.toml)
+  set_tests_properties(cli_config_${name} PROPERTIES PASS_REGULAR_EXPRESSION "${name}.toml: ${message}")
+  add_test(NAME cli_config_${name}_exit_code COMMAND ${cli} config --config ${data}/${name}.toml)
+  set_tests_properties(cli_config_${name}_exit_code PROPERTIES WILL_FAIL TRUE)
+endforeach()
 add_test(NAME cli_simulate_bad_csv COMMAND ${cli} simulate --input ${data}/bad_volts.csv --out ${CMAKE_CURRENT_BINARY_DIR}/never.csv)
 set_tests_properties(cli_simulate_bad_csv PROPERTIES PASS_REGULAR_EXPRESSION "bad_volts.csv: line 3: expected two numbers")
 

@@ -62,7 +62,8 @@ class RangeChecker {
     if (!std::isfinite(v))
       reason_ = "value is not a finite number";
     else if (v < m.min || v > m.max)
-      reason_ = fmt::format("{} {} is outside the admissible range {}{}, {}] ({})", v, m.unit,
+      reason_ = fmt::format("{}{} is outside the admissible range {}{}, {}] ({})", v,
+                            m.unit == "-" ? std::string() : " " + std::string(m.unit),
                             m.min == kPositive ? "(" : "[", m.min == kPositive ? 0.0 : m.min, m.max, m.doc);
     else
       return;
