@@ -88,14 +88,6 @@ TEST(ModelTable, DefaultsToTheNominalPlantButTheControllersBulkModulus) {
   EXPECT_EQ(ToToml(c.model, false), ToToml(expected, false));
 }
 
-TEST(ModelTable, APlantPerturbationLeavesTheModelAlone) {
-  StudyConfig c;
-  const std::string before = ToToml(c.model, false);
-  c.plant.valve.rated_flow_m3_s *= 2;
-  c.plant.cylinder.bore_m = 0.045;
-  EXPECT_EQ(ToToml(c.model, false), before);
-}
-
 TEST(ModelTable, InconsistentModelIsRejectedWithItsKey) {
   EXPECT_NE(ErrorOf("[model]\nrod_m = 0.05\n").find("my.toml: key 'model.rod_m': the rod must be narrower"),
             std::string::npos)

@@ -169,16 +169,22 @@ namespace {
 
 TEST(TruthAndModel, TwiceThePlantsValveFlowMovesTheModelBasedControllers) {
   // The controllers' valve inverse divides by the [model]'s rated flow; doubling the plant's
-  // doubles the loop gain that ARC and FF-PID see (before the split, the model followed the
-  // plant and the perturbation cancelled itself).
+  // alone doubles the loop gain that ARC and FF-PID see. Doubling the model's too (what a
+  // model derived from the plant did) cancels: the error barely moves. On the ideal profile,
+  // where the two differ by decades (measured: ARC +717% / -2%, FF-PID +152% / -0%).
   StudyConfig nominal;
-  StudyConfig doubled = nominal;
-  doubled.plant.valve.rated_flow_m3_s *= 2;
+  nominal.plant = IdealPlant();
+  StudyConfig plant_only = nominal, both = nominal;
+  plant_only.plant.valve.rated_flow_m3_s *= 2;
+  both.plant.valve.rated_flow_m3_s *= 2;
+  both.model.rated_flow_m3_s *= 2;
   for (const char* name : {"arc", "ffpid"}) {
     const RunResult a = RunClosedLoop(nominal, 3, name, false);
-    const RunResult b = RunClosedLoop(doubled, 3, name, false);
-    ASSERT_FALSE(a.divergence.diverged || b.divergence.diverged) << name;
-    EXPECT_GT(std::abs(b.metrics.mu_rad / a.metrics.mu_rad - 1.0), 0.10) << name;
+    const RunResult b = RunClosedLoop(plant_only, 3, name, false);
+    const RunResult c = RunClosedLoop(both, 3, name, false);
+    ASSERT_FALSE(a.divergence.diverged || b.divergence.diverged || c.divergence.diverged) << name;
+    EXPECT_GT(std::abs(b.metrics.mu_rad / a.metrics.mu_rad - 1.0), 0.5) << name << ": the plant alone";
+    EXPECT_LT(std::abs(c.metrics.mu_rad / a.metrics.mu_rad - 1.0), 0.05) << name << ": plant and model together";
   }
 }
 

@@ -46,7 +46,7 @@ PlantParams Ideal() {
 // ---- Independent derivations (from the headers' comments) ----------------------------------
 
 // The links in one posture (structure.hpp): J, the Rayleigh split J2 = (m_tool + 33/140
-// (m_boom + m_arm)) R², J1 = J − J2, the torsion k = 1/(1/k_foot + R/(3 EI)), the Coulomb
+// (m_boom + m_arm)) R², J1 = J − J2, the torsion k = 1/(1/k_foot + ∫|tip − p|² ds/(EI R²)), the Coulomb
 // torque F_c = base + 2 μ (g S / h) r_j.
 struct Links {
   double J, J1, J2, k, R, Fc;
@@ -65,7 +65,22 @@ Links LinksOf(const PlantParams& p, Posture posture) {
   s.R = std::abs(r_tool);
   s.J2 = (l.tool_mass_kg + 33.0 / 140.0 * (l.boom_mass_kg + l.arm_mass_kg)) * s.R * s.R;
   s.J1 = s.J - s.J2;
-  s.k = 1.0 / (1.0 / p.flexibility.foot_stiffness_Nm_rad + s.R / (3.0 * p.flexibility.bending_stiffness_Nm2));
+  // The links' compliance by the unit-load method, here by quadrature (the plant has it in
+  // closed form): ∫ |tip − p(s)|² ds along the boom and the arm in their vertical plane, over
+  // EI R² for an angle at the axis.
+  const double sb = std::sin(a.boom_angle_rad), sa = std::sin(a.boom_angle_rad + a.arm_angle_rad);
+  const double ex = l.boom_length_m * cb, ey = l.boom_length_m * sb;
+  const double tx = ex + l.arm_length_m * ca, ty = ey + l.arm_length_m * sa;
+  auto along = [&](double x0, double y0, double ux, double uy, double L) {  // midpoint rule, 2000 cells
+    double sum = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const double t = (i + 0.5) * L / 2000;
+      sum += (std::pow(tx - x0 - t * ux, 2) + std::pow(ty - y0 - t * uy, 2)) * L / 2000;
+    }
+    return sum;
+  };
+  const double moment = along(0, 0, cb, sb, l.boom_length_m) + along(ex, ey, ca, sa, l.arm_length_m);
+  s.k = 1.0 / (1.0 / p.flexibility.foot_stiffness_Nm_rad + moment / (p.flexibility.bending_stiffness_Nm2 * s.R * s.R));
   const double S = l.boom_mass_kg * r_boom + l.arm_mass_kg * r_arm + l.tool_mass_kg * r_tool;
   s.Fc = l.base_coulomb_Nm + 2.0 * l.bearing_friction_coefficient * kGravity * S / l.bearing_spacing_m *
                                  l.bearing_journal_radius_m;
@@ -159,16 +174,17 @@ template <class F> double Root(F f, double a, double b) {
 // the plant's own HydraulicJoint::ModesAtRest (the same model: 0.1%) and with the spectral peak
 // over 1 s after the pulse of the twist q − q_link and of the encoder angle's increments
 // q(t_k) − q(t_k−1) (q itself is dominated by the leakage's creep; its increments ring at the
-// same frequency). Tolerance 5%, as asked. Measured with the parameters of this writing
-// (predicted A 61.57 Hz, B 21.16 Hz): twist A 61.58 (+0.02%), B 20.97 (−0.9%); with a leak-free
-// valve A 62.46 (+1.4%), B 21.19 (+0.1%). The undamped prediction is off by up to a few %
+// same frequency). Tolerance 5%, as asked. Measured (predicted A 38.41 Hz, B 21.06 Hz): twist
+// A 38.25 (−0.4%), B 20.87 (−0.9%). (With the first parameters of this test, a softer foot and
+// the links' bending taken over the reach alone, A 61.57 predicted, 61.58 measured; a
+// leak-free valve moved it by +1.4%.) The undamped prediction is off by up to a few %
 // for two reasons, both inside the band: the seals' damping at standstill (σ1 + σ2 = 205 N m s/rad
 // on J1) raises the damped first mode (A: 63.2 Hz, B: 21.18 Hz as complex eigenvalues); and at
 // 0 V the rig's null leakage makes the joint creep (≈1.9e-3 rad/s, plant/README.md), the bristles
 // slide at σ0 z ≈ F_s*, and a sliding LuGre contact is no spring (dz/dq = 1 − σ0 z/F_s* ≈ 0):
-// without σ0 in k_g the mode is A 59.5 Hz, B 20.9 Hz. The band excludes the alternatives a wrong
-// model would give: the links on a free joint (A 84 Hz, B 38 Hz) and the rigid arm's hydraulic
-// mode (A 104 Hz, B 62 Hz), asserted below to be > 15% away.
+// without σ0 in k_g the mode is a little lower. The band excludes the alternatives a wrong
+// model would give: the links on a free joint and the rigid arm's hydraulic mode, asserted
+// below to be > 15% away.
 // Fails with flexibility.enabled = false: the twist is identically zero and q rings at the
 // hydraulic mode instead.
 TEST(FlexibleArm, ATorquePulseRingsAtTheFirstModeInBothPostures) {

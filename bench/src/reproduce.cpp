@@ -181,13 +181,15 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "**Baselines.** The paper's Kp1 = 0.013 cannot be used on any plausible valve (a 0.0045 1/s position loop). "
       "Each study's tuned gains come from one grid search of three gains per family (ARC, PID, FF-PID) with the "
       "same budget and cost, Σ(μ + σ + M) over the four sets, taken as the worse of the nominal plant and the plant "
-      "with twice the valve flow. Holding that margin costs ARC most: its flow command and valve inverse double "
-      "with the valve, and the gains that survive it leave ARC little static stiffness against stiction and the "
-      "dead band. Claims 3 and 4 (the ranking) are outcomes of plant and tuning: compare the four studies.",
+      "with twice the valve flow. The margin costs ARC most (its flow command and valve inverse scale with the "
+      "valve: on the nominal plant its cost is less than half the others'). Claims 3 and 4 (the ranking) are "
+      "outcomes of plant and tuning: compare the four studies (on the gentle ideal plant the linear loops sit at "
+      "the encoder floor with ARC; on the rig its model compensation and adaptation tell).",
       "**Bounds.** Claim 1 (|e| < 5e-3 rad) and the projection property gate `--check` on every study but the "
       "paper's gains; claim 2 (back to the noise level) gates on the ideal profile with the first study's gains, "
-      "where ARC was tuned without the margin and the paper's claim is reproduced. Elsewhere it is a finding: on the "
-      "rig, and with the margin-tuned gains, ARC sticks a few counts off its target at rest.",
+      "where ARC was tuned without the margin and the paper's claim is reproduced. Elsewhere it is a finding: with "
+      "the margin-tuned gains and with the paper's, ARC can stop a few counts off its target (the spool's dead band "
+      "and stiction: only the slow θ̂4 adaptation moves it on).",
       "**σ.** The paper's σ is computed about the mean absolute error μ, as printed; metrics.csv also gives the signed mean.",
       "**Identification.** The paper's three-column filtered OLS. On the ideal plant the LuGre pre-sliding compliance "
       "aliases into the inertia (J about 7% low, D_f and f within 3%); on the rig the links' mode and the hoses' "

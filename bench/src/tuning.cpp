@@ -14,12 +14,12 @@ struct Grid {
   std::vector<double> kp, ti, td;
 };
 
-// Each family gets a grid of about 170-200 candidates that contains the paper's values
+// Each family gets a grid of about 220-240 candidates that contains the paper's values
 // (where they are usable) and spans about two decades around them. The optimum must lie
 // inside its grid (a best value on an edge means the grid is to be widened).
 Grid GridFor(const std::string& controller) {
   if (controller == "arc")  // k1, k2s1, k3s1 (1/s); the paper's 80, 60, 60 are on the grid
-    return {{40, 80, 120, 160, 200, 240, 320}, {15, 30, 60, 100, 150, 250}, {30, 60, 100, 200, 400, 800}};
+    return {{80, 120, 160, 200, 240, 320}, {15, 30, 60, 100, 150, 250, 400, 600}, {30, 60, 100, 200, 400}};
   if (controller == "pid")  // Kp1 (V/rad), Ti1, Td1 (s)
     return {{10, 20, 40, 70, 100, 150, 200}, {0.003, 0.005, 0.01, 0.02, 0.05, 0.1, 0.3, 1.2}, {0, 0.003, 0.01, 0.03}};
   if (controller == "ffpid")  // Kp2 (m^2/(s rad)), Ti2, Td2 (s); the paper's 0.005, 2.4, 0.006 are on it

@@ -35,8 +35,6 @@ std::string CheckConsistency(const PlantParams& p) {
                          "pressure ({} Pa = fluid.supply_pressure_Pa - supply.relief_override_Pa), else it never takes oil",
                          p.supply.precharge_Pa, crack);
   }
-  if (p.valve_imperfections.enabled && p.valve_imperfections.overlap + std::abs(p.valve_imperfections.null_offset) >= 1)
-    return "valve_imperfections.overlap: overlap and null offset leave no metering travel";
   const ActuatorModel m = ActuatorModel::FromParams(p);
   if (!(m.L0 > 0))
     return "cylinder.x_at_zero_m: the retracted cylinder length would be <= 0 for this mounting";

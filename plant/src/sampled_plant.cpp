@@ -12,7 +12,7 @@ namespace {
 // relaxation rate within a step, which grows with the change of speed: if the end state
 // says that change was beyond this limit, the interval is integrated again with more steps.
 constexpr double kRedoLimit = 2.5;  // λh, at most the parameter range of stiff_step_limit
-constexpr double kDampingStepFactor = 4.0 / 3.0;
+constexpr double kDampingStepFactor = 4.0 / 3.0, kDampingStepMax = 2.5;
 }  // namespace
 
 SampledPlant::SampledPlant(const PlantParams& params, Posture posture)
@@ -33,11 +33,12 @@ double SampledPlant::DacOutput(double u) const {
 int SampledPlant::SubSteps(double length, const JointState& x, double u) const {
   // A real, decaying rate bounded rigorously (friction's damping) may take the step to 4/3 of
   // the limit: λh = 2 at the default 1.5, where RK4's R(−2) = 1/3 still decays without a sign
-  // change; the other rates are estimates and keep the limit's margin.
+  // change; never beyond 2.5 (R(−2.5) = 0.65; RK4 is unstable past 2.785). The other rates are
+  // estimates and keep the limit's margin.
   const HydraulicJoint::StiffRates r = joint_.StiffnessParts(x, u);
   double h = accuracy_step_;
   if (r.estimated > 0) h = std::min(h, stiff_step_limit_ / r.estimated);
-  if (r.damping > 0) h = std::min(h, kDampingStepFactor * stiff_step_limit_ / r.damping);
+  if (r.damping > 0) h = std::min(h, std::min(kDampingStepFactor * stiff_step_limit_, kDampingStepMax) / r.damping);
   const double n = std::ceil(length / std::max(h, period_ / max_substeps_) - 1e-9);
   return std::max(1, static_cast<int>(n));
 }
@@ -139,6 +140,7 @@ namespace {
 void ClampPressures(JointState& x) {
   x[kP1] = std::max(x[kP1], 0.0);
   x[kP2] = std::max(x[kP2], 0.0);
+  x[kPs] = std::max(x[kPs], 0.0);
 }
 }  // namespace
 

@@ -30,20 +30,21 @@ Friction::Result Friction::Evaluate(double v, double z, double age) const {
   return r;
 }
 
-Friction::StiffRates Friction::StiffnessBound(double v, double z, double age, double inv_inertia) const {
+Friction::StiffRates Friction::StiffnessBound(double v, double z, double age, double inv_inertia, double period_s) const {
   // The bristles' own rate a(v) is integrated exactly (SampledPlant::Rk4); what RK4 sees is
   // its change within a step, |a(v) - a(v0)| <= σ0 |Δv| / F_c (the end of each interval is
   // checked). The age relaxes at |v − ż|/D_c (RK4). Friction also damps the speed, |∂q̈/∂q̇|:
   // LuGre's σ1 ż through |∂ż/∂v| <= 1 + σ0 |z| / F_c plus σ2; the static model's tanh,
   // F_s / v_reg + σ2 at v = 0. With memory the breakaway is the one the contact can reach
   // within the period (≤ 1 ms older): in motion the age is small and the bound with it.
-  constexpr double kSpeedChange_rad_s = 0.05, kPeriod_s = 1e-3;
-  const double Fs = memory_ ? Breakaway(age + kPeriod_s) : Fs_inf_;
+  constexpr double kSpeedChange_rad_s = 0.05;
+  const double Fs = memory_ ? Breakaway(age + period_s) : Fs_inf_;
   // |z| is what the bristle can reach within the period (it grows at most at 2|v|), never
-  // beyond F_s/σ0.
-  const double z_reach = std::min(std::abs(z) * f_.bristle_stiffness_Nm_rad + 2.0 * (std::abs(v) + kSpeedChange_rad_s) *
-                                                                                kPeriod_s * f_.bristle_stiffness_Nm_rad,
-                                  Fs);
+  // beyond F_s/σ0, unless it is already there (a bristle bent at a long rest's breakaway
+  // while the contact has since renewed relaxes towards F_s/σ0, it does not jump).
+  const double sz = std::abs(z) * f_.bristle_stiffness_Nm_rad;
+  const double z_reach =
+      std::min(sz + 2.0 * (std::abs(v) + kSpeedChange_rad_s) * period_s * f_.bristle_stiffness_Nm_rad, std::max(Fs, sz));
   const double ratio = z_reach / std::max(Fc_, 1e-300);
   StiffRates r;
   if (!lugre_) {

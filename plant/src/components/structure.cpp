@@ -8,7 +8,14 @@ namespace hydroarc {
 
 namespace {
 constexpr double kGravity = 9.81;  // m/s^2
+
+// ∫ |tip − p(s)|² ds along a straight segment from `p0` (m, in the arm's vertical plane) in
+// the unit direction (ux, uy) over `length` (m), m³: ∫0^L |D0 − s u|² ds with D0 = tip − p0.
+double SegmentMoment(double tip_x, double tip_y, double p0_x, double p0_y, double ux, double uy, double length) {
+  const double dx = tip_x - p0_x, dy = tip_y - p0_y;
+  return length * (dx * dx + dy * dy) - length * length * (dx * ux + dy * uy) + length * length * length / 3.0;
 }
+}  // namespace
 
 PostureLoad ComputePostureLoad(const LinkParams& l, const PostureParams& p, const FlexibilityParams& flex) {
   // Horizontal radii from the swing axis; each rod adds its own m L^2 cos^2 / 12 about its
@@ -40,7 +47,18 @@ PostureLoad ComputePostureLoad(const LinkParams& l, const PostureParams& p, cons
   load.coulomb_Nm = l.base_coulomb_Nm + 2.0 * l.bearing_friction_coefficient *
                                             std::abs(load.tilting_moment_Nm) / l.bearing_spacing_m *
                                             l.bearing_journal_radius_m;
-  load.torsion_Nm_rad = 1.0 / (1.0 / flex.foot_stiffness_Nm_rad + load.reach_m / (3.0 * flex.bending_stiffness_Nm2));
+  // The links' compliance to a sideways force F at the tool (unit-load method): a force
+  // across the arm's vertical plane loads every section with the moment F |tip − p(s)| (in
+  // bending or, where the chain is folded, in torsion; GJ taken as EI), so the tool deflects
+  // F ∫ |tip − p|² ds / EI; a torque T about the axis is F = T/R there and turns the tool by
+  // δ/R: angle compliance ∫ |tip − p|² ds / (EI R²).
+  const double sb = std::sin(p.boom_angle_rad), sa = std::sin(p.boom_angle_rad + p.arm_angle_rad);
+  const double elbow_x = l.boom_length_m * cb, elbow_y = l.boom_length_m * sb;
+  const double tip_x = elbow_x + l.arm_length_m * ca, tip_y = elbow_y + l.arm_length_m * sa;
+  const double moment = SegmentMoment(tip_x, tip_y, 0.0, 0.0, cb, sb, l.boom_length_m) +
+                        SegmentMoment(tip_x, tip_y, elbow_x, elbow_y, ca, sa, l.arm_length_m);
+  const double bending = R2 > 0 ? moment / (flex.bending_stiffness_Nm2 * R2) : 0.0;
+  load.torsion_Nm_rad = 1.0 / (1.0 / flex.foot_stiffness_Nm_rad + bending);
   const double J1 = load.turret_inertia_kgm2, J2 = load.link_inertia_kgm2;
   load.torsion_damping_Nms_rad =
       J2 > 0 ? 2.0 * flex.damping_ratio * std::sqrt(load.torsion_Nm_rad * J1 * J2 / (J1 + J2)) : 0.0;

@@ -32,7 +32,8 @@ double Valve::OrificeSlopeBound(double dp, double margin_Pa) const {
 
 double Valve::OpeningBound(double xv, double u_V) const {
   const double gain = std::max({v_.gain_PA, v_.gain_AT, v_.gain_PB, v_.gain_BT});
-  return gain * std::min(std::max(std::abs(xv), std::abs(u_V) * inv_command_limit_), 1.0) + v_.null_leak_opening;
+  return gain * std::min(std::max(std::abs(xv), std::abs(u_V) * inv_command_limit_ + std::abs(null_offset_)), 1.0) +
+         v_.null_leak_opening;
 }
 
 }  // namespace hydroarc

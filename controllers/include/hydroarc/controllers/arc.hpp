@@ -17,9 +17,9 @@ namespace hydroarc {
 using Theta = Eigen::Matrix<double, 7, 1>;
 
 struct ArcParams {
-  double k1 = 120.0;
-  double k2s1 = 30.0;
-  double k3s1 = 100.0;
+  double k1 = 160.0;
+  double k2s1 = 250.0;
+  double k3s1 = 30.0;
   double omega1 = 1.05e7;
   double omega2 = 1.0;
   std::array<double, 7> gamma{2e-9, 2e-5, 2e-6, 4e-6, 0.0, 2.0, 2.0};
@@ -31,9 +31,9 @@ struct ArcParams {
   double velocity_filter_xi = 0.707;
 
   template <class V> void visit(V& v) {
-    v("k1", k1, {"1/s", "z2 = ż1 + k1 z1", "paper: 80; tuned on the rig: 120 (hydroarc tune --controller arc)", kPositive, 1e5});
-    v("k2s1", k2s1, {"1/s", "robust gain of step 1, F_Lds1 = -k2s1 z2 / (θ1min x')", "paper: 60; tuned on the rig: 30", 0, 1e6});
-    v("k3s1", k3s1, {"1/s", "robust gain of step 2, Q_Lds1 = -k3s1 z3 / θ5min", "paper: 60; tuned on the rig: 100", 0, 1e6});
+    v("k1", k1, {"1/s", "z2 = ż1 + k1 z1", "paper: 80; tuned on the rig: 160 (hydroarc tune --controller arc)", kPositive, 1e5});
+    v("k2s1", k2s1, {"1/s", "robust gain of step 1, F_Lds1 = -k2s1 z2 / (θ1min x')", "paper: 60; tuned on the rig: 250", 0, 1e6});
+    v("k3s1", k3s1, {"1/s", "robust gain of step 2, Q_Lds1 = -k3s1 z3 / θ5min", "paper: 60; tuned on the rig: 30", 0, 1e6});
     v("omega1", omega1, {"-", "weight ω1 of z2 in V (ω1/ω2 printed as 1.05e7)", "paper: ω1/ω2 = 1.05e7, ω2 = 1", kPositive, 1e15});
     v("omega2", omega2, {"-", "weight ω2 of z3 in V", "paper (ratio only); chosen ω2 = 1", kPositive, 1e15});
     v("gamma", gamma, {"-", "adaptation gains, diag Γ (0: DRC)",

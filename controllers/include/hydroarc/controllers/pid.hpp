@@ -16,7 +16,7 @@ namespace hydroarc {
 struct PidParams {
   double kp_V_rad = 70.0;
   double ti_s = 0.02;
-  double td_s = 0.003;
+  double td_s = 0.0;
   double velocity_filter_wn_rad_s = 300.0;
   double velocity_filter_xi = 0.707;
 
@@ -24,7 +24,7 @@ struct PidParams {
     v("kp_V_rad", kp_V_rad, {"V/rad", "proportional gain Kp1",
       "paper: 0.013 (no plausible valve makes it usable); tuned on the rig: 70 (hydroarc tune --controller pid)", 0, 1e5});
     v("ti_s", ti_s, {"s", "integral time Ti1", "paper: 1.2; tuned on the rig: 0.02", 1e-4, 1e6});
-    v("td_s", td_s, {"s", "derivative time Td1", "paper: 0.03; tuned on the rig: 0.003", 0, 10});
+    v("td_s", td_s, {"s", "derivative time Td1", "paper: 0.03; tuned on the rig: 0", 0, 10});
     v("velocity_filter_wn_rad_s", velocity_filter_wn_rad_s, {"rad/s", "differentiator ωn for ż1", "paper: 300", 1, 1e5});
     v("velocity_filter_xi", velocity_filter_xi, {"-", "differentiator ξ", "paper: 0.707", 0.05, 5});
   }

@@ -52,9 +52,9 @@ struct ModelParams {
       "nominal plant: plant.valve.rated_flow_m3_s (4WRPEH6, 12 L/min)", 1e-6, 1e-2});
     v("rated_dp_Pa", rated_dp_Pa, {"Pa", "pressure drop per edge of the catalogue flow", "4WRPEH6 data: 35 bar", 1e4, 1e7});
     v("command_limit_V", command_limit_V, {"V", "the valve's command range +-U_max", "nominal plant", 0.1, 100});
-    v("bulk_modulus_Pa", bulk_modulus_Pa, {"Pa", "nominal effective bulk modulus βe, seeds θ̂5(0)",
+    v("bulk_modulus_Pa", bulk_modulus_Pa, {"Pa", "nominal effective bulk modulus βe, seeds θ̂5(0) with the identification (with --no-identify, controllers.arc.theta0 is used as given)",
       "paper: 1.5 GPa (the plant's effective 1.4 GPa includes hose softening the controller does not know)", 1e8, 3e9});
-    v("supply_pressure_Pa", supply_pressure_Pa, {"Pa", "nominal supply pressure (absolute; the controllers use the measured ps)",
+    v("supply_pressure_Pa", supply_pressure_Pa, {"Pa", "nominal supply pressure (absolute); today's controllers use the measured ps instead (ActuatorModel::ps, for one without a ps sensor)",
       "nominal plant", 1e6, 4e7});
     v("tank_pressure_Pa", tank_pressure_Pa, {"Pa", "nominal return pressure pr (absolute), used by the valve inverse",
       "nominal plant", 1e4, 5e6});

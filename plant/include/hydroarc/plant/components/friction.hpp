@@ -71,7 +71,7 @@ struct FrictionMemoryParams {
     v("ageing_time_s", ageing_time_s, {"s", "γ: the dwell time at which half of the rise F_s∞ − F_c is reached",
       "chosen: 0.5 s (seal-friction measurements show most of the rise within 0.1-10 s)", 1e-3, 1e3});
     v("memory_distance_rad", memory_distance_rad, {"rad", "D_c: sliding distance that erases the memory (ageing law)",
-      "chosen: 1e-3 rad = 55 um at the rod, about twice the pre-sliding length F_s/σ0 (rate-and-state: D_c of the order of the contact size)", 1e-6, 1});
+      "chosen: 1e-3 rad = 55 um at the rod, about twice the pre-sliding length F_s/σ0 (rate-and-state: D_c of the order of the contact size); at least 1e-4: the age's relaxation, up to 1.6|v|/D_c, is integrated by RK4", 1e-4, 1});
     v("initial_rest_s", initial_rest_s, {"s", "how long the arm rested before a run (contact age at t = 0)",
       "chosen: 10 s", 0, 1e6});
   }
@@ -103,14 +103,15 @@ class Friction {
   };
   Result Evaluate(double v, double z, double age) const;
 
-  /// Bounds of the stiff rates (1/s) within a step at speed v (rad/s), bristle deflection z
-  /// (rad) and contact age (s), for the inertia 1/J = inv_inertia (1/(kg m²)) friction acts on:
+  /// Bounds of the stiff rates (1/s) within a period (s) from speed v (rad/s), bristle
+  /// deflection z (rad) and contact age (s), for the inertia 1/J = inv_inertia (1/(kg m²))
+  /// friction acts on:
   /// `relaxation`, the change of the bristles' rate and the age's rate; `damping`, friction's
   /// damping of the speed |∂q̈/∂q̇|, a rigorous bound of a real, decaying rate.
   struct StiffRates {
     double relaxation = 0, damping = 0;
   };
-  StiffRates StiffnessBound(double v, double z, double age, double inv_inertia) const;
+  StiffRates StiffnessBound(double v, double z, double age, double inv_inertia, double period_s) const;
   /// Contact age at the start of a run, s.
   double initial_age() const { return memory_ ? m_.initial_rest_s : 0.0; }
 

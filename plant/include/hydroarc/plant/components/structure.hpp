@@ -9,12 +9,12 @@
 //   hoses:     T_hose = k_h (q − q_h)                    (a spring about the hoses' neutral angle)
 //
 // J2 is what swings on the spring (Rayleigh's lumping of the links: the tool and 33/140 of the
-// boom's and arm's mass at the reach R), J1 = J − J2 turns with the rod eye; k is the foot's torsional
-// stiffness in series with the links' lateral bending, seen from above as a cantilever of the
-// horizontal reach R clamped at the axis (tip compliance R/(3 EI) in angle), so an extended
-// arm is softer. c gives the structure its damping ratio. Neither is stiff at a 1 ms step
-// (ωh < 0.3 for modes below 50 Hz): their part of the stiffness bound is nil; accuracy is
-// in plant/README.md.
+// boom's and arm's mass at the reach R), J1 = J − J2 turns with the rod eye; k is the foot's
+// torsional stiffness in series with the links' own compliance to a sideways force at the
+// tool, by the unit-load method along the boom and the arm, C = ∫ |tip − p(s)|² ds / (EI R²)
+// in angle. c gives the structure its damping ratio. Not stiff at a 1 ms step (the coupled
+// modes stay below 150 Hz, ωh < 0.95): no part in the stiffness bound but the damper's c/J1;
+// accuracy is in plant/README.md.
 
 #include "hydroarc/plant/param.hpp"
 
@@ -78,15 +78,15 @@ struct PostureParams {
 struct FlexibilityParams {
   bool enabled = true;
   double foot_stiffness_Nm_rad = 5.0e4;
-  double bending_stiffness_Nm2 = 3.4e3;
+  double bending_stiffness_Nm2 = 2.8e3;
   double damping_ratio = 0.03;
 
   template <class V> void visit(V& v) {
     v("enabled", enabled, {"-", "flexible links: a two-mass model (off: one rigid body)", "rig profile: on; ideal: off", 0, 1});
     v("foot_stiffness_Nm_rad", foot_stiffness_Nm_rad, {"N m/rad", "torsional stiffness of the boom foot, pins and turret about the swing axis",
-      "chosen: 5e4 (lab arms 1e4-1e5; with the links: first mode 22 Hz in Posture B, see plant/README.md)", kPositive, 1e9});
-    v("bending_stiffness_Nm2", bending_stiffness_Nm2, {"N m^2", "lateral bending stiffness EI of the boom and arm (seen from above as one cantilever of the reach R)",
-      "chosen: 3.4e3 (aluminium tube 40x40x2 mm: 5.1e3; 30x30x2 mm: 2.0e3; range 3e2-3e4)", kPositive, 1e9});
+      "chosen: 5e4 (lab arms 1e4-1e5; with the links: first mode 21 Hz in Posture B, see plant/README.md)", kPositive, 1e9});
+    v("bending_stiffness_Nm2", bending_stiffness_Nm2, {"N m^2", "lateral bending stiffness EI of the boom and arm (torsion taken as GJ = EI)",
+      "chosen: 2.8e3, a first mode of 21 Hz in Posture B (aluminium tube 40x40x2 mm: 5.1e3; 30x30x2 mm: 2.0e3; range 3e2-3e4)", kPositive, 1e9});
     v("damping_ratio", damping_ratio, {"-", "damping ratio of the structural mode",
       "chosen: 3% (bolted steel/aluminium structures 1-5%)", 0, 1});
   }
