@@ -741,3 +741,39 @@ TEST(Hoses, PullTheJointTowardsTheirNeutralAngle) {
 
 }  // namespace
 }  // namespace hydroarc
+
+namespace hydroarc {
+namespace {
+
+// The rig's friction acts on the turret's J1 alone, its breakaway depends on the contact age,
+// and the structure's damper adds c/J1: the damping part of the stiffness bound, the one the
+// step may take to λh = 2, must still exceed |∂q̈/∂q̇| (central differences) over speeds
+// around zero, every bristle deflection up to the long rest's F_s∞/σ0, and contact ages from
+// fresh to long rested, in the lighter posture.
+TEST(StiffnessBound, BoundsFrictionsDampingOnTheRig) {
+  PlantParams p = Rig();
+  const HydraulicJoint j(p, Posture::A);
+  const double z_max = p.friction_memory.stiction_ratio * j.load().coulomb_Nm / p.friction.bristle_stiffness_Nm_rad;
+  double worst = 0;
+  for (double age : {0.0, 1e-3, 0.1, 10.0}) {
+    for (double v = -0.1; v <= 0.1; v += 0.0025) {
+      for (double zr : {-1.0, -0.5, 0.0, 0.5, 1.0}) {
+        JointState x = j.RestState(0.0, 5e6);
+        x[kQdot] = x[kQLinkDot] = v;
+        x[kZ] = zr * z_max;
+        x[kAge] = age;
+        JointState a = x, b = x;
+        a[kQdot] += 1e-7;
+        b[kQdot] -= 1e-7;
+        const double rate = std::abs((j.Derivative(0, a, 0.0)[kQdot] - j.Derivative(0, b, 0.0)[kQdot]) / 2e-7);
+        const double bound = j.StiffnessParts(x, 0.0).damping;
+        worst = std::max(worst, rate / bound);
+        EXPECT_GE(bound * (1 + 1e-6), rate) << "v = " << v << ", z = " << zr << ", age = " << age;
+      }
+    }
+  }
+  EXPECT_GT(worst, 0.3) << "the bound should not be loose beyond use";
+}
+
+}  // namespace
+}  // namespace hydroarc
