@@ -25,8 +25,8 @@ struct TraceDiff {
 };
 
 // `fine` halves both what sets the step: the accuracy sub-step and the stiff λh limit.
-TraceDiff Compare(int coarse, int fine) {
-  PlantParams a = IdealPlant(), b = IdealPlant();
+TraceDiff Compare(int coarse, int fine, const PlantParams& plant = IdealPlant()) {
+  PlantParams a = plant, b = plant;
   a.sampling.substeps = coarse;
   b.sampling.substeps = fine;
   b.sampling.stiff_step_limit = a.sampling.stiff_step_limit * coarse / fine;
@@ -38,7 +38,7 @@ TraceDiff Compare(int coarse, int fine) {
   for (std::size_t k = 0; k < ra.rows.size(); ++k) {
     d.q_rad = std::max(d.q_rad, std::abs(ra.rows[k].x[kQ] - rb.rows[k].x[kQ]));
     d.p_Pa = std::max({d.p_Pa, std::abs(ra.rows[k].x[kP1] - rb.rows[k].x[kP1]),
-                       std::abs(ra.rows[k].x[kP2] - rb.rows[k].x[kP2])});
+                       std::abs(ra.rows[k].x[kP2] - rb.rows[k].x[kP2]), std::abs(ra.rows[k].x[kPs] - rb.rows[k].x[kPs])});
   }
   return d;
 }
@@ -54,6 +54,24 @@ TEST(Integration, HalvingTheDefaultSubStepChangesA10sTraceByLessThanTolerance) {
   std::cout << "default vs half the step: " << d.q_rad << " rad, " << d.p_Pa << " Pa\n";
   EXPECT_LT(d.q_rad, 2e-6);
   EXPECT_LT(d.p_Pa, 5e3);
+}
+
+TEST(Integration, OnTheRigHalvingTheStepChangesTheTraceByLessThanTolerance) {
+  // The same on the rig: the links' modes (21 and 112 Hz in Posture B: ωh ≤ 0.7), the supply
+  // with its accumulator, the contact age, the spool's slew clamp and dead band, the ps
+  // state (compared too). Measured: 9.2e-6 rad and 7.9 kPa, nearly all from the valve's
+  // imperfections (without them 1.7e-6 rad; the flexible links alone 2.4e-6): the dead band
+  // max(|xv| − o, 0) and the slew clamp are kinks of the right-hand side, where RK4 loses its
+  // order for one step at each crossing. Tolerance 1.2e-5 rad (an eighth of an encoder count)
+  // and 10 kPa (twice the pressure noise); and the difference must shrink with the step.
+  const PlantParams rig;
+  const TraceDiff d = Compare(rig.sampling.substeps, 2 * rig.sampling.substeps, rig);
+  const TraceDiff finer = Compare(2 * rig.sampling.substeps, 4 * rig.sampling.substeps, rig);
+  std::cout << "rig, default vs half the step: " << d.q_rad << " rad, " << d.p_Pa << " Pa; half vs a quarter: "
+            << finer.q_rad << " rad, " << finer.p_Pa << " Pa\n";
+  EXPECT_LT(d.q_rad, 1.2e-5);
+  EXPECT_LT(d.p_Pa, 1e4);
+  EXPECT_LT(finer.q_rad, 0.6 * d.q_rad) << "converging";
 }
 
 TEST(Integration, ErrorShrinksWithTheStep) {
