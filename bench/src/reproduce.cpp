@@ -185,8 +185,9 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "valve: on the nominal plant its cost is less than half the others'). Claims 3 and 4 (the ranking) are "
       "outcomes of plant and tuning: compare the four studies (on the gentle ideal plant the linear loops sit at "
       "the encoder floor with ARC; on the rig its model compensation and adaptation tell).",
-      "**Bounds.** Claim 1 (|e| < 5e-3 rad) and the projection property gate `--check` on every study but the "
-      "paper's gains; claim 2 (back to the noise level) gates on the ideal profile with the first study's gains, "
+      "**Bounds.** Claim 1 (|e| < 5e-3 rad) and the projection property gate `--check` on every study (with the "
+      "paper's gains too: the rig was calibrated to it); claim 2 (back to the noise level) gates on the ideal "
+      "profile with the first study's gains, "
       "where ARC was tuned without the margin and the paper's claim is reproduced. Elsewhere it is a finding: with "
       "the margin-tuned gains and with the paper's, ARC can stop a few counts off its target (the spool's dead band "
       "and stiction: only the slow θ̂4 adaptation moves it on).",

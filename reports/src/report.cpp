@@ -153,9 +153,8 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   md += "## 5. The paper's claims\n\n";
   md += "Each claim on every study. A verdict marked *(gate)* is a bound (or the projection property) that "
         "`hydroarc reproduce --check` holds on that study: it exits non-zero when one fails. The comparisons depend "
-        "on how the baselines are tuned and on the plant; they are findings and do not gate. The bounds gate on the "
-        "ideal profile, where hydroarc reproduces the paper's plant; on the rig, claim 1 gates and claim 2 is a "
-        "finding (section 6).\n\n";
+        "on how the baselines are tuned and on the plant; they are findings and do not gate. Which bound gates where "
+        "is in section 6 (Bounds).\n\n";
   md += ClaimsTable(in.studies, r.claims);
 
   md += "## 6. What differs from the paper, and why\n\n";
