@@ -777,3 +777,29 @@ TEST(StiffnessBound, BoundsFrictionsDampingOnTheRig) {
 
 }  // namespace
 }  // namespace hydroarc
+
+namespace hydroarc {
+namespace {
+
+// RestState on a tilted axis with flexible links and hoses: gravity pulls the links at their
+// own angle q2, the structure's spring holds them there and the pressures hold the hoses and
+// what the spring passes on; nothing accelerates. (Evaluated at q instead of q2, the links
+// kept a residual q̈2 of ~1e-3 rad/s² at a 0.3 rad tilt.)
+TEST(RestState, BalancesGravityOnTheFlexibleLinksAndTheHoses) {
+  PlantParams p = Rig();
+  p.links.axis_tilt_rad = 0.3;
+  p.links.axis_tilt_direction_rad = 1.0;
+  for (Posture posture : {Posture::A, Posture::B}) {
+    const HydraulicJoint j(p, posture);
+    for (double q : {-0.6, 0.0, 0.5}) {
+      const JointState x = j.RestState(q);
+      ASSERT_NE(x[kQLink], q) << "gravity twists the links";
+      const JointState dx = j.Derivative(0.0, x, 0.0);
+      EXPECT_NEAR(dx[kQLinkDot], 0.0, 1e-9) << "q = " << q;
+      EXPECT_NEAR(dx[kQdot], 0.0, 1e-6) << "q = " << q;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hydroarc

@@ -156,7 +156,11 @@ JointState HydraulicJoint::RestState(double q, double mean_pressure_Pa) const {
   // The pressures hold the static torques (friction holds nothing at exactly zero bristle
   // deflection): x' (p1 A1 − p2 A2) = T_hose − T_g and (p1 + p2)/2 = p_mean.
   const double A1 = model_.A1, A2 = model_.A2;
-  const double T_gravity = GravityTorque(q);
+  // Gravity acts on the links at their own angle q2 = q + T_g(q2)/k (a few fixed-point
+  // iterations: T_g/k is far below a radian); rigid links: q2 = q.
+  double q_link = q;
+  for (int i = 0; flexible_ && i < 4; ++i) q_link = q + GravityTorque(q_link) / load_.torsion_Nm_rad;
+  const double T_gravity = GravityTorque(q_link);
   const double F = (HoseTorque(q) - T_gravity) / model_.Lever(q);
   JointState x = JointState::Zero();
   x[kQ] = q;
@@ -164,7 +168,7 @@ JointState HydraulicJoint::RestState(double q, double mean_pressure_Pa) const {
   x[kP1] = (x[kP2] * A2 + F) / A1;
   x[kAge] = friction_.initial_age();
   x[kPs] = ps_set_;
-  x[kQLink] = flexible_ ? q + T_gravity / load_.torsion_Nm_rad : q;  // k (q − q2) = −T_g
+  x[kQLink] = q_link;  // k (q − q2) = −T_g(q2)
   return x;
 }
 
