@@ -49,6 +49,11 @@ foreach(bad IN ITEMS
   add_test(NAME cli_config_${name}_exit_code COMMAND ${cli} config --config ${data}/${name}.toml)
   set_tests_properties(cli_config_${name}_exit_code PROPERTIES WILL_FAIL TRUE)
 endforeach()
+# An identification that cannot be done falls back to the config's θ̂(0) and says so.
+add_test(NAME cli_identification_fallback COMMAND ${cli} run --set 1 --controller arc --config ${data}/too_short_excitation.toml)
+set_tests_properties(cli_identification_fallback PROPERTIES PASS_REGULAR_EXPRESSION
+  "identification refused \\(record too short: 1001 samples")
+add_test(NAME cli_identification_fallback_runs COMMAND ${cli} run --set 1 --controller arc --config ${data}/too_short_excitation.toml)
 add_test(NAME cli_simulate_bad_csv COMMAND ${cli} simulate --input ${data}/bad_volts.csv --out ${CMAKE_CURRENT_BINARY_DIR}/never.csv)
 set_tests_properties(cli_simulate_bad_csv PROPERTIES PASS_REGULAR_EXPRESSION "bad_volts.csv: line 3: expected two numbers")
 

@@ -127,3 +127,38 @@ TEST(IdentificationRecordFile, RoundTripsAndRejectsMalformedRows) {
 
 }  // namespace
 }  // namespace hydroarc
+
+namespace hydroarc {
+namespace {
+
+// A record that cannot separate the parameters is refused with the reason, and the study
+// then starts from the config's θ̂(0): too short; an arm that never moves (ideal, leak-free,
+// no excitation: the fit is of noise, J about 4e-3 ± 9e-3); an arm creeping at one speed on
+// the rig's null leakage (J negative).
+TEST(Identification, ARecordThatCannotSeparateTheParametersFallsBackToTheConfigsSeed) {
+  StudyConfig too_short;
+  too_short.identification.duration_s = 1.0;
+  StudyConfig at_rest;
+  at_rest.plant = IdealPlant();
+  at_rest.plant.cylinder.leakage_m3_s_Pa = 0;
+  at_rest.plant.valve.null_leak_opening = 0;
+  at_rest.identification.amplitudes_V.fill(0.0);
+  at_rest.identification.loop_gain_V_rad = 0;
+  StudyConfig creeping;
+  creeping.identification.amplitudes_V.fill(0.0);
+  creeping.identification.loop_gain_V_rad = 0;
+  const std::pair<const StudyConfig*, const char*> cases[] = {
+      {&too_short, "record too short"}, {&at_rest, "not resolved"}, {&creeping, "not physical"}};
+  for (const auto& [config, reason] : cases) {
+    const Seed seed = SeedFromIdentification(*config);
+    EXPECT_FALSE(seed.identified) << reason;
+    EXPECT_NE(seed.refused.find(reason), std::string::npos) << seed.refused;
+    EXPECT_EQ(seed.theta0, config->controllers.arc.theta0) << reason;
+  }
+  const Seed ok = SeedFromIdentification(StudyConfig{});
+  ASSERT_TRUE(ok.identified) << ok.refused;
+  EXPECT_EQ(ok.theta0, ok.identified->theta0);
+}
+
+}  // namespace
+}  // namespace hydroarc

@@ -27,6 +27,21 @@ IdentificationSummary Identify(const StudyConfig& c, const std::optional<Identif
   return s;
 }
 
+Seed SeedFromIdentification(const StudyConfig& c, const std::optional<IdentificationRecord>& record,
+                            const std::string& seed_from) {
+  Seed s;
+  s.theta0 = c.controllers.arc.theta0;
+  try {
+    s.record = record ? *record : RunExcitation(c.plant, c.identification, Posture::B);
+    s.identified = Identify(c, s.record, seed_from);
+    s.theta0 = s.identified->theta0;
+  } catch (const std::runtime_error& e) {  // a degenerate record; a bad --method is an invalid_argument
+    s.identified.reset();
+    s.refused = e.what();
+  }
+  return s;
+}
+
 std::string IdentificationTable(const IdentificationSummary& s) {
   auto pct = [&](double v, double truth) { return 100.0 * (v - truth) / truth; };
   std::string out = fmt::format("{:<28} {:>22} {:>24} {:>20} {:>11} {:>9}\n", "method", "J (kg m^2)",

@@ -132,10 +132,14 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
       if (!identified.empty()) {
         ApplyOverlay(cfg, identified);
       } else if (!no_identify) {
-        const IdentificationSummary id = Identify(cfg, std::nullopt);
-        cfg.controllers.arc.theta0 = id.theta0;
-        fmt::print("identified (OLS, Posture B): J = {:.4f} kg m^2, D_f = {:.3f} N m s/rad, f = {:.3f} N m\n", id.ols.J,
-                   id.ols.D, id.ols.f);
+        const Seed seed = SeedFromIdentification(cfg);
+        cfg.controllers.arc.theta0 = seed.theta0;
+        if (seed.identified)
+          fmt::print("identified (OLS, Posture B): J = {:.4f} kg m^2, D_f = {:.3f} N m s/rad, f = {:.3f} N m\n",
+                     seed.identified->ols.J, seed.identified->ols.D, seed.identified->ols.f);
+        else
+          fmt::print("identification refused ({}); θ̂(0) from the config: [{:.4g}]\n", seed.refused,
+                     fmt::join(seed.theta0, ", "));
       }
     };
     if (config->parsed()) {

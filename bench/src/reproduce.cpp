@@ -158,6 +158,13 @@ Table IdentificationTableOf(const IdentificationSummary& s) {
   return t;
 }
 
+Table RefusedTable(const Seed& seed) {
+  Table t;
+  t.header = {"", "J (kg m^2)", "D_f (N m s/rad)", "f (N m)", "residual rms (N m)", "time (s)"};
+  t.rows.push_back({"identification refused: " + seed.refused, "", "", "", "", ""});
+  return t;
+}
+
 std::vector<std::string> Differences(const StudyConfig& c) {
   const PostureLoad a = LoadOf(c.plant, Posture::A), b = LoadOf(c.plant, Posture::B);
   return {
@@ -212,13 +219,17 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   const std::string profile = cfg.plant.profile;
 
   fmt::print("[1/6] identification on the emulated plant ({} profile, Posture B) ...\n", profile);
-  const IdentificationRecord record = RunExcitation(cfg.plant, cfg.identification, Posture::B);
-  const IdentificationSummary id = Identify(cfg, record);
-  WriteRecordCsv(out / "identification" / "record.csv", record);
-  WriteFileAtomically(out / "identification" / "identified.toml", [&](std::ostream& os) { os << IdentifiedToml(id); });
-  cfg.controllers.arc.theta0 = id.theta0;
-  fmt::print("      J = {:.4f}, D_f = {:.3f}, f = {:.3f} (truth {:.4f}, {:.3f}, {:.3f})   [{:.1f} s]\n", id.ols.J, id.ols.D,
-             id.ols.f, id.truth.J, id.truth.D, id.truth.f, elapsed());
+  const Seed seed = SeedFromIdentification(cfg);
+  if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
+  cfg.controllers.arc.theta0 = seed.theta0;
+  if (seed.identified) {
+    const IdentificationSummary& id = *seed.identified;
+    WriteFileAtomically(out / "identification" / "identified.toml", [&](std::ostream& os) { os << IdentifiedToml(id); });
+    fmt::print("      J = {:.4f}, D_f = {:.3f}, f = {:.3f} (truth {:.4f}, {:.3f}, {:.3f})   [{:.1f} s]\n", id.ols.J,
+               id.ols.D, id.ols.f, id.truth.J, id.truth.D, id.truth.f, elapsed());
+  } else {
+    fmt::print("      refused: {}; θ̂(0) from the config   [{:.1f} s]\n", seed.refused, elapsed());
+  }
 
   // The studies of the report. The user's config applies to each; the overlays change only
   // the profile and the gains. The default study comes first.
@@ -226,7 +237,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   ApplyConfigToml(toml::parse(PaperGainsToml()), "bench/configs/paper_gains.toml", paper);
   StudyConfig ideal = cfg;
   ApplyConfigToml(toml::parse(k_ideal_profile_toml), "bench/configs/ideal_profile.toml", ideal);
-  ideal.controllers.arc.theta0 = Identify(ideal, std::nullopt).theta0;  // the ideal plant's own seed
+  ideal.controllers.arc.theta0 = SeedFromIdentification(ideal).theta0;  // the ideal plant's own seed
   StudyConfig first = cfg;
   ApplyConfigToml(toml::parse(k_ideal_first_study_toml), "bench/configs/ideal_first_study.toml", first);
   first.controllers.arc.theta0 = ideal.controllers.arc.theta0;
@@ -266,16 +277,19 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   in.profile = ProfileNote(cfg.plant);
   in.plant = PlantTable(cfg.plant);
   in.gains = GainsTable(cfg, paper);
-  in.identification = IdentificationTableOf(id);
-  in.identification_note = fmt::format(
+  in.identification = seed.identified ? IdentificationTableOf(*seed.identified) : RefusedTable(seed);
+  in.identification_note = !seed.identified
+      ? fmt::format("**The identification was refused: {}.** ARC and DRC start from the config's θ̂(0) = [{:.4g}] "
+                    "(controllers.arc.theta0).", seed.refused, fmt::join(seed.theta0, ", "))
+      : fmt::format(
       "Excitation: {} s of a sum of sines ({} Hz) on a weak centring loop, recorded through the sensors. Filter "
       "ωn = {} rad/s, ξ = {}. Condition number of the column-scaled regressor {:.2f}. Ceres: {}, torque offset D1n = "
       "{:.3f} ± {:.3f} N m. θ̂(0) = [1/J, D_f/J, f/J, 0, βe, 0, 0] from the OLS fit seeds ARC and DRC; PID and FF-PID use "
       "no model parameter. Record: `identification/record.csv`. The ideal profile's studies are seeded from an "
       "identification on the ideal plant: θ̂(0) = [{:.4g}].",
       cfg.identification.duration_s, fmt::join(cfg.identification.frequencies_Hz, ", "), cfg.identification.filter_wn_rad_s,
-      cfg.identification.filter_xi, id.ols.condition_number, id.ceres.termination, id.ceres.offset_Nm, id.ceres.se_offset,
-      fmt::join(ideal.controllers.arc.theta0, ", "));
+      cfg.identification.filter_xi, seed.identified->ols.condition_number, seed.identified->ceres.termination,
+      seed.identified->ceres.offset_Nm, seed.identified->ceres.se_offset, fmt::join(ideal.controllers.arc.theta0, ", "));
   for (const Planned& p : plan) in.studies.push_back(p.entry);
   in.claim_context.encoder_resolution_rad = cfg.plant.sensors.angle_resolution_rad;
   in.claim_context.theta_min = cfg.controllers.arc.theta_min;

@@ -116,6 +116,19 @@ Estimate FitOls(const FilteredRegression& reg) {
   e.se_f = se[2];
   e.residual_rms_Nm = std::sqrt(res.squaredNorm() / static_cast<double>(n));
   e.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  // A well-conditioned regressor can still be one the record does not excite: an arm at rest
+  // or creeping at one speed gives a fit of noise. Refuse what is not physical or not
+  // resolved (a standard error above a third of the value).
+  const double values[3] = {e.J, e.D, e.f}, errors[3] = {e.se_J, e.se_D, e.se_f};
+  const char* names[3] = {"J", "D_f", "f"};
+  for (int i = 0; i < 3; ++i) {
+    if (!(values[i] > 0))
+      throw std::runtime_error(fmt::format("estimates not physical ({} = {:.4g}; J = {:.4g}, D_f = {:.4g}, f = {:.4g}): the "
+                                           "record does not excite the joint's dynamics", names[i], values[i], e.J, e.D, e.f));
+    if (!(errors[i] < values[i] / 3))
+      throw std::runtime_error(fmt::format("estimate not resolved: {} = {:.4g} ± {:.4g} (the record does not separate it)",
+                                           names[i], values[i], errors[i]));
+  }
   return e;
 }
 

@@ -22,6 +22,18 @@ struct IdentificationSummary {
 IdentificationSummary Identify(const StudyConfig& config, const std::optional<IdentificationRecord>& record,
                                const std::string& seed_from = "ols");
 
+/// θ̂(0) for a study: the identification's, or, when it is refused (a record that cannot
+/// separate the parameters: rank-deficient, too short, the arm never moving; an excitation
+/// that leaves the stroke), the config's own controllers.arc.theta0, with the reason.
+struct Seed {
+  std::array<double, 7> theta0{};
+  std::optional<IdentificationRecord> record;       ///< the excitation run, if it completed
+  std::optional<IdentificationSummary> identified;  ///< empty: refused, theta0 is the config's
+  std::string refused;                              ///< why; empty when identified
+};
+Seed SeedFromIdentification(const StudyConfig& config, const std::optional<IdentificationRecord>& record = std::nullopt,
+                            const std::string& seed_from = "ols");
+
 /// The TOML overlay that carries θ̂(0) into `run` and `study` (--identified FILE), with the
 /// table of estimates as comments.
 std::string IdentifiedToml(const IdentificationSummary& s);

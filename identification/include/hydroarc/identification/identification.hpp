@@ -84,7 +84,8 @@ struct FilteredRegression {
 };
 FilteredRegression BuildRegression(const IdentificationRecord& r, const ModelParams& model, const ExcitationParams& ex);
 
-/// Throws std::runtime_error("regressor rank-deficient: ...") or ("record too short: ...").
+/// Throws std::runtime_error("regressor rank-deficient: ...", "record too short: ...",
+/// "estimates not physical: ..." or "estimate not resolved: ...").
 Estimate FitOls(const FilteredRegression& reg);
 Estimate FitCeres(const FilteredRegression& reg, const Estimate& start);
 
