@@ -7,7 +7,8 @@
 #     a row for every set of its metrics.csv and a number in every controller column;
 #   - REPORT.md §5: a row for every claim id reports/src/claims.cpp emits, with a measurement and
 #     a verdict "pass" or "**fail**" (optionally " (gate)") for every study;
-#   - REPORT.md §2: the truth, OLS and Ceres rows of the identification table carry numbers.
+#   - REPORT.md §2: the truth, the paper's OLS, the OLS and Ceres rows of the identification
+#     table carry numbers.
 # Usage: cmake -DDIR=<reproduce --out dir> -P check_report.cmake
 cmake_minimum_required(VERSION 3.25)
 if(NOT DEFINED DIR)
@@ -448,6 +449,8 @@ foreach(line IN LISTS ident_sec)
   endif()
   if(first MATCHES "^truth")
     set(key truth)
+  elseif(first MATCHES "OLS, the paper")
+    set(key paper)
   elseif(first MATCHES "OLS")
     set(key ols)
   elseif(first MATCHES "^Ceres")
@@ -480,9 +483,10 @@ foreach(h "J (" "D_f (" "f (" "residual rms" "time (")
 endforeach()
 list(LENGTH ident_header ncells)
 set(label_truth "truth")
+set(label_paper "filtered OLS, the paper's 3 columns")
 set(label_ols "filtered OLS")
 set(label_ceres "Ceres")
-foreach(key truth ols ceres)
+foreach(key truth paper ols ceres)
   if(NOT DEFINED ident_${key})
     fail("${where}: no '${label_${key}}' row")
     continue()

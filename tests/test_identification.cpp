@@ -54,16 +54,22 @@ TEST(Identification, DefaultPlantAndSensorsWithinTheMeasuredTolerance) {
   EXPECT_GT(s.ceres.se_D, 0.0);
 }
 
-TEST(Identification, CeresRecoversAConstantDisturbanceThatBiasesThePapersOls) {
+TEST(Identification, TheOffsetColumnRecoversAConstantDisturbanceThatBiasesThePapersOls) {
   // The paper's regression has no offset: a constant torque during the record goes into D_f
-  // and f. Ceres carries D1n as a parameter and recovers it, and with it D_f and f.
+  // and f. The default OLS and Ceres carry D1n (and a spring k q) and recover it, and with it
+  // D_f and f; the seed's θ4 = D1n/J carries it to ARC.
   StudyConfig c;
   c.plant = IdealPlant();
   c.plant.disturbance.bias_Nm = 20.0;
   const IdentificationSummary s = Identify(c, std::nullopt);
-  EXPECT_NEAR(s.ceres.offset_Nm, 20.0, 0.2);
-  ExpectWithin(s.ceres, s.truth, 0.10, 0.02, 0.05);
-  EXPECT_GT(std::abs(s.ols.D - s.truth.D), 0.2 * s.truth.D);  // the OLS is visibly biased
+  for (const Estimate* e : {&s.ols, &s.ceres}) {
+    EXPECT_NEAR(e->offset_Nm, 20.0, 0.2) << e->method;
+    EXPECT_NEAR(e->spring_Nm_rad, 0.0, 0.3) << e->method;
+    ExpectWithin(*e, s.truth, 0.10, 0.02, 0.05);
+  }
+  EXPECT_GT(std::abs(s.paper.D - s.truth.D), 0.2 * s.truth.D);  // the paper's 3 columns are visibly biased
+  EXPECT_DOUBLE_EQ(s.theta0[3], s.ols.offset_Nm / s.ols.J);
+  EXPECT_NEAR(s.theta0[3], 20.0 / s.ols.J, 0.01 * 20.0 / s.ols.J);
 }
 
 TEST(Identification, SeedFollowsThePapersRecipe) {
@@ -133,8 +139,9 @@ namespace {
 
 // A record that cannot separate the parameters is refused with the reason, and the study
 // then starts from the config's θ̂(0): too short; an arm that never moves (ideal, leak-free,
-// no excitation: the fit is of noise, J about 4e-3 ± 9e-3); an arm creeping at one speed on
-// the rig's null leakage (J negative).
+// no excitation: the fit is of noise, J about 4e-3 ± 9e-3) or creeps at one speed on the rig's
+// null leakage (J 4e-3 ± 2e-2; with the paper's three columns J < 0): "estimate(s) not
+// resolved / not physical".
 TEST(Identification, ARecordThatCannotSeparateTheParametersFallsBackToTheConfigsSeed) {
   StudyConfig too_short;
   too_short.identification.duration_s = 1.0;
@@ -148,7 +155,7 @@ TEST(Identification, ARecordThatCannotSeparateTheParametersFallsBackToTheConfigs
   creeping.identification.amplitudes_V.fill(0.0);
   creeping.identification.loop_gain_V_rad = 0;
   const std::pair<const StudyConfig*, const char*> cases[] = {
-      {&too_short, "record too short"}, {&at_rest, "not resolved"}, {&creeping, "not physical"}};
+      {&too_short, "record too short"}, {&at_rest, "estimate"}, {&creeping, "estimate"}};  // not physical / not resolved
   for (const auto& [config, reason] : cases) {
     const Seed seed = SeedFromIdentification(*config);
     EXPECT_FALSE(seed.identified) << reason;

@@ -65,7 +65,7 @@ TEST(IdealProfile, ReproducesTheStudyOfThePlantBeforeTheRigBitForBit) {
   // The rig's effects switched off, the old gains: identification, then the 4 x 4 study, must
   // give the metrics.csv of commit aa9da77 (to its printed 7 digits; in fact byte for byte).
   StudyConfig c = LoadStudyConfig(HYDROARC_SOURCE_DIR "/bench/configs/ideal_first_study.toml");
-  c.controllers.arc.theta0 = Identify(c, std::nullopt).theta0;
+  c.controllers.arc.theta0 = Identify(c, std::nullopt, "paper").theta0;  // that study's seed: the paper's 3 columns
   const auto runs = RunStudy(c, {"arc", "drc", "pid", "ffpid"}, false);
   std::ifstream in(HYDROARC_TEST_DATA "/ideal_profile_metrics.csv");
   std::string line;
@@ -81,6 +81,29 @@ TEST(IdealProfile, ReproducesTheStudyOfThePlantBeforeTheRigBitForBit) {
     EXPECT_EQ(fmt::format("{:.6e}", r.metrics.mu_rad), cells[4]) << line;
     EXPECT_EQ(fmt::format("{:.6e}", r.metrics.max_rad), cells[5]) << line;
     EXPECT_EQ(fmt::format("{:.6e}", r.metrics.sigma_rad), cells[6]) << line;
+  }
+}
+
+TEST(IdentifiedSeed, HoldsArcUnderAConstantLoadAsWellAsThePapersSeed) {
+  // A constant load torque over [-30, 30] N m on the rig: the identified θ̂(0) (the OLS with
+  // a constant load and a spring: θ4 = D1n/J seeded) gives ARC a max |e| no worse than 1.25x
+  // what the paper's θ̂(0) gives on the same plant, and below 5e-3 rad. (Measured, max over
+  // Sets 1-4: 0.96-1.05e-3 rad at every load; the paper's θ̂(0) 0.96-3.1e-3; the paper's
+  // three-column seed 5.3e-3 at +30 N m, and its fit unphysical, f < 0, at -30.)
+  for (double load : {-30.0, -15.0, 15.0, 30.0}) {
+    StudyConfig paper;
+    paper.plant.disturbance.bias_Nm = load;
+    StudyConfig identified = paper;
+    const Seed seed = SeedFromIdentification(identified);
+    ASSERT_TRUE(seed.identified) << load << " N m: " << seed.refused;
+    identified.controllers.arc.theta0 = seed.theta0;
+    double m_identified = 0, m_paper = 0;
+    for (int set = 1; set <= 4; ++set) {
+      m_identified = std::max(m_identified, RunClosedLoop(identified, set, "arc", false).metrics.max_rad);
+      m_paper = std::max(m_paper, RunClosedLoop(paper, set, "arc", false).metrics.max_rad);
+    }
+    EXPECT_LE(m_identified, 1.25 * m_paper) << load << " N m";
+    EXPECT_LT(m_identified, 5e-3) << load << " N m";
   }
 }
 

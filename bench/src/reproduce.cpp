@@ -147,14 +147,23 @@ Table GainsTable(const StudyConfig& used, const StudyConfig& paper) {
 
 Table IdentificationTableOf(const IdentificationSummary& s) {
   Table t;
-  t.header = {"", "J (kg m^2)", "D_f (N m s/rad)", "f (N m)", "residual rms (N m)", "time (s)"};
+  t.header = {"", "J (kg m^2)", "D_f (N m s/rad)", "f (N m)", "residual rms (N m)", "time (s)", "D1n at q = 0 (N m)",
+              "k (N m/rad)"};
   t.rows.push_back({"truth (emulated plant, Posture B)", fmt::format("{:.4f}", s.truth.J), fmt::format("{:.3f}", s.truth.D),
-                    fmt::format("{:.3f}", s.truth.f), "", ""});
-  for (const Estimate* e : {&s.ols, &s.ceres})
+                    fmt::format("{:.3f}", s.truth.f), "", "", s.truth_offset, s.truth_spring});
+  for (const Estimate* e : {&s.paper, &s.ols, &s.ceres}) {
+    const bool three = e == &s.paper;
+    if (three && !s.paper_refused.empty()) {
+      t.rows.push_back({e->method + " (refused: " + s.paper_refused + ")", "-", "-", "-", "-", "-", "-", "-"});
+      continue;
+    }
     t.rows.push_back({e->method, fmt::format("{:.4f} ± {:.4f} ({:+.1f}%)", e->J, e->se_J, 100 * (e->J / s.truth.J - 1)),
                       fmt::format("{:.3f} ± {:.3f} ({:+.1f}%)", e->D, e->se_D, 100 * (e->D / s.truth.D - 1)),
                       fmt::format("{:.3f} ± {:.3f} ({:+.1f}%)", e->f, e->se_f, 100 * (e->f / s.truth.f - 1)),
-                      fmt::format("{:.3f}", e->residual_rms_Nm), fmt::format("{:.3f}", e->seconds)});
+                      fmt::format("{:.3f}", e->residual_rms_Nm), fmt::format("{:.3f}", e->seconds),
+                      three ? "-" : fmt::format("{:.3f} ± {:.3f}", e->offset_Nm, e->se_offset),
+                      three ? "-" : fmt::format("{:.3f} ± {:.3f}", e->spring_Nm_rad, e->se_spring)});
+  }
   return t;
 }
 
@@ -240,7 +249,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   ideal.controllers.arc.theta0 = SeedFromIdentification(ideal).theta0;  // the ideal plant's own seed
   StudyConfig first = cfg;
   ApplyConfigToml(toml::parse(k_ideal_first_study_toml), "bench/configs/ideal_first_study.toml", first);
-  first.controllers.arc.theta0 = ideal.controllers.arc.theta0;
+  first.controllers.arc.theta0 = SeedFromIdentification(first, std::nullopt, "paper").theta0;  // as that study seeded
   struct Planned {
     const StudyConfig* config;
     reports::StudyEntry entry;
@@ -253,8 +262,8 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
                 out / "study_paper_gains", "paper", false, bounds}},
       {&ideal, {"Ideal profile, every family tuned on it by the same procedure (bench/configs/ideal_profile.toml)",
                 "ideal, tuned", out / "study_ideal", "ideal", false, bounds}},
-      {&first, {"Ideal profile, the first study's gains: ARC tuned without a valve-gain margin "
-                "(bench/configs/ideal_first_study.toml)",
+      {&first, {"Ideal profile, the first study's gains and seed: ARC tuned without a valve-gain margin, θ̂(0) "
+                "from the paper's three-column fit (bench/configs/ideal_first_study.toml)",
                 "ideal, first study's gains", out / "study_ideal_first", "first", false, all_bounds}},
   };
   for (std::size_t k = 0; k < plan.size(); ++k) {

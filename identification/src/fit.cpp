@@ -68,52 +68,67 @@ FilteredRegression BuildRegression(const IdentificationRecord& r, const ModelPar
   reg.sign_f = FilterSignal(sign, ex.filter_wn_rad_s, ex.filter_xi, r.period_s).x;
   reg.eta_f = FilterSignal(eta, ex.filter_wn_rad_s, ex.filter_xi, r.period_s).x;
   reg.ones_f = ones;  // f(s)·1 with matched initial condition is 1
+  reg.q_f = qf.x;
   // Matched initial conditions match the value, not the derivatives: a record that starts in
   // motion still kicks the filter. Ten time constants 1/(ξ ωn) of it are left out.
   const std::size_t skip = static_cast<std::size_t>(std::ceil(10.0 / (ex.filter_xi * ex.filter_wn_rad_s) / r.period_s));
-  for (auto* v : {&reg.qddot_f, &reg.qdot_f, &reg.sign_f, &reg.eta_f, &reg.ones_f})
+  for (auto* v : {&reg.qddot_f, &reg.qdot_f, &reg.sign_f, &reg.eta_f, &reg.ones_f, &reg.q_f})
     v->erase(v->begin(), v->begin() + static_cast<std::ptrdiff_t>(std::min(skip, v->size())));
   return reg;
 }
 
-Estimate FitOls(const FilteredRegression& reg) {
+Estimate FitOls(const FilteredRegression& reg, Regressor columns) {
   const auto t0 = Clock::now();
   const Eigen::Index n = static_cast<Eigen::Index>(reg.eta_f.size());
-  Eigen::MatrixX3d psi(n, 3);
+  const Eigen::Index m = columns == Regressor::kPaper ? 3 : 5;
+  const char* columns_text = columns == Regressor::kPaper ? "[q̈_f, q̇_f, s(q̇)_f]" : "[q̈_f, q̇_f, s(q̇)_f, -1, q_f]";
+  Eigen::MatrixXd psi(n, m);
   Eigen::VectorXd eta(n);
   for (Eigen::Index k = 0; k < n; ++k) {
-    psi.row(k) << reg.qddot_f[k], reg.qdot_f[k], reg.sign_f[k];
+    psi(k, 0) = reg.qddot_f[k];
+    psi(k, 1) = reg.qdot_f[k];
+    psi(k, 2) = reg.sign_f[k];
+    if (m == 5) {
+      psi(k, 3) = -reg.ones_f[k];
+      psi(k, 4) = reg.q_f[k];
+    }
     eta[k] = reg.eta_f[k];
   }
   // Column scaling makes the condition number mean something (the columns have different
   // units); a rank test on the scaled matrix catches a record without excitation.
-  const Eigen::Vector3d scale = psi.colwise().norm().transpose();
+  const Eigen::VectorXd scale = psi.colwise().norm().transpose();
   if ((scale.array() <= 0).any())
-    throw std::runtime_error("regressor rank-deficient: a column of [q̈_f, q̇_f, s(q̇)_f] is zero (no motion in the record)");
-  const Eigen::MatrixX3d scaled = psi * scale.cwiseInverse().asDiagonal();
-  const Eigen::JacobiSVD<Eigen::MatrixX3d> svd(scaled, Eigen::ComputeFullV);
-  const Eigen::Vector3d sv = svd.singularValues();
+    throw std::runtime_error(fmt::format("regressor rank-deficient: a column of {} is zero (no motion in the record)", columns_text));
+  const Eigen::MatrixXd scaled = psi * scale.cwiseInverse().asDiagonal();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled, Eigen::ComputeFullV);
+  const Eigen::VectorXd sv = svd.singularValues();
   Estimate e;
-  e.method = "filtered OLS (QR)";
-  e.condition_number = sv[0] / sv[2];
-  if (!(sv[2] > 1e-6 * sv[0]))
-    throw std::runtime_error(fmt::format("regressor rank-deficient: condition number {:.3g} of [q̈_f, q̇_f, s(q̇)_f] "
-                                         "(the record does not excite inertia, viscous and Coulomb terms independently)",
-                                         e.condition_number));
-  const Eigen::ColPivHouseholderQR<Eigen::MatrixX3d> qr(scaled);
-  const Eigen::Vector3d theta = qr.solve(eta).cwiseQuotient(scale);
+  e.method = columns == Regressor::kPaper ? "filtered OLS, the paper's 3 columns" : "filtered OLS + D1n, k q";
+  e.condition_number = sv[0] / sv[m - 1];
+  if (!(sv[m - 1] > 1e-6 * sv[0]))
+    throw std::runtime_error(fmt::format("regressor rank-deficient: condition number {:.3g} of {} "
+                                         "(the record does not excite its terms independently)",
+                                         e.condition_number, columns_text));
+  const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(scaled);
+  const Eigen::VectorXd theta = qr.solve(eta).cwiseQuotient(scale);
   const Eigen::VectorXd res = psi * theta - eta;
-  const double sigma2 = res.squaredNorm() / static_cast<double>(n - 3);
+  const double sigma2 = res.squaredNorm() / static_cast<double>(n - m);
   // Cov = σ² (ΨᵀΨ)⁻¹, from the SVD of the scaled matrix.
-  const Eigen::Matrix3d V = svd.matrixV();
-  const Eigen::Matrix3d cov_scaled = V * sv.cwiseAbs2().cwiseInverse().asDiagonal() * V.transpose();
-  const Eigen::Vector3d se = (sigma2 * cov_scaled.diagonal()).cwiseSqrt().cwiseQuotient(scale);
+  const Eigen::MatrixXd V = svd.matrixV();
+  const Eigen::MatrixXd cov_scaled = V * sv.cwiseAbs2().cwiseInverse().asDiagonal() * V.transpose();
+  const Eigen::VectorXd se = (sigma2 * cov_scaled.diagonal()).cwiseSqrt().cwiseQuotient(scale);
   e.J = theta[0];
   e.D = theta[1];
   e.f = theta[2];
   e.se_J = se[0];
   e.se_D = se[1];
   e.se_f = se[2];
+  if (m == 5) {
+    e.offset_Nm = theta[3];
+    e.se_offset = se[3];
+    e.spring_Nm_rad = theta[4];
+    e.se_spring = se[4];
+  }
   e.residual_rms_Nm = std::sqrt(res.squaredNorm() / static_cast<double>(n));
   e.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   // A well-conditioned regressor can still be one the record does not excite: an arm at rest
@@ -134,30 +149,30 @@ Estimate FitOls(const FilteredRegression& reg) {
 
 namespace {
 
-// One sample of the filtered equation J q̈_f + D q̇_f + f s_f - D1n - η_f.
+// One sample of the filtered equation J q̈_f + D q̇_f + f s_f - D1n + k q_f - η_f.
 struct FilteredEquationResidual {
-  FilteredEquationResidual(double qdd, double qd, double s, double one, double eta)
-      : qdd_(qdd), qd_(qd), s_(s), one_(one), eta_(eta) {}
+  FilteredEquationResidual(double qdd, double qd, double s, double one, double q, double eta)
+      : qdd_(qdd), qd_(qd), s_(s), one_(one), q_(q), eta_(eta) {}
   template <class T> bool operator()(const T* const p, T* residual) const {
-    residual[0] = p[0] * qdd_ + p[1] * qd_ + p[2] * s_ - p[3] * one_ - eta_;
+    residual[0] = p[0] * qdd_ + p[1] * qd_ + p[2] * s_ - p[3] * one_ + p[4] * q_ - eta_;
     return true;
   }
-  const double qdd_, qd_, s_, one_, eta_;
+  const double qdd_, qd_, s_, one_, q_, eta_;
 };
 
 }  // namespace
 
 Estimate FitCeres(const FilteredRegression& reg, const Estimate& start) {
   const auto t0 = Clock::now();
-  double p[4] = {start.J, start.D, start.f, 0.0};
+  double p[5] = {start.J, start.D, start.f, start.offset_Nm, start.spring_Nm_rad};
   ceres::Problem problem;
   // Huber width: three times the OLS residual level, so only outliers are down-weighted.
   const double delta = 3.0 * std::max(start.residual_rms_Nm, 1e-9);
   const std::size_t n = reg.eta_f.size();
   for (std::size_t k = 0; k < n; ++k)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FilteredEquationResidual, 1, 4>(
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FilteredEquationResidual, 1, 5>(
                                  new FilteredEquationResidual(reg.qddot_f[k], reg.qdot_f[k], reg.sign_f[k],
-                                                              reg.ones_f[k], reg.eta_f[k])),
+                                                              reg.ones_f[k], reg.q_f[k], reg.eta_f[k])),
                              new ceres::HuberLoss(delta), p);
   for (int i = 0; i < 3; ++i) problem.SetParameterLowerBound(p, i, 1e-9);  // J, D_f, f > 0
   ceres::Solver::Options options;
@@ -172,16 +187,18 @@ Estimate FitCeres(const FilteredRegression& reg, const Estimate& start) {
     throw std::runtime_error("Ceres fit failed: " + summary.message);
 
   Estimate e;
-  e.method = "Ceres (Huber, bounds, D1n)";
+  e.method = "Ceres (Huber, bounds, D1n, k q)";
   e.J = p[0];
   e.D = p[1];
   e.f = p[2];
   e.offset_Nm = p[3];
+  e.spring_Nm_rad = p[4];
   e.termination = fmt::format("{} after {} iterations", ceres::TerminationTypeToString(summary.termination_type),
                               summary.iterations.size());
   double ss = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double r = p[0] * reg.qddot_f[k] + p[1] * reg.qdot_f[k] + p[2] * reg.sign_f[k] - p[3] - reg.eta_f[k];
+    const double r = p[0] * reg.qddot_f[k] + p[1] * reg.qdot_f[k] + p[2] * reg.sign_f[k] - p[3] * reg.ones_f[k] +
+                     p[4] * reg.q_f[k] - reg.eta_f[k];
     ss += r * r;
   }
   e.residual_rms_Nm = std::sqrt(ss / static_cast<double>(n));
@@ -190,20 +207,21 @@ Estimate FitCeres(const FilteredRegression& reg, const Estimate& start) {
   ceres::Covariance cov(copt);
   std::vector<std::pair<const double*, const double*>> blocks{{p, p}};
   if (cov.Compute(blocks, &problem)) {
-    double c[16];
+    double c[25];
     cov.GetCovarianceBlock(p, p, c);
-    const double sigma2 = ss / static_cast<double>(n - 4);
+    const double sigma2 = ss / static_cast<double>(n - 5);
     e.se_J = std::sqrt(sigma2 * c[0]);
-    e.se_D = std::sqrt(sigma2 * c[5]);
-    e.se_f = std::sqrt(sigma2 * c[10]);
-    e.se_offset = std::sqrt(sigma2 * c[15]);
+    e.se_D = std::sqrt(sigma2 * c[6]);
+    e.se_f = std::sqrt(sigma2 * c[12]);
+    e.se_offset = std::sqrt(sigma2 * c[18]);
+    e.se_spring = std::sqrt(sigma2 * c[24]);
   }
   e.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return e;
 }
 
 std::array<double, 7> SeedTheta(const Estimate& e, double bulk_modulus) {
-  return {1.0 / e.J, e.D / e.J, e.f / e.J, 0.0, bulk_modulus, 0.0, 0.0};
+  return {1.0 / e.J, e.D / e.J, e.f / e.J, e.offset_Nm / e.J, bulk_modulus, 0.0, 0.0};
 }
 
 }  // namespace hydroarc

@@ -11,8 +11,12 @@ namespace hydroarc {
 
 struct IdentificationSummary {
   Estimate truth;  ///< the emulated plant's own values (Posture B): J, D_f and the Coulomb level
-  Estimate ols, ceres;
-  std::string seeded_from;  ///< "ols" or "ceres"
+  std::string truth_offset, truth_spring;  ///< the plant's D1n at q = 0 and hose k, as text ("-" where not constant)
+  Estimate paper;           ///< the paper's three-column filtered OLS
+  std::string paper_refused;  ///< why that fit was refused (it is then not used); empty if not
+  Estimate ols;             ///< the filtered OLS with a constant load D1n and a spring k q (the default seed)
+  Estimate ceres;           ///< the same equation, Huber loss, bounds
+  std::string seeded_from;  ///< "ols", "paper" or "ceres"
   std::array<double, 7> theta0{};
   std::size_t samples = 0;
 };

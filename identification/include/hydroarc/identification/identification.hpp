@@ -73,23 +73,33 @@ struct Estimate {
   double se_J = 0, se_D = 0, se_f = 0; ///< standard errors
   double residual_rms_Nm = 0;
   double condition_number = 0;         ///< of the column-scaled regressor (OLS)
-  double offset_Nm = 0, se_offset = 0; ///< Ceres' extra parameter D1n
+  double offset_Nm = 0, se_offset = 0; ///< D1n at q = 0, N m (not in the paper's 3-column fit)
+  double spring_Nm_rad = 0, se_spring = 0; ///< k of a position-dependent load k q (hoses), N m/rad
   double seconds = 0;                  ///< wall time of the fit
   std::string termination;             ///< Ceres' summary
 };
 
 /// The filtered signals of the regression, built once for both estimators.
 struct FilteredRegression {
-  std::vector<double> qddot_f, qdot_f, sign_f, eta_f, ones_f;
+  std::vector<double> qddot_f, qdot_f, sign_f, eta_f, ones_f, q_f;
 };
+
+/// Which columns the filtered least squares fits:
+///   kPaper:        x' F_L = J q̈ + D_f q̇ + f s(q̇)                      (the paper's three)
+///   kOffsetSpring: x' F_L = J q̈ + D_f q̇ + f s(q̇) − D1n + k q           (+ a constant load and a
+///                  position-dependent one, the hoses': ARC's θ4 = D1n/J is then seeded too)
+enum class Regressor { kPaper, kOffsetSpring };
 FilteredRegression BuildRegression(const IdentificationRecord& r, const ModelParams& model, const ExcitationParams& ex);
 
 /// Throws std::runtime_error("regressor rank-deficient: ...", "record too short: ...",
 /// "estimates not physical: ..." or "estimate not resolved: ...").
-Estimate FitOls(const FilteredRegression& reg);
+Estimate FitOls(const FilteredRegression& reg, Regressor columns = Regressor::kOffsetSpring);
+/// The same equation as kOffsetSpring, one residual per sample, with a Huber loss and J, D_f,
+/// f > 0; starts from `start`.
 Estimate FitCeres(const FilteredRegression& reg, const Estimate& start);
 
-/// θ̂(0) = [1/J, D_f/J, f/J, 0, βe, 0, 0], the paper's recipe (βe stays the nominal).
+/// θ̂(0) = [1/J, D_f/J, f/J, D1n/J, βe, 0, 0]: the paper's recipe (βe stays the nominal) with
+/// the constant load where the fit has one (D1n at q = 0; 0 for the paper's three columns).
 std::array<double, 7> SeedTheta(const Estimate& e, double nominal_bulk_modulus_Pa);
 
 }  // namespace hydroarc
