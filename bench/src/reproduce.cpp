@@ -167,6 +167,41 @@ Table IdentificationTableOf(const IdentificationSummary& s) {
   return t;
 }
 
+// ARC on Sets 1-4 from each seed, on the config's plant and on the same with a 20 N m load.
+Table SeedTable(const StudyConfig& cfg, unsigned threads) {
+  Table t;
+  t.header = {"plant", "θ̂(0) from", "θ̂(0) = [1/J, D_f/J, f/J, D1n/J]", "ARC μ (rad)", "ARC M (rad)"};
+  for (double load : {0.0, 20.0}) {
+    StudyConfig plant = cfg;
+    plant.plant.disturbance.bias_Nm += load;
+    const std::string name = load == 0 ? "default" : fmt::format("with a {:+.0f} N m load", load);
+    std::vector<std::pair<std::string, std::optional<std::array<double, 7>>>> seeds = {
+        {"the paper's θ̂(0) (the config's)", cfg.controllers.arc.theta0}};
+    for (const char* method : {"paper", "ols", "ceres"}) {
+      const Seed s = SeedFromIdentification(plant, std::nullopt, method);
+      const std::string label = std::string(method) == "paper" ? "the paper's 3-column OLS"
+                                : std::string(method) == "ols" ? "OLS with D1n and k q (default)" : "Ceres";
+      seeds.push_back({s.identified ? label : label + " (refused: " + s.refused + ")",
+                       s.identified ? std::optional(s.theta0) : std::nullopt});
+    }
+    for (const auto& [label, theta0] : seeds) {
+      if (!theta0) {
+        t.rows.push_back({name, label, "-", "-", "-"});
+        continue;
+      }
+      StudyConfig run = plant;
+      run.controllers.arc.theta0 = *theta0;
+      const auto runs = RunStudy(run, {"arc"}, false, threads);
+      double mu = 0, M = 0;
+      for (const auto& r : runs) mu += r.metrics.mu_rad / static_cast<double>(runs.size()), M = std::max(M, r.metrics.max_rad);
+      const auto& th = *theta0;
+      t.rows.push_back({name, label, fmt::format("[{:.3g}, {:.3g}, {:.3g}, {:.3g}]", th[0], th[1], th[2], th[3]),
+                        fmt::format("{:.2e}", mu), fmt::format("{:.2e}", M)});
+    }
+  }
+  return t;
+}
+
 Table RefusedTable(const Seed& seed) {
   Table t;
   t.header = {"", "J (kg m^2)", "D_f (N m s/rad)", "f (N m)", "residual rms (N m)", "time (s)"};
@@ -287,6 +322,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   in.plant = PlantTable(cfg.plant);
   in.gains = GainsTable(cfg, paper);
   in.identification = seed.identified ? IdentificationTableOf(*seed.identified) : RefusedTable(seed);
+  in.seeds = SeedTable(LoadStudyConfig(config_path), threads);  // the config's own θ̂(0), not the identified one
   in.identification_note = !seed.identified
       ? fmt::format("**The identification was refused: {}.** ARC and DRC start from the config's θ̂(0) = [{:.4g}] "
                     "(controllers.arc.theta0).", seed.refused, fmt::join(seed.theta0, ", "))

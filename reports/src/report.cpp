@@ -121,6 +121,10 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   md += "## 2. Identification (Posture B)\n\n";
   md += MarkdownTable(in.identification);
   md += in.identification_note + "\n\n";
+  if (!in.seeds.rows.empty()) {
+    md += "What the seed does to ARC (tuned gains; μ the mean over Sets 1-4, M the largest):\n\n";
+    md += MarkdownTable(in.seeds);
+  }
 
   md += "## 3. Mean, maximum and standard deviation of the tracking error (Figures 8-10)\n\n";
   md += "Best of each set in bold. σ is taken as the paper prints it, about the mean *absolute* error μ.\n\n";

@@ -34,6 +34,7 @@ struct ReportInputs {
   Table gains;           ///< every controller's gains, the paper's value and the one used
   Table identification;  ///< truth, OLS, Ceres
   std::string identification_note;
+  Table seeds;           ///< which θ̂(0) gives ARC what μ and M (optional: no rows, no table)
   std::vector<StudyEntry> studies;        ///< the default study first
   ClaimContext claim_context;
   std::vector<std::string> differences;   ///< section 6, one paragraph each
