@@ -139,7 +139,9 @@ Estimate FitOls(const FilteredRegression& reg, Regressor columns) {
   for (int i = 0; i < 3; ++i) {
     if (!(values[i] > 0))
       throw std::runtime_error(fmt::format("estimates not physical ({} = {:.4g}; J = {:.4g}, D_f = {:.4g}, f = {:.4g}): the "
-                                           "record does not excite the joint's dynamics", names[i], values[i], e.J, e.D, e.f));
+                                           "record does not excite the joint's dynamics, or the columns miss a load it "
+                                           "carries",
+                                           names[i], values[i], e.J, e.D, e.f));
     if (!(errors[i] < values[i] / 3))
       throw std::runtime_error(fmt::format("estimate not resolved: {} = {:.4g} ± {:.4g} (the record does not separate it)",
                                            names[i], values[i], errors[i]));
