@@ -329,7 +329,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
       : fmt::format(
       "Excitation: {} s of a sum of sines ({} Hz) on a weak centring loop, recorded through the sensors. Filter "
       "ωn = {} rad/s, ξ = {}. Condition number of the column-scaled regressor {:.2f}. Ceres: {}, torque offset D1n = "
-      "{:.3f} ± {:.3f} N m. θ̂(0) = [1/J, D_f/J, f/J, 0, βe, 0, 0] from the OLS fit seeds ARC and DRC; PID and FF-PID use "
+      "{:.3f} ± {:.3f} N m. θ̂(0) = [1/J, D_f/J, f/J, D1n/J, βe, 0, 0] from the OLS fit with D1n and k q seeds ARC and DRC; PID and FF-PID use "
       "no model parameter. Record: `identification/record.csv`. The ideal profile's studies are seeded from an "
       "identification on the ideal plant: θ̂(0) = [{:.4g}].",
       cfg.identification.duration_s, fmt::join(cfg.identification.frequencies_Hz, ", "), cfg.identification.filter_wn_rad_s,
