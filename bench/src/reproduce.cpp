@@ -243,10 +243,11 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "the margin-tuned gains and with the paper's, ARC can stop a few counts off its target (the spool's dead band "
       "and stiction: only the slow θ̂4 adaptation moves it on).",
       "**σ.** The paper's σ is computed about the mean absolute error μ, as printed; metrics.csv also gives the signed mean.",
-      "**Identification.** The paper's three-column filtered OLS. On the ideal plant the LuGre pre-sliding compliance "
-      "aliases into the inertia (J about 7% low, D_f and f within 3%); on the rig the links' mode and the hoses' "
-      "spring bias it further (section 2; identification/README.md). On data of the model's own structure both "
-      "estimators are exact to 0.5% (tests/test_identification.cpp).",
+      "**Identification.** The paper's three-column filtered OLS, shown beside the default seed: the same with a "
+      "constant load D1n and a position-dependent one k q (a constant load leaks into the paper's D_f and f; the "
+      "hoses are a spring). On the ideal plant the LuGre pre-sliding compliance aliases into the inertia (J about 7% "
+      "low); on the rig the links' mode biases it the other way (+10%; identification/README.md). On data of the "
+      "model's own structure the estimators are exact to 0.5% (tests/test_identification.cpp).",
       "**ε and θ bounds.** The paper does not give the smoothing of s(·) or θ_min/θ_max; ε = 0.03 rad/s (ten times "
       "the velocity-estimate noise) and bounds that cover both postures are used, and θ1min also sets the step-1 "
       "robust gain. F_Lds2 = Q_Lds2 = 0 (the linear robust terms satisfy the robust-performance conditions).",
