@@ -167,22 +167,28 @@ Table IdentificationTableOf(const IdentificationSummary& s) {
   return t;
 }
 
-// ARC on Sets 1-4 from each seed, on the config's plant and on the same with a 20 N m load.
-Table SeedTable(const StudyConfig& cfg, unsigned threads) {
+// ARC on Sets 1-4 from each seed, on the config's plant (identified once already: `seed`) and
+// on the same with a 20 N m load. One identification per plant gives all three fits.
+Table SeedTable(const StudyConfig& cfg, const Seed& seed, unsigned threads) {
   Table t;
   t.header = {"plant", "θ̂(0) from", "θ̂(0) = [1/J, D_f/J, f/J, D1n/J]", "ARC μ (rad)", "ARC M (rad)"};
   for (double load : {0.0, 20.0}) {
     StudyConfig plant = cfg;
     plant.plant.disturbance.bias_Nm += load;
+    const Seed s = load == 0.0 ? seed : SeedFromIdentification(plant);
     const std::string name = load == 0 ? "default" : fmt::format("with a {:+.0f} N m load", load);
     std::vector<std::pair<std::string, std::optional<std::array<double, 7>>>> seeds = {
         {"the paper's θ̂(0) (the config's)", cfg.controllers.arc.theta0}};
-    for (const char* method : {"paper", "ols", "ceres"}) {
-      const Seed s = SeedFromIdentification(plant, std::nullopt, method);
-      const std::string label = std::string(method) == "paper" ? "the paper's 3-column OLS"
-                                : std::string(method) == "ols" ? "OLS with D1n and k q (default)" : "Ceres";
-      seeds.push_back({s.identified ? label : label + " (refused: " + s.refused + ")",
-                       s.identified ? std::optional(s.theta0) : std::nullopt});
+    const double beta = cfg.model.bulk_modulus_Pa;
+    if (!s.identified) {
+      seeds.push_back({"identification refused: " + s.refused, std::nullopt});
+    } else {
+      const IdentificationSummary& id = *s.identified;
+      seeds.push_back({id.paper_refused.empty() ? "the paper's 3-column OLS"
+                                                : "the paper's 3-column OLS (refused: " + id.paper_refused + ")",
+                       id.paper_refused.empty() ? std::optional(SeedTheta(id.paper, beta)) : std::nullopt});
+      seeds.push_back({"OLS with D1n and k q (default)", SeedTheta(id.ols, beta)});
+      seeds.push_back({"Ceres", SeedTheta(id.ceres, beta)});
     }
     for (const auto& [label, theta0] : seeds) {
       if (!theta0) {
@@ -266,6 +272,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   fmt::print("[1/6] identification on the emulated plant ({} profile, Posture B) ...\n", profile);
   const Seed seed = SeedFromIdentification(cfg);
   if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
+  const StudyConfig as_given = cfg;  // the config's own θ̂(0), for the seed table
   cfg.controllers.arc.theta0 = seed.theta0;
   if (seed.identified) {
     const IdentificationSummary& id = *seed.identified;
@@ -282,10 +289,12 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   ApplyConfigToml(toml::parse(PaperGainsToml()), "bench/configs/paper_gains.toml", paper);
   StudyConfig ideal = cfg;
   ApplyConfigToml(toml::parse(k_ideal_profile_toml), "bench/configs/ideal_profile.toml", ideal);
-  ideal.controllers.arc.theta0 = SeedFromIdentification(ideal).theta0;  // the ideal plant's own seed
+  const Seed ideal_seed = SeedFromIdentification(ideal);  // the ideal plant's own seed
+  ideal.controllers.arc.theta0 = ideal_seed.theta0;
   StudyConfig first = cfg;
   ApplyConfigToml(toml::parse(k_ideal_first_study_toml), "bench/configs/ideal_first_study.toml", first);
-  first.controllers.arc.theta0 = SeedFromIdentification(first, std::nullopt, "paper").theta0;  // as that study seeded
+  // As that study seeded: the paper's three columns, from the same ideal plant's record.
+  first.controllers.arc.theta0 = SeedFromIdentification(first, ideal_seed.record, "paper").theta0;
   struct Planned {
     const StudyConfig* config;
     reports::StudyEntry entry;
@@ -323,7 +332,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   in.plant = PlantTable(cfg.plant);
   in.gains = GainsTable(cfg, paper);
   in.identification = seed.identified ? IdentificationTableOf(*seed.identified) : RefusedTable(seed);
-  in.seeds = SeedTable(LoadStudyConfig(config_path), threads);  // the config's own θ̂(0), not the identified one
+  in.seeds = SeedTable(as_given, seed, threads);
   in.identification_note = !seed.identified
       ? fmt::format("**The identification was refused: {}.** ARC and DRC start from the config's θ̂(0) = [{:.4g}] "
                     "(controllers.arc.theta0).", seed.refused, fmt::join(seed.theta0, ", "))

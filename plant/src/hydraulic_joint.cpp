@@ -135,14 +135,15 @@ HydraulicJoint::StiffRates HydraulicJoint::StiffnessParts(const JointState& x, d
   const double leak = params_.cylinder.leakage_m3_s_Pa;
   const double k = valve_.edge_gain() * opening;
   auto slope = [&](double dp) { return valve_.OrificeSlopeBound(dp, kPressureMargin_Pa); };
-  const double lambda1 = beta_over_min_V1_ * (k * (slope(ps - x[kP1]) + slope(x[kP1] - pt_)) + leak);
-  const double lambda2 = beta_over_min_V2_ * (k * (slope(ps - x[kP2]) + slope(x[kP2] - pt_)) + leak);
+  const double supply_1 = slope(ps - x[kP1]), supply_2 = slope(ps - x[kP2]);  // the P edges, shared with the supply
+  const double lambda1 = beta_over_min_V1_ * (k * (supply_1 + slope(x[kP1] - pt_)) + leak);
+  const double lambda2 = beta_over_min_V2_ * (k * (supply_2 + slope(x[kP2] - pt_)) + leak);
   const Friction::StiffRates f =
       friction_.StiffnessBound(x[kQdot], x[kZ], x[kAge], inv_inertia_, params_.sampling.period_s);
   StiffRates r;
   r.estimated = std::max({lambda1, lambda2, f.relaxation});
   if (supply_.enabled())
-    r.estimated = std::max(r.estimated, supply_.StiffnessBound(ps, k * (slope(ps - x[kP1]) + slope(ps - x[kP2])), oil_));
+    r.estimated = std::max(r.estimated, supply_.StiffnessBound(ps, k * (supply_1 + supply_2), oil_));
   // The structure's damper also acts on the joint's speed (c/J1: ~10 1/s on the rig).
   r.damping = f.damping + (flexible_ ? load_.torsion_damping_Nms_rad * inv_inertia_ : 0.0);
   return r;

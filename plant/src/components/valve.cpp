@@ -8,7 +8,8 @@ Valve::Valve(const ValveParams& v, const SpoolImperfectionParams& s)
     : v_(v),
       edge_gain_(v.rated_flow_m3_s / std::sqrt(v.rated_dp_Pa)),
       inv_command_limit_(1.0 / v.command_limit_V),
-      dp_t2_(v.transition_dp_Pa * v.transition_dp_Pa) {
+      dp_t2_(v.transition_dp_Pa * v.transition_dp_Pa),
+      max_edge_gain_(std::max({v.gain_PA, v.gain_AT, v.gain_PB, v.gain_BT})) {
   const double wn = 2 * std::numbers::pi * v.natural_frequency_Hz;
   wn2_ = wn * wn;
   two_zeta_wn_ = 2.0 * v.damping_ratio * wn;
@@ -31,8 +32,7 @@ double Valve::OrificeSlopeBound(double dp, double margin_Pa) const {
 }
 
 double Valve::OpeningBound(double xv, double u_V) const {
-  const double gain = std::max({v_.gain_PA, v_.gain_AT, v_.gain_PB, v_.gain_BT});
-  return gain * std::min(std::max(std::abs(xv), std::abs(u_V) * inv_command_limit_ + std::abs(null_offset_)), 1.0) +
+  return max_edge_gain_ * std::min(std::max(std::abs(xv), std::abs(u_V) * inv_command_limit_ + std::abs(null_offset_)), 1.0) +
          v_.null_leak_opening;
 }
 

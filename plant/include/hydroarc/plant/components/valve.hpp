@@ -127,6 +127,7 @@ class Valve {
  private:
   ValveParams v_;
   double edge_gain_, inv_command_limit_, dp_t2_;
+  double max_edge_gain_;  ///< the largest of the four edges' relative gains
   double wn2_, two_zeta_wn_;
   double overlap_ = 0, inv_open_ = 1, null_offset_ = 0, half_play_V_ = 0;
   double slew_error_ = HUGE_VAL;  ///< largest drive error: the slew limit (inf: none)
