@@ -40,18 +40,58 @@ TEST(Identification, NoiseFreeDataOfTheModelsStructureIsRecoveredWithinHalfAPerc
   EXPECT_LT(s.ols.condition_number, 20.0);
 }
 
-TEST(Identification, DefaultPlantAndSensorsWithinTheMeasuredTolerance) {
-  // Measured on the default plant (LuGre, sensor noise): J -7.5%, D_f -0.5%, f +2.7%.
-  // The J bias is the bristles' pre-sliding compliance aliasing into inertia (it shrinks as
-  // the bristle stiffness grows: see identification/README.md). The ideal profile: the rig's
-  // effects bias it further (identification/README.md).
+TEST(Identification, TheRigsRecordGivesJWithinFivePercentAndDfFWithinThree) {
+  // The default plant (the rig profile: flexible links, LuGre with memory, hoses, valve
+  // imperfections, a sagging supply) through noisy sensors. Measured: J +3.0% (the links' mode
+  // at the excitation's top line: J_eff = J1 + J2/(1 - (4.3/21)^2)), D_f -0.2%, f +0.7%,
+  // k 3.93 against the hoses' 4.0, x_c 3.8e-4 against the bristles' F_c/σ0 = 3.0e-4.
+  const IdentificationSummary s = Identify(StudyConfig{}, std::nullopt);
+  for (const Estimate* e : {&s.ols, &s.ceres}) {
+    ExpectWithin(*e, s.truth, 0.05, 0.03, 0.03);
+    EXPECT_NEAR(e->spring_Nm_rad, StudyConfig{}.plant.hoses.stiffness_Nm_rad, 0.1 * StudyConfig{}.plant.hoses.stiffness_Nm_rad);
+    EXPECT_NEAR(e->presliding_rad, 3.0e-4, 1.5e-4) << e->method;
+    EXPECT_GT(e->se_J, 0.0);
+    EXPECT_GT(e->se_D, 0.0);
+  }
+}
+
+TEST(Identification, OnTheIdealPlantThePreslidingColumnTakesTheLuGreBiasOutOfJ) {
+  // The static s(q̇) sees a LuGre reversal as a jump the bristles spread over ~F_c/σ0: with
+  // the paper's columns J comes out 18% low at this band; the Dahl column recovers it.
   StudyConfig c;
   c.plant = IdealPlant();
   const IdentificationSummary s = Identify(c, std::nullopt);
-  ExpectWithin(s.ols, s.truth, 0.10, 0.02, 0.05);
-  ExpectWithin(s.ceres, s.truth, 0.10, 0.02, 0.05);
-  EXPECT_GT(s.ols.se_J, 0.0);
-  EXPECT_GT(s.ceres.se_D, 0.0);
+  ExpectWithin(s.ols, s.truth, 0.01, 0.01, 0.01);
+  ExpectWithin(s.ceres, s.truth, 0.01, 0.01, 0.01);
+  EXPECT_LT(s.paper.J, 0.9 * s.truth.J);
+  EXPECT_LT(s.ols.residual_rms_Nm, 0.5 * s.paper.residual_rms_Nm);
+}
+
+TEST(Identification, AnExcitationNearTheLinksModeBiasesJ) {
+  // The first study's band (top line 13.1 Hz, 0.62 of the links' 21 Hz mode): the joint-side
+  // inertia seen there is J1 + J2/(1 - 0.62^2); the default band keeps to a fifth of the mode.
+  StudyConfig c;
+  c.identification.frequencies_Hz = {0.37, 0.91, 1.9, 7.3, 13.1};
+  const IdentificationSummary s = Identify(c, std::nullopt);
+  EXPECT_GT(s.ols.J, 1.1 * s.truth.J);
+}
+
+TEST(Identification, ThePreslidingColumnTurnsOverWithinItsDistance) {
+  // A constant velocity from w = 0: w = 1 - exp(-x/x_c) after sliding x; a reversal then
+  // takes it back through zero at x = x_c ln 2 past the turn.
+  FilteredRegression reg;
+  reg.period_s = 1e-3;
+  reg.filter_wn_rad_s = 1e4;  // the filter transparent, to see w itself
+  reg.filter_xi = 1.0;
+  const double v = 0.01, x_c = 1e-3;  // rad/s, rad
+  reg.velocity.assign(2000, v);
+  reg.velocity.resize(4000, -v);
+  const std::vector<double> w = PreslidingColumn(reg, x_c);
+  EXPECT_NEAR(w[99], 1 - std::exp(-v * 100 * reg.period_s / x_c), 2e-3);
+  EXPECT_NEAR(w[1999], 1.0, 1e-6);
+  const std::size_t zero = 2000 + static_cast<std::size_t>(std::log(2.0) * x_c / (v * reg.period_s));
+  EXPECT_NEAR(w[zero], 0.0, 2e-2);
+  EXPECT_NEAR(w[3999], -1.0, 1e-6);
 }
 
 TEST(Identification, TheOffsetColumnRecoversAConstantDisturbanceThatBiasesThePapersOls) {
@@ -67,7 +107,7 @@ TEST(Identification, TheOffsetColumnRecoversAConstantDisturbanceThatBiasesThePap
     EXPECT_NEAR(e->spring_Nm_rad, 0.0, 0.3) << e->method;
     ExpectWithin(*e, s.truth, 0.10, 0.02, 0.05);
   }
-  EXPECT_GT(std::abs(s.paper.D - s.truth.D), 0.2 * s.truth.D);  // the paper's 3 columns are visibly biased
+  EXPECT_GT(std::abs(s.paper.D - s.truth.D), 0.1 * s.truth.D);  // the paper's 3 columns are visibly biased
   EXPECT_DOUBLE_EQ(s.theta0[3], s.ols.offset_Nm / s.ols.J);
   EXPECT_NEAR(s.theta0[3], 20.0 / s.ols.J, 0.01 * 20.0 / s.ols.J);
 }

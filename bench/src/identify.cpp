@@ -24,7 +24,7 @@ IdentificationSummary Identify(const StudyConfig& c, const std::optional<Identif
     s.paper.method = "filtered OLS, the paper's 3 columns";
     s.paper_refused = e.what();
   }
-  s.ols = FitOls(reg, Regressor::kOffsetSpring);
+  s.ols = FitOls(reg, Regressor::kRig);
   s.ceres = FitCeres(reg, s.ols);
   const PostureLoad load = ComputePostureLoad(c.plant.links, c.plant.posture_b);
   s.truth.method = "emulated plant (Posture B)";
@@ -38,6 +38,8 @@ IdentificationSummary Identify(const StudyConfig& c, const std::optional<Identif
   const bool constant = d.step_Nm == 0 && d.sine_amplitude_Nm == 0;
   s.truth_offset = constant ? fmt::format("{:.3f}", d.bias_Nm + k_h * c.plant.hoses.neutral_angle_rad) : "-";
   s.truth_spring = fmt::format("{:.3f}", k_h);
+  s.truth_presliding = c.plant.friction.model != "static"
+      ? fmt::format("{:.2e}", load.coulomb_Nm / c.plant.friction.bristle_stiffness_Nm_rad) : "-";
   s.seeded_from = seed_from;
   const Estimate& from = seed_from == "ols" ? s.ols : seed_from == "paper" ? s.paper : s.ceres;
   s.theta0 = SeedTheta(from, c.model.bulk_modulus_Pa);
@@ -61,20 +63,20 @@ Seed SeedFromIdentification(const StudyConfig& c, const std::optional<Identifica
 
 std::string IdentificationTable(const IdentificationSummary& s) {
   auto pct = [&](double v, double truth) { return 100.0 * (v - truth) / truth; };
-  std::string out = fmt::format("{:<28} {:>22} {:>24} {:>20} {:>11} {:>9}\n", "method", "J (kg m^2)",
+  std::string out = fmt::format("{:<38} {:>22} {:>24} {:>20} {:>11} {:>9}\n", "method", "J (kg m^2)",
                                 "D_f (N m s/rad)", "f (N m)", "resid (N m)", "time (s)");
-  out += fmt::format("{:<28} {:>22.5f} {:>24.4f} {:>20.4f}\n", s.truth.method, s.truth.J, s.truth.D, s.truth.f);
+  out += fmt::format("{:<38} {:>22.5f} {:>24.4f} {:>20.4f}\n", s.truth.method, s.truth.J, s.truth.D, s.truth.f);
   if (!s.paper_refused.empty()) out += fmt::format("{} refused: {}\n", s.paper.method, s.paper_refused);
   for (const Estimate* e : {&s.paper, &s.ols, &s.ceres})
     if (e != &s.paper || s.paper_refused.empty())
-    out += fmt::format("{:<28} {:>8.5f}±{:.5f} ({:+.2f}%) {:>8.3f}±{:.3f} ({:+.2f}%) {:>7.3f}±{:.3f} ({:+.2f}%) {:>11.4g} {:>9.3f}\n",
+    out += fmt::format("{:<38} {:>8.5f}±{:.5f} ({:+.2f}%) {:>8.3f}±{:.3f} ({:+.2f}%) {:>7.3f}±{:.3f} ({:+.2f}%) {:>11.4g} {:>9.3f}\n",
                        e->method, e->J, e->se_J, pct(e->J, s.truth.J), e->D, e->se_D, pct(e->D, s.truth.D), e->f,
                        e->se_f, pct(e->f, s.truth.f), e->residual_rms_Nm, e->seconds);
   out += fmt::format("condition number of the scaled regressor: {:.3g} (paper's 3 columns: {:.3g}); Ceres: {}\n",
                      s.ols.condition_number, s.paper.condition_number, s.ceres.termination);
   for (const Estimate* e : {&s.ols, &s.ceres})
-    out += fmt::format("{}: D1n(q = 0) = {:.4f} ± {:.4f} N m, k = {:.4f} ± {:.4f} N m/rad\n", e->method, e->offset_Nm,
-                       e->se_offset, e->spring_Nm_rad, e->se_spring);
+    out += fmt::format("{}: D1n(q = 0) = {:.4f} ± {:.4f} N m, k = {:.4f} ± {:.4f} N m/rad, pre-sliding x_c = {:.3g} rad\n",
+                       e->method, e->offset_Nm, e->se_offset, e->spring_Nm_rad, e->se_spring, e->presliding_rad);
   out += fmt::format("θ̂(0) from {}: [{:.6g}]\n", s.seeded_from, fmt::join(s.theta0, ", "));
   return out;
 }

@@ -148,13 +148,13 @@ Table GainsTable(const StudyConfig& used, const StudyConfig& paper) {
 Table IdentificationTableOf(const IdentificationSummary& s) {
   Table t;
   t.header = {"", "J (kg m^2)", "D_f (N m s/rad)", "f (N m)", "residual rms (N m)", "time (s)", "D1n at q = 0 (N m)",
-              "k (N m/rad)"};
+              "k (N m/rad)", "pre-sliding x_c (rad)"};
   t.rows.push_back({"truth (emulated plant, Posture B)", fmt::format("{:.4f}", s.truth.J), fmt::format("{:.3f}", s.truth.D),
-                    fmt::format("{:.3f}", s.truth.f), "", "", s.truth_offset, s.truth_spring});
+                    fmt::format("{:.3f}", s.truth.f), "", "", s.truth_offset, s.truth_spring, s.truth_presliding});
   for (const Estimate* e : {&s.paper, &s.ols, &s.ceres}) {
     const bool three = e == &s.paper;
     if (three && !s.paper_refused.empty()) {
-      t.rows.push_back({e->method + " (refused: " + s.paper_refused + ")", "-", "-", "-", "-", "-", "-", "-"});
+      t.rows.push_back({e->method + " (refused: " + s.paper_refused + ")", "-", "-", "-", "-", "-", "-", "-", "-"});
       continue;
     }
     t.rows.push_back({e->method, fmt::format("{:.4f} ± {:.4f} ({:+.1f}%)", e->J, e->se_J, 100 * (e->J / s.truth.J - 1)),
@@ -162,7 +162,8 @@ Table IdentificationTableOf(const IdentificationSummary& s) {
                       fmt::format("{:.3f} ± {:.3f} ({:+.1f}%)", e->f, e->se_f, 100 * (e->f / s.truth.f - 1)),
                       fmt::format("{:.3f}", e->residual_rms_Nm), fmt::format("{:.3f}", e->seconds),
                       three ? "-" : fmt::format("{:.3f} ± {:.3f}", e->offset_Nm, e->se_offset),
-                      three ? "-" : fmt::format("{:.3f} ± {:.3f}", e->spring_Nm_rad, e->se_spring)});
+                      three ? "-" : fmt::format("{:.3f} ± {:.3f}", e->spring_Nm_rad, e->se_spring),
+                      three || e->presliding_rad == 0 ? "- (static s(q̇))" : fmt::format("{:.2e}", e->presliding_rad)});
   }
   return t;
 }
@@ -187,7 +188,7 @@ Table SeedTable(const StudyConfig& cfg, const Seed& seed, unsigned threads) {
       seeds.push_back({id.paper_refused.empty() ? "the paper's 3-column OLS"
                                                 : "the paper's 3-column OLS (refused: " + id.paper_refused + ")",
                        id.paper_refused.empty() ? std::optional(SeedTheta(id.paper, beta)) : std::nullopt});
-      seeds.push_back({"OLS with D1n and k q (default)", SeedTheta(id.ols, beta)});
+      seeds.push_back({"OLS with pre-sliding, D1n, k q (default)", SeedTheta(id.ols, beta)});
       seeds.push_back({"Ceres", SeedTheta(id.ceres, beta)});
     }
     for (const auto& [label, theta0] : seeds) {
@@ -249,11 +250,13 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "the margin-tuned gains and with the paper's, ARC can stop a few counts off its target (the spool's dead band "
       "and stiction: only the slow θ̂4 adaptation moves it on).",
       "**σ.** The paper's σ is computed about the mean absolute error μ, as printed; metrics.csv also gives the signed mean.",
-      "**Identification.** The paper's three-column filtered OLS, shown beside the default seed: the same with a "
-      "constant load D1n and a position-dependent one k q (a constant load leaks into the paper's D_f and f; the "
-      "hoses are a spring). On the ideal plant the LuGre pre-sliding compliance aliases into the inertia (J about 7% "
-      "low); on the rig the links' mode biases it the other way (+10%; identification/README.md). On data of the "
-      "model's own structure the estimators are exact to 0.5% (tests/test_identification.cpp).",
+      "**Identification.** The paper's three-column filtered OLS, shown beside the default seed, which adds what a "
+      "rig's joint carries: a constant load D1n and a position-dependent one k q (a constant load leaks into the "
+      "paper's D_f and f; the hoses are a spring), and the seals' pre-sliding, a Dahl state in place of s(q̇) whose "
+      "distance x_c is searched (with s(q̇) the LuGre bristles alias into the inertia: J 18% low at this band). The "
+      "excitation stays below a fifth of the links' first mode, which otherwise inflates J (+20% with the first "
+      "study's 13 Hz top line; identification/README.md). On data of the model's own structure the estimators are "
+      "exact to 0.5% (tests/test_identification.cpp).",
       "**ε and θ bounds.** The paper does not give the smoothing of s(·) or θ_min/θ_max; ε = 0.03 rad/s (ten times "
       "the velocity-estimate noise) and bounds that cover both postures are used, and θ1min also sets the step-1 "
       "robust gain. F_Lds2 = Q_Lds2 = 0 (the linear robust terms satisfy the robust-performance conditions).",
@@ -339,8 +342,8 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
       : fmt::format(
       "Excitation: {} s of a sum of sines ({} Hz) on a weak centring loop, recorded through the sensors. Filter "
       "ωn = {} rad/s, ξ = {}. Condition number of the column-scaled regressor {:.2f}. Ceres: {}, torque offset D1n = "
-      "{:.3f} ± {:.3f} N m. θ̂(0) = [1/J, D_f/J, f/J, D1n/J, βe, 0, 0] from the OLS fit with D1n and k q seeds ARC and DRC; PID and FF-PID use "
-      "no model parameter. Record: `identification/record.csv`. The ideal profile's studies are seeded from an "
+      "{:.3f} ± {:.3f} N m. θ̂(0) = [1/J, D_f/J, f/J, D1n/J, βe, 0, 0] from the default OLS (pre-sliding, D1n, k q) seeds "
+      "ARC and DRC; PID and FF-PID use no model parameter. Record: `identification/record.csv`. The ideal profile's studies are seeded from an "
       "identification on the ideal plant: θ̂(0) = [{:.4g}].",
       cfg.identification.duration_s, fmt::join(cfg.identification.frequencies_Hz, ", "), cfg.identification.filter_wn_rad_s,
       cfg.identification.filter_xi, seed.identified->ols.condition_number, seed.identified->ceres.termination,

@@ -69,31 +69,131 @@ FilteredRegression BuildRegression(const IdentificationRecord& r, const ModelPar
   reg.eta_f = FilterSignal(eta, ex.filter_wn_rad_s, ex.filter_xi, r.period_s).x;
   reg.ones_f = ones;  // f(s)·1 with matched initial condition is 1
   reg.q_f = qf.x;
+  reg.velocity.resize(n);
+  for (std::size_t k = 0; k < n; ++k) reg.velocity[k] = back.x[n - 1 - k];
+  reg.period_s = r.period_s;
+  reg.filter_wn_rad_s = ex.filter_wn_rad_s;
+  reg.filter_xi = ex.filter_xi;
   // Matched initial conditions match the value, not the derivatives: a record that starts in
   // motion still kicks the filter. Ten time constants 1/(ξ ωn) of it are left out.
   const std::size_t skip = static_cast<std::size_t>(std::ceil(10.0 / (ex.filter_xi * ex.filter_wn_rad_s) / r.period_s));
   for (auto* v : {&reg.qddot_f, &reg.qdot_f, &reg.sign_f, &reg.eta_f, &reg.ones_f, &reg.q_f})
     v->erase(v->begin(), v->begin() + static_cast<std::ptrdiff_t>(std::min(skip, v->size())));
+  reg.skip = skip;
   return reg;
 }
 
-Estimate FitOls(const FilteredRegression& reg, Regressor columns) {
-  const auto t0 = Clock::now();
+std::vector<double> PreslidingColumn(const FilteredRegression& reg, double x_c) {
+  if (x_c == 0) return reg.sign_f;
+  const std::size_t n = reg.velocity.size();
+  std::vector<double> w(n);
+  double state = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double v = reg.velocity[k];
+    const double target = v > 0 ? 1.0 : v < 0 ? -1.0 : state;
+    // exact over one sample for a constant velocity: w relaxes to sgn(v) with the distance slid
+    state = target + (state - target) * std::exp(-std::abs(v) * reg.period_s / x_c);
+    w[k] = state;
+  }
+  std::vector<double> out = FilterSignal(w, reg.filter_wn_rad_s, reg.filter_xi, reg.period_s).x;
+  out.erase(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(std::min(reg.skip, out.size())));
+  return out;
+}
+
+namespace {
+
+constexpr int kRigColumns = 5;
+constexpr int kCoulombColumn = 2;
+
+// Ψ with the Coulomb column given; the other columns are the record's.
+Eigen::MatrixXd Regressors(const FilteredRegression& reg, const std::vector<double>& coulomb, int columns) {
   const Eigen::Index n = static_cast<Eigen::Index>(reg.eta_f.size());
-  const Eigen::Index m = columns == Regressor::kPaper ? 3 : 5;
-  const char* columns_text = columns == Regressor::kPaper ? "[q̈_f, q̇_f, s(q̇)_f]" : "[q̈_f, q̇_f, s(q̇)_f, -1, q_f]";
-  Eigen::MatrixXd psi(n, m);
-  Eigen::VectorXd eta(n);
+  Eigen::MatrixXd psi(n, columns);
   for (Eigen::Index k = 0; k < n; ++k) {
     psi(k, 0) = reg.qddot_f[k];
     psi(k, 1) = reg.qdot_f[k];
-    psi(k, 2) = reg.sign_f[k];
-    if (m == 5) {
+    psi(k, kCoulombColumn) = coulomb[k];
+    if (columns == kRigColumns) {
       psi(k, 3) = -reg.ones_f[k];
       psi(k, 4) = reg.q_f[k];
     }
-    eta[k] = reg.eta_f[k];
   }
+  return psi;
+}
+
+// The residual sum of squares of the kRig fit at one x_c, from the normal equations: only the
+// Coulomb column changes with x_c, so the rest of ΨᵀΨ is formed once (PreslidingSearch).
+class PreslidingSearch {
+ public:
+  explicit PreslidingSearch(const FilteredRegression& reg)
+      : reg_(reg), psi_(Regressors(reg, reg.sign_f, kRigColumns)),
+        eta_(Eigen::Map<const Eigen::VectorXd>(reg.eta_f.data(), static_cast<Eigen::Index>(reg.eta_f.size()))) {
+    gram_ = psi_.transpose() * psi_;
+    rhs_ = psi_.transpose() * eta_;
+    eta2_ = eta_.squaredNorm();
+  }
+  double ResidualSquares(double x_c) {
+    const std::vector<double> w = PreslidingColumn(reg_, x_c);
+    const Eigen::Map<const Eigen::VectorXd> col(w.data(), static_cast<Eigen::Index>(w.size()));
+    Eigen::Matrix<double, kRigColumns, kRigColumns> g = gram_;
+    Eigen::Matrix<double, kRigColumns, 1> b = rhs_;
+    for (int j = 0; j < kRigColumns; ++j)
+      g(kCoulombColumn, j) = g(j, kCoulombColumn) = j == kCoulombColumn ? col.squaredNorm() : col.dot(psi_.col(j));
+    b[kCoulombColumn] = col.dot(eta_);
+    // Scaled to unit diagonal so that the solve sees the columns' condition, not their units.
+    const Eigen::Matrix<double, kRigColumns, 1> d = g.diagonal().cwiseSqrt().cwiseInverse();
+    const Eigen::Matrix<double, kRigColumns, kRigColumns> gs = d.asDiagonal() * g * d.asDiagonal();
+    const Eigen::Matrix<double, kRigColumns, 1> theta = d.cwiseProduct(gs.ldlt().solve(d.cwiseProduct(b)));
+    return eta2_ - b.dot(theta);
+  }
+
+ private:
+  const FilteredRegression& reg_;
+  Eigen::MatrixXd psi_;
+  Eigen::Map<const Eigen::VectorXd> eta_;
+  Eigen::Matrix<double, kRigColumns, kRigColumns> gram_;
+  Eigen::Matrix<double, kRigColumns, 1> rhs_;
+  double eta2_ = 0;
+};
+
+// The x_c of least residual over [1e-6, 1e-2] rad: a grid of quarter decades finds the basin
+// (the residual is not convex in x_c far from it), golden section refines it to 1% in x_c.
+// 0 if the static s(q̇) fits better still (a seal without pre-sliding, the model's own class).
+double FindPreslidingDistance(const FilteredRegression& reg) {
+  PreslidingSearch search(reg);
+  auto cost = [&](double log_x) { return search.ResidualSquares(std::pow(10.0, log_x)); };
+  constexpr double kLo = -6, kHi = -2, kStep = 0.25;
+  double best = kLo, best_cost = cost(kLo);
+  for (double lx = kLo + kStep; lx <= kHi + 1e-9; lx += kStep)
+    if (const double c = cost(lx); c < best_cost) best = lx, best_cost = c;
+  double a = std::max(kLo, best - kStep), b = std::min(kHi, best + kStep);
+  const double ratio = (std::sqrt(5.0) - 1) / 2;
+  double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a), c1 = cost(x1), c2 = cost(x2);
+  while (b - a > 0.004) {  // 0.004 decade = 1% in x_c
+    if (c1 < c2) b = x2, x2 = x1, c2 = c1, x1 = b - ratio * (b - a), c1 = cost(x1);
+    else a = x1, x1 = x2, c1 = c2, x2 = a + ratio * (b - a), c2 = cost(x2);
+  }
+  const double x_c = std::pow(10.0, (a + b) / 2);
+  return search.ResidualSquares(0) < search.ResidualSquares(x_c) ? 0.0 : x_c;
+}
+
+}  // namespace
+
+Estimate FitOls(const FilteredRegression& reg, Regressor columns) {
+  const auto t0 = Clock::now();
+  const bool rig = columns == Regressor::kRig;
+  const Eigen::Index m = rig ? kRigColumns : 3;
+  const char* columns_text = rig ? "[q̈_f, q̇_f, w(x_c)_f, -1, q_f]" : "[q̈_f, q̇_f, s(q̇)_f]";
+  Estimate e;
+  e.method = rig ? "filtered OLS + pre-sliding, D1n, k q" : "filtered OLS, the paper's 3 columns";
+  const Eigen::Index n = static_cast<Eigen::Index>(reg.eta_f.size());
+  // A column that is zero (no motion) would make the search meaningless: test before it.
+  for (const std::vector<double>* c : {&reg.qddot_f, &reg.qdot_f})
+    if (Eigen::Map<const Eigen::VectorXd>(c->data(), n).squaredNorm() <= 0)
+      throw std::runtime_error(fmt::format("regressor rank-deficient: a column of {} is zero (no motion in the record)", columns_text));
+  e.presliding_rad = rig ? FindPreslidingDistance(reg) : 0.0;
+  const Eigen::MatrixXd psi = Regressors(reg, PreslidingColumn(reg, e.presliding_rad), static_cast<int>(m));
+  const Eigen::Map<const Eigen::VectorXd> eta(reg.eta_f.data(), n);
   // Column scaling makes the condition number mean something (the columns have different
   // units); a rank test on the scaled matrix catches a record without excitation.
   const Eigen::VectorXd scale = psi.colwise().norm().transpose();
@@ -102,8 +202,6 @@ Estimate FitOls(const FilteredRegression& reg, Regressor columns) {
   const Eigen::MatrixXd scaled = psi * scale.cwiseInverse().asDiagonal();
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled, Eigen::ComputeFullV);
   const Eigen::VectorXd sv = svd.singularValues();
-  Estimate e;
-  e.method = columns == Regressor::kPaper ? "filtered OLS, the paper's 3 columns" : "filtered OLS + D1n, k q";
   e.condition_number = sv[0] / sv[m - 1];
   if (!(sv[m - 1] > 1e-6 * sv[0]))
     throw std::runtime_error(fmt::format("regressor rank-deficient: condition number {:.3g} of {} "
@@ -113,7 +211,8 @@ Estimate FitOls(const FilteredRegression& reg, Regressor columns) {
   const Eigen::VectorXd theta = qr.solve(eta).cwiseQuotient(scale);
   const Eigen::VectorXd res = psi * theta - eta;
   const double sigma2 = res.squaredNorm() / static_cast<double>(n - m);
-  // Cov = σ² (ΨᵀΨ)⁻¹, from the SVD of the scaled matrix.
+  // Cov = σ² (ΨᵀΨ)⁻¹, from the SVD of the scaled matrix: conditional on x_c, which is a
+  // searched constant of the Coulomb column, not a column of its own.
   const Eigen::MatrixXd V = svd.matrixV();
   const Eigen::MatrixXd cov_scaled = V * sv.cwiseAbs2().cwiseInverse().asDiagonal() * V.transpose();
   const Eigen::VectorXd se = (sigma2 * cov_scaled.diagonal()).cwiseSqrt().cwiseQuotient(scale);
@@ -151,7 +250,7 @@ Estimate FitOls(const FilteredRegression& reg, Regressor columns) {
 
 namespace {
 
-// One sample of the filtered equation J q̈_f + D q̇_f + f s_f - D1n + k q_f - η_f.
+// One sample of the filtered equation J q̈_f + D q̇_f + f w_f - D1n + k q_f - η_f.
 struct FilteredEquationResidual {
   FilteredEquationResidual(double qdd, double qd, double s, double one, double q, double eta)
       : qdd_(qdd), qd_(qd), s_(s), one_(one), q_(q), eta_(eta) {}
@@ -171,9 +270,10 @@ Estimate FitCeres(const FilteredRegression& reg, const Estimate& start) {
   // Huber width: three times the OLS residual level, so only outliers are down-weighted.
   const double delta = 3.0 * std::max(start.residual_rms_Nm, 1e-9);
   const std::size_t n = reg.eta_f.size();
+  const std::vector<double> coulomb = PreslidingColumn(reg, start.presliding_rad);
   for (std::size_t k = 0; k < n; ++k)
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FilteredEquationResidual, 1, 5>(
-                                 new FilteredEquationResidual(reg.qddot_f[k], reg.qdot_f[k], reg.sign_f[k],
+                                 new FilteredEquationResidual(reg.qddot_f[k], reg.qdot_f[k], coulomb[k],
                                                               reg.ones_f[k], reg.q_f[k], reg.eta_f[k])),
                              new ceres::HuberLoss(delta), p);
   for (int i = 0; i < 3; ++i) problem.SetParameterLowerBound(p, i, 1e-9);  // J, D_f, f > 0
@@ -189,7 +289,8 @@ Estimate FitCeres(const FilteredRegression& reg, const Estimate& start) {
     throw std::runtime_error("Ceres fit failed: " + summary.message);
 
   Estimate e;
-  e.method = "Ceres (Huber, bounds, D1n, k q)";
+  e.method = "Ceres (Huber, bounds, the default's columns)";
+  e.presliding_rad = start.presliding_rad;
   e.J = p[0];
   e.D = p[1];
   e.f = p[2];
@@ -199,7 +300,7 @@ Estimate FitCeres(const FilteredRegression& reg, const Estimate& start) {
                               summary.iterations.size());
   double ss = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    const double r = p[0] * reg.qddot_f[k] + p[1] * reg.qdot_f[k] + p[2] * reg.sign_f[k] - p[3] * reg.ones_f[k] +
+    const double r = p[0] * reg.qddot_f[k] + p[1] * reg.qdot_f[k] + p[2] * coulomb[k] - p[3] * reg.ones_f[k] +
                      p[4] * reg.q_f[k] - reg.eta_f[k];
     ss += r * r;
   }

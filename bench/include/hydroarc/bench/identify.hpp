@@ -12,9 +12,10 @@ namespace hydroarc {
 struct IdentificationSummary {
   Estimate truth;  ///< the emulated plant's own values (Posture B): J, D_f and the Coulomb level
   std::string truth_offset, truth_spring;  ///< the plant's D1n at q = 0 and hose k, as text ("-" where not constant)
+  std::string truth_presliding;            ///< the LuGre bristles' F_c/σ0 (rad), as text ("-" for static friction)
   Estimate paper;           ///< the paper's three-column filtered OLS
   std::string paper_refused;  ///< why that fit was refused (it is then not used); empty if not
-  Estimate ols;             ///< the filtered OLS with a constant load D1n and a spring k q (the default seed)
+  Estimate ols;             ///< the filtered OLS with pre-sliding, a constant load D1n and a spring k q (the default seed)
   Estimate ceres;           ///< the same equation, Huber loss, bounds
   std::string seeded_from;  ///< "ols", "paper" or "ceres"
   std::array<double, 7> theta0{};
