@@ -93,7 +93,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   auto* identify = app.add_subcommand("identify", "identification of J, D_f, f: excitation (or a record), OLS and Ceres");
   std::string method = "ols", record_in, record_out, identified_out;
   identify->add_option("--method", method,
-                       "which fit seeds θ̂(0): ols (filtered OLS with a constant load and a spring, the default), "
+                       "which fit seeds θ̂(0): ols (filtered OLS with pre-sliding, a constant load and a spring, the default), "
                        "paper (the paper's three columns) or ceres")
       ->check(CLI::IsMember({"ols", "paper", "ceres"}));
   identify->add_option("--input", record_in, "fit this record (t_s,u_V,q_meas_rad,p1_meas_Pa,p2_meas_Pa) instead")
