@@ -7,6 +7,8 @@ add_library(hydroarc_bench
   src/reproduce.cpp
   src/runner.cpp
   src/study_config.cpp
+  src/sweep.cpp
+  src/sweep_ranges.cpp
   src/tuning.cpp)
 target_include_directories(hydroarc_bench PUBLIC include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(hydroarc_bench PRIVATE hydroarc_reports)
@@ -14,7 +16,7 @@ target_link_libraries(hydroarc_bench PRIVATE hydroarc_reports)
 # The configs the report runs ship as TOML files; the program embeds them so it runs from
 # anywhere. configure_file rewrites the header only when a config changed (no relink else).
 set(embedded "#pragma once\n// Generated from bench/configs/*.toml by CMake.\n")
-foreach(name paper_gains ideal_profile ideal_first_study)
+foreach(name paper_gains ideal_profile ideal_first_study sweep_ranges)
   file(READ ${CMAKE_CURRENT_SOURCE_DIR}/configs/${name}.toml text)
   string(APPEND embedded "inline constexpr const char* k_${name}_toml = R\"toml(${text})toml\";\n")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS configs/${name}.toml)

@@ -1,4 +1,4 @@
 # reports: the markdown report, its gnuplot figures and the claims check, from a study's files.
-add_library(hydroarc_reports src/claims.cpp src/figures.cpp src/report.cpp src/study_data.cpp)
+add_library(hydroarc_reports src/claims.cpp src/figures.cpp src/report.cpp src/study_data.cpp src/sweep.cpp)
 target_include_directories(hydroarc_reports PUBLIC include)
 target_link_libraries(hydroarc_reports PRIVATE fmt::fmt)

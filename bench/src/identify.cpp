@@ -8,24 +8,28 @@
 namespace hydroarc {
 
 IdentificationSummary Identify(const StudyConfig& c, const std::optional<IdentificationRecord>& record,
-                               const std::string& seed_from) {
+                               const std::string& seed_from, Fits fits) {
   if (seed_from != "ols" && seed_from != "paper" && seed_from != "ceres")
     throw std::invalid_argument(fmt::format("--method: '{}' is not ols, paper or ceres", seed_from));
+  if (fits == Fits::kSeedOnly && seed_from != "ols")
+    throw std::invalid_argument("Identify: only the default OLS can be fitted alone");
   const IdentificationRecord r = record ? *record : RunExcitation(c.plant, c.identification, Posture::B);
   const FilteredRegression reg = BuildRegression(r, c.model, c.identification);
   IdentificationSummary s;
   s.samples = r.q.size();
   // The paper's three columns are fitted for comparison; where a load makes them unphysical
   // (f < 0 under -30 N m, say) that is a result, not a reason to refuse the default fit.
-  try {
-    s.paper = FitOls(reg, Regressor::kPaper);
-  } catch (const std::runtime_error& e) {
-    if (seed_from == "paper") throw;
-    s.paper.method = "filtered OLS, the paper's 3 columns";
-    s.paper_refused = e.what();
+  if (fits == Fits::kAll) {
+    try {
+      s.paper = FitOls(reg, Regressor::kPaper);
+    } catch (const std::runtime_error& e) {
+      if (seed_from == "paper") throw;
+      s.paper.method = "filtered OLS, the paper's 3 columns";
+      s.paper_refused = e.what();
+    }
   }
   s.ols = FitOls(reg, Regressor::kRig);
-  s.ceres = FitCeres(reg, s.ols);
+  if (fits == Fits::kAll) s.ceres = FitCeres(reg, s.ols);
   const PostureLoad load = ComputePostureLoad(c.plant.links, c.plant.posture_b);
   s.truth.method = "emulated plant (Posture B)";
   s.truth.J = load.inertia_kgm2;
@@ -47,12 +51,12 @@ IdentificationSummary Identify(const StudyConfig& c, const std::optional<Identif
 }
 
 Seed SeedFromIdentification(const StudyConfig& c, const std::optional<IdentificationRecord>& record,
-                            const std::string& seed_from) {
+                            const std::string& seed_from, Fits fits) {
   Seed s;
   s.theta0 = c.controllers.arc.theta0;
   try {
     s.record = record ? *record : RunExcitation(c.plant, c.identification, Posture::B);
-    s.identified = Identify(c, s.record, seed_from);
+    s.identified = Identify(c, s.record, seed_from, fits);
     s.theta0 = s.identified->theta0;
   } catch (const std::runtime_error& e) {  // a degenerate record; a bad --method is an invalid_argument
     s.identified.reset();

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -16,6 +17,7 @@
 #include "hydroarc/bench/reproduce.hpp"
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/study_config.hpp"
+#include "hydroarc/bench/sweep.hpp"
 #include "hydroarc/bench/tuning.hpp"
 
 namespace hydroarc {
@@ -80,9 +82,38 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   run->add_flag("--no-identify", no_identify, "use the config's θ̂(0) as it is (the paper's values by default)");
 
+  unsigned threads = 0;
+  std::string replay_sweep;
+  std::size_t replay_plant = 0;
+  auto* from_sweep = run->add_option("--sweep", replay_sweep, "replay a run of this sweep directory (with --plant)")
+                         ->check(CLI::ExistingDirectory);
+  run->add_option("--plant", replay_plant, "plant K of the sweep")->needs(from_sweep);
+  from_sweep->excludes("--config")->excludes("--identified")->excludes("--no-identify");
+
+  auto* sweep = app.add_subcommand("sweep", "the pipeline on N plants drawn from a ranges file: plants.csv, runs.csv, summary");
+  std::size_t plants = 0;
+  std::int64_t sweep_seed = 1;
+  std::string ranges, shard_text = "0/1", sweep_out;
+  bool quiet = false;
+  sweep->add_option("--plants", plants, "number of plants N")->required()->check(CLI::PositiveNumber);
+  sweep->add_option("--seed", sweep_seed, "the sweep's seed S: plant k is a function of (S, k)")
+      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
+  sweep->add_option("--ranges", ranges, "ranges file (default: the shipped bench/configs/sweep_ranges.toml)")
+      ->check(CLI::ExistingFile);
+  sweep->add_option("--config", config_path, "TOML config every plant starts from")->check(CLI::ExistingFile);
+  sweep->add_option("--threads", threads, "worker threads (0: all cores)");
+  sweep->add_option("--shard", shard_text, "run part K of N (0 <= K < N) of the plants; join the parts with sweep-merge");
+  sweep->add_option("--out", sweep_out, "output directory")->required();
+  sweep->add_flag("--quiet", quiet, "no progress line on stderr");
+
+  auto* merge = app.add_subcommand("sweep-merge", "join the shards of one sweep into the files an unsharded run writes");
+  std::vector<std::string> parts;
+  std::string merge_out;
+  merge->add_option("parts", parts, "the parts' directories")->required()->check(CLI::ExistingDirectory);
+  merge->add_option("--out", merge_out, "output directory")->required();
+
   auto* study = app.add_subcommand("study", "every controller on Sets 1-4: metrics.csv and one trace per run");
   std::string out_dir = "results/study";
-  unsigned threads = 0;
   study->add_option("--out", out_dir, "output directory");
   study->add_option("--config", config_path, "TOML config")->check(CLI::ExistingFile);
   study->add_option("--threads", threads, "worker threads (0: all cores)");
@@ -128,6 +159,30 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
 
   try {
     if (reproduce->parsed()) return Reproduce(config_path, reproduce_out, check, threads);
+    if (sweep->parsed()) {
+      const Shard shard = ParseShard(shard_text);  // all input checked before anything is written
+      const StudyConfig base = LoadStudyConfig(config_path);
+      const SweepSpec spec = ranges.empty()
+          ? MakeSweepSpec(base, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)",
+                          static_cast<std::uint64_t>(sweep_seed), plants)
+          : MakeSweepSpec(base, ReadTextFile(ranges), ranges, static_cast<std::uint64_t>(sweep_seed), plants);
+      const std::size_t n = RunSweep(spec, {threads, shard, !quiet}, sweep_out);
+      fmt::print("wrote {} plants x {} runs to {}/{}\n", n, kNumSets * spec.controllers.size(), sweep_out,
+                 shard.count > 1 ? " (a part: join with sweep-merge)" : "");
+      return 0;
+    }
+    if (merge->parsed()) {
+      MergeSweeps({parts.begin(), parts.end()}, merge_out);
+      fmt::print("merged {} parts into {}/\n", parts.size(), merge_out);
+      return 0;
+    }
+    if (run->parsed() && !replay_sweep.empty()) {
+      const RunResult r = ReplaySweepRun(replay_sweep, replay_plant, set, controller, !out.empty());
+      PrintMetricsHeader();
+      PrintMetricsRow(r);
+      if (!out.empty()) WriteTraceCsv(out, r);
+      return r.divergence.diverged ? 3 : 0;
+    }
     StudyConfig cfg = LoadStudyConfig(config_path);
     // θ̂(0) for run and study: an --identified overlay, or a fresh identification.
     auto seed = [&] {

@@ -44,7 +44,7 @@ std::string Sci(double v) { return fmt::format("{:.2e}", v); }
 
 }  // namespace
 
-std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
+std::vector<Claim> EvaluateMetricClaims(const StudyData& s) {
   std::vector<Claim> out;
   const std::vector<std::string> others = {"drc", "ffpid", "pid"};
 
@@ -58,19 +58,6 @@ std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
     out.push_back({"1", "ARC's |e| stays below 5e-3 rad in all four sets", "M < 5.00e-03 rad",
                    fmt::format("max over sets M = {}{}", Sci(worst), diverged ? "; a run DIVERGED" : ""),
                    worst < 5e-3 && !diverged, true});
-  }
-  {  // 2: back to the noise level
-    double worst = 0;
-    std::string per_set;
-    for (int set : kSets) {
-      const double m = MeanAbsTail(s.Trace(set, "arc"), ctx.final_rest_window_s);
-      worst = std::max(worst, m);
-      per_set += fmt::format("{}{}", per_set.empty() ? "" : ", ", Sci(m));
-    }
-    out.push_back({"2", "after large acceleration and deceleration ARC's error returns to the measurement-noise level",
-                   fmt::format("mean |e| at rest after the motion <= one encoder count ({})", Sci(ctx.encoder_resolution_rad)),
-                   fmt::format("last {:.1f} s, Sets 1-4: {}", ctx.final_rest_window_s, per_set),
-                   worst <= ctx.encoder_resolution_rad, true});
   }
   {  // 3: ARC best in μ, M, σ everywhere
     int wins = 0, total = 0;
@@ -125,6 +112,26 @@ std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
                    fmt::format("largest μ ratio {:.2f}; σ(DRC) smaller in {} of 4", worst_ratio, drc_smaller_sigma),
                    worst_ratio <= 1.5 && drc_smaller_sigma == 4, false});
   }
+  return out;
+}
+
+std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
+  const std::vector<Claim> from_metrics = EvaluateMetricClaims(s);
+  std::vector<Claim> out = {from_metrics.front()};  // 1, then 2, as the paper numbers them
+  {  // 2: back to the noise level
+    double worst = 0;
+    std::string per_set;
+    for (int set : kSets) {
+      const double m = MeanAbsTail(s.Trace(set, "arc"), ctx.final_rest_window_s);
+      worst = std::max(worst, m);
+      per_set += fmt::format("{}{}", per_set.empty() ? "" : ", ", Sci(m));
+    }
+    out.push_back({"2", "after large acceleration and deceleration ARC's error returns to the measurement-noise level",
+                   fmt::format("mean |e| at rest after the motion <= one encoder count ({})", Sci(ctx.encoder_resolution_rad)),
+                   fmt::format("last {:.1f} s, Sets 1-4: {}", ctx.final_rest_window_s, per_set),
+                   worst <= ctx.encoder_resolution_rad, true});
+  }
+  out.insert(out.end(), from_metrics.begin() + 1, from_metrics.end());
   {  // 5: DRC biased in A, near zero in B
     double frac[5] = {}, mean[5] = {};
     for (int set : kSets) {

@@ -10,7 +10,6 @@
 
 namespace hydroarc::reports {
 
-namespace {
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> out;
   std::string field;
@@ -23,7 +22,6 @@ std::vector<std::string> SplitCsv(const std::string& line) {
   out.push_back(field);
   return out;
 }
-}  // namespace
 
 const std::vector<double>& Columns::operator[](const std::string& name) const {
   for (std::size_t i = 0; i < names.size(); ++i)

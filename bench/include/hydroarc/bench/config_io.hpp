@@ -73,6 +73,39 @@ class RangeChecker {
   std::string key_, reason_;
 };
 
+/// Finds a field by its dotted key ("plant.valve.natural_frequency_Hz"): `number()` points at
+/// it if it is a real number; otherwise `kind()` says what it is ("" if no such key).
+class FieldFinder {
+ public:
+  explicit FieldFinder(std::string key, std::string prefix = {}) : key_(std::move(key)), prefix_(std::move(prefix)) {}
+  template <class T> void section(std::string_view key, T& sub) {
+    const std::string path = prefix_ + std::string(key) + ".";
+    if (key_.compare(0, path.size(), path) != 0) return;
+    FieldFinder inner(key_, path);
+    sub.visit(inner);
+    if (!inner.kind_.empty()) number_ = inner.number_, meta_ = inner.meta_, kind_ = inner.kind_;
+  }
+  void operator()(std::string_view key, double& v, const ParamMeta& m) {
+    if (Is(key)) number_ = &v, meta_ = m, kind_ = "a real number";
+  }
+  void operator()(std::string_view key, int&, const ParamMeta&) { if (Is(key)) kind_ = "an integer"; }
+  void operator()(std::string_view key, bool&, const ParamMeta&) { if (Is(key)) kind_ = "a switch (true/false)"; }
+  void operator()(std::string_view key, std::string&, const ParamMeta&) { if (Is(key)) kind_ = "a string"; }
+  template <std::size_t N> void operator()(std::string_view key, std::array<double, N>&, const ParamMeta&) {
+    if (Is(key)) kind_ = "an array";
+  }
+  double* number() const { return number_; }
+  const ParamMeta& meta() const { return meta_; }
+  const std::string& kind() const { return kind_; }
+
+ private:
+  bool Is(std::string_view key) const { return key_ == prefix_ + std::string(key); }
+  std::string key_, prefix_;
+  double* number_ = nullptr;
+  ParamMeta meta_;
+  std::string kind_;
+};
+
 /// Overrides the fields present in a TOML table; rejects unknown keys and wrong types.
 class TomlReader {
  public:

@@ -16,6 +16,9 @@ namespace hydroarc {
 /// Throws std::runtime_error (naming the path) if the file cannot be written.
 void WriteFileAtomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
 
+/// The whole text of a file; throws std::runtime_error naming it if it cannot be read.
+std::string ReadTextFile(const std::filesystem::path& path);
+
 /// A voltage sequence given at arbitrary increasing times (CSV with header t_s,u_V),
 /// resampled by zero-order hold at `period` from t = 0 to the last time given.
 /// Throws std::runtime_error naming the file, line and reason on malformed input.

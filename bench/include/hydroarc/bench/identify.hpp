@@ -22,10 +22,14 @@ struct IdentificationSummary {
   std::size_t samples = 0;
 };
 
+/// Which fits Identify makes: all three, or only the default OLS that seeds (a sweep's
+/// plants need no comparison; the paper's and Ceres' estimates are then left empty).
+enum class Fits { kAll, kSeedOnly };
+
 /// Fits `record` (or, if empty, the excitation run on the plant of `config`).
 /// Throws std::runtime_error with a clear message on a degenerate record.
 IdentificationSummary Identify(const StudyConfig& config, const std::optional<IdentificationRecord>& record,
-                               const std::string& seed_from = "ols");
+                               const std::string& seed_from = "ols", Fits fits = Fits::kAll);
 
 /// θ̂(0) for a study: the identification's, or, when it is refused (a record that cannot
 /// separate the parameters: rank-deficient, too short, the arm never moving; an excitation
@@ -37,7 +41,7 @@ struct Seed {
   std::string refused;                              ///< why; empty when identified
 };
 Seed SeedFromIdentification(const StudyConfig& config, const std::optional<IdentificationRecord>& record = std::nullopt,
-                            const std::string& seed_from = "ols");
+                            const std::string& seed_from = "ols", Fits fits = Fits::kAll);
 
 /// The TOML overlay that carries θ̂(0) into `run` and `study` (--identified FILE), with the
 /// table of estimates as comments.

@@ -31,4 +31,8 @@ struct ClaimContext {
 
 std::vector<Claim> EvaluateClaims(const StudyData& study, const ClaimContext& ctx);
 
+/// The claims that metrics.csv alone decides (1, 3, 4a, 4b, 4c), in that order: what a sweep
+/// evaluates per plant without traces. `study` may then hold metrics only.
+std::vector<Claim> EvaluateMetricClaims(const StudyData& study);
+
 }  // namespace hydroarc::reports

@@ -24,6 +24,9 @@ struct Columns {
   std::size_t rows() const { return data.empty() ? 0 : data.front().size(); }
 };
 
+/// The fields of one CSV line; a field in double quotes may hold commas.
+std::vector<std::string> SplitCsv(const std::string& line);
+
 /// Reads a CSV whose fields are all numbers; throws std::runtime_error naming file and line.
 Columns ReadNumericCsv(const std::filesystem::path& path);
 

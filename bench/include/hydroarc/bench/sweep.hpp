@@ -1,0 +1,73 @@
+#pragma once
+// `hydroarc sweep`: the whole pipeline on each of N plants drawn from a ranges file
+// (identification on that plant, its seed, every controller on Sets 1-4, nominal model and
+// gains), streamed to DIR/plants.csv and DIR/runs.csv in the order of the plants, whatever
+// the threads; a shard takes a contiguous part of the plants and `sweep-merge` joins the
+// parts into the bytes an unsharded run writes. DIR also holds what replays any run:
+// sweep.toml (seed, plants, controllers, digest), base.toml (the config) and ranges.toml.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hydroarc/bench/runner.hpp"
+#include "hydroarc/bench/sweep_ranges.hpp"
+
+namespace hydroarc {
+
+/// What identifies a sweep: the same spec gives the same plants and the same bytes.
+struct SweepSpec {
+  StudyConfig base;              ///< the config every plant starts from
+  std::string base_toml;         ///< as written to base.toml (every key, shortest round-trip numbers)
+  SweepRanges ranges;
+  std::string ranges_toml;       ///< the ranges file's text, verbatim
+  std::uint64_t seed = 1;
+  std::size_t plants = 0;
+  std::vector<std::string> controllers;
+  std::string digest;            ///< FNV-1a of all of the above, hex
+};
+
+/// Throws ConfigError (the ranges, naming `ranges_file`) or std::invalid_argument (plants, seed).
+SweepSpec MakeSweepSpec(const StudyConfig& base, const std::string& ranges_toml, const std::string& ranges_file,
+                        std::uint64_t seed, std::size_t plants);
+/// The shipped ranges (bench/configs/sweep_ranges.toml, embedded in the program).
+const char* DefaultSweepRanges();
+/// Reads DIR/sweep.toml, base.toml and ranges.toml; throws ConfigError naming the file.
+SweepSpec ReadSweepSpec(const std::filesystem::path& dir);
+
+struct Shard {
+  std::size_t index = 0, count = 1;  ///< shard K of N, 0 <= K < N
+  std::size_t first(std::size_t plants) const { return plants * index / count; }
+  std::size_t end(std::size_t plants) const { return plants * (index + 1) / count; }
+};
+/// "K/N" with 0 <= K < N; throws std::invalid_argument naming --shard and the reason.
+Shard ParseShard(const std::string& text);
+
+/// Plant k's config with its θ̂(0) seeded by an identification on it (the config's own θ̂(0)
+/// where that is refused). `drawn` gets the drawn values, `identification` "ok" or the reason.
+StudyConfig SweepPlant(const SweepSpec& spec, std::size_t k, std::vector<double>* drawn = nullptr,
+                       std::string* identification = nullptr, std::array<double, 4>* estimate = nullptr);
+
+struct SweepOptions {
+  unsigned threads = 0;   ///< 0: all cores
+  Shard shard;
+  bool progress = true;   ///< a progress line on stderr
+};
+
+/// Runs the plants of `options.shard` and writes DIR (created; files appear whole, by rename).
+/// An unsharded run (1 part) also writes the summary. Returns the plants run.
+std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& options, const std::filesystem::path& dir);
+
+/// Joins the parts of one sweep (same digest, each shard once) into DIR, with the summary.
+/// Throws std::runtime_error naming the part and the reason.
+void MergeSweeps(const std::vector<std::filesystem::path>& parts, const std::filesystem::path& dir);
+
+/// One run of a sweep, replayed from DIR: plant k's config, seed, set and controller.
+RunResult ReplaySweepRun(const std::filesystem::path& dir, std::size_t plant, int set, const std::string& controller,
+                         bool keep_trace);
+
+/// The summary files of a complete sweep directory (summary.csv, claims.csv, sensitivities.csv).
+void SummariseSweep(const std::filesystem::path& dir);
+
+}  // namespace hydroarc

@@ -1,0 +1,344 @@
+#include "hydroarc/bench/sweep.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "hydroarc/bench/config_io.hpp"
+#include "hydroarc/bench/files.hpp"
+#include "hydroarc/bench/identify.hpp"
+#include "hydroarc/reports/sweep.hpp"
+#include "configs_toml.hpp"
+
+namespace hydroarc {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A field of our own CSV: quoted, with no quote or line break inside.
+std::string Quoted(std::string text) {
+  for (char& c : text)
+    if (c == '"' || c == '\n' || c == '\r') c = '\'';
+  return "\"" + text + "\"";
+}
+
+std::string SpecToml(const SweepSpec& s) {
+  return fmt::format(
+      "# hydroarc sweep. Replay a run: hydroarc run --sweep DIR --plant K --set S --controller C\n"
+      "# base.toml is the config every plant starts from, ranges.toml what is drawn.\n"
+      "seed = {}\nplants = {}\ncontrollers = [\"{}\"]\ndigest = \"{}\"\n",
+      s.seed, s.plants, fmt::join(s.controllers, "\", \""), s.digest);
+}
+
+std::string Digest(const SweepSpec& s) {
+  const std::string all = fmt::format("{}\n--\n{}\n--\n{} {} {}", s.base_toml, s.ranges_toml, s.seed, s.plants,
+                                      fmt::join(s.controllers, ","));
+  return fmt::format("{:016x}", Fnv1a(all));
+}
+
+StudyConfig ParseBase(const std::string& text, const std::string& file) {
+  toml::table t;
+  try {
+    t = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(fmt::format("{}: {} (line {})", file, e.description(), e.source().begin.line));
+  }
+  StudyConfig c;
+  ApplyConfigToml(t, file, c);
+  CheckStudyConfig(c, file);
+  return c;
+}
+
+std::string PlantsHeader(const SweepSpec& s) {
+  std::string h = "plant,noise_seed";
+  for (const SweepParameter& p : s.ranges.parameters) h += "," + p.key;
+  return h + ",identification,J_hat_kgm2,Df_hat_Nms_rad,f_hat_Nm,D1n_hat_Nm,note\n";
+}
+constexpr const char* kRunsHeader = "plant,set,controller,mu_rad,max_rad,sigma_rad,rms_rad,mean_e_rad,status,reason\n";
+
+struct PlantRows {
+  std::string plants, runs, error;
+};
+
+PlantRows RunPlant(const SweepSpec& spec, std::size_t k) {
+  PlantRows out;
+  std::vector<double> drawn;
+  std::string identification;
+  std::array<double, 4> est{};
+  const int noise_seed = PlantNoiseSeed(spec.seed, k);
+  StudyConfig c;
+  try {
+    c = SweepPlant(spec, k, &drawn, &identification, &est);
+  } catch (const ConfigError& e) {  // an inconsistent draw: reported, not run
+    out.plants = fmt::format("{},{}", k, noise_seed);
+    for (std::size_t j = 0; j < spec.ranges.parameters.size(); ++j) out.plants += ",nan";
+    out.plants += fmt::format(",invalid,nan,nan,nan,nan,{}\n", Quoted(e.what()));
+    return out;
+  }
+  out.plants = fmt::format("{},{}", k, noise_seed);
+  for (double v : drawn) out.plants += fmt::format(",{}", v);
+  const bool ok = identification == "ok";
+  out.plants += fmt::format(",{},{},{},{},{},{}\n", ok ? "ok" : "refused", est[0], est[1], est[2], est[3],
+                            Quoted(ok ? "" : identification));
+  for (int set = 1; set <= kNumSets; ++set)
+    for (const std::string& name : spec.controllers) {
+      const RunResult r = RunClosedLoop(c, set, name, false);
+      const Metrics& m = r.metrics;
+      out.runs += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", k, set, name, m.mu_rad, m.max_rad, m.sigma_rad, m.rms_rad,
+                              m.mean_e_rad, r.divergence.diverged ? "diverged" : "ok",
+                              Quoted(r.divergence.diverged ? fmt::format("at {:.3f} s: {}", r.divergence.time_s,
+                                                                         r.divergence.reason)
+                                                           : ""));
+    }
+  return out;
+}
+
+class Progress {
+ public:
+  Progress(std::size_t total, bool on) : total_(total), on_(on), tty_(isatty(fileno(stderr)) != 0) {}
+  void Update(std::size_t done) {
+    if (!on_) return;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+    const bool last = done == total_;
+    if (!last && elapsed - printed_ < (tty_ ? 0.5 : 10.0)) return;
+    printed_ = elapsed;
+    const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+    const double left = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
+    fmt::print(stderr, "{}sweep: {} of {} plants, {:.2f} plants/s, {:.0f} s left{}", tty_ ? "\r" : "", done, total_, rate,
+               left, tty_ && !last ? "" : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::size_t total_;
+  bool on_, tty_;
+  Clock::time_point start_ = Clock::now();
+  double printed_ = -1e9;
+};
+
+void WriteWhole(const fs::path& path, const std::string& text) {
+  WriteFileAtomically(path, [&](std::ostream& os) { os << text; });
+}
+
+}  // namespace
+
+const char* DefaultSweepRanges() { return k_sweep_ranges_toml; }
+
+SweepSpec MakeSweepSpec(const StudyConfig& base, const std::string& ranges_toml, const std::string& ranges_file,
+                        std::uint64_t seed, std::size_t plants) {
+  if (plants == 0) throw std::invalid_argument("--plants: a sweep needs at least one plant");
+  if (seed > static_cast<std::uint64_t>(INT64_MAX)) throw std::invalid_argument("--seed: at most 2^63 - 1");
+  SweepSpec s;
+  s.base_toml = ToToml(base, false);
+  s.base = ParseBase(s.base_toml, "base.toml");  // what a replay will read back
+  s.ranges_toml = ranges_toml;
+  s.ranges = ParseSweepRanges(s.ranges_toml, ranges_file);
+  s.seed = seed;
+  s.plants = plants;
+  s.controllers = ControllerNameList();
+  s.digest = Digest(s);
+  return s;
+}
+
+SweepSpec ReadSweepSpec(const fs::path& dir) {
+  const fs::path spec_path = dir / "sweep.toml";
+  toml::table t;
+  try {
+    t = toml::parse_file(spec_path.string());
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(fmt::format("{}: {} (is {} a sweep's directory?)", spec_path.string(), e.description(), dir.string()));
+  }
+  SweepSpec s;
+  const auto seed = t["seed"].value<std::int64_t>();
+  const auto plants = t["plants"].value<std::int64_t>();
+  const auto digest = t["digest"].value<std::string>();
+  const toml::array* controllers = t["controllers"].as_array();
+  if (!seed || *seed < 0) throw ConfigError(fmt::format("{}: key 'seed': missing or negative", spec_path.string()));
+  if (!plants || *plants <= 0) throw ConfigError(fmt::format("{}: key 'plants': missing or not positive", spec_path.string()));
+  if (!digest) throw ConfigError(fmt::format("{}: key 'digest': missing", spec_path.string()));
+  if (!controllers) throw ConfigError(fmt::format("{}: key 'controllers': missing", spec_path.string()));
+  for (const auto& c : *controllers) s.controllers.push_back(c.value_or(std::string()));
+  s.seed = static_cast<std::uint64_t>(*seed);
+  s.plants = static_cast<std::size_t>(*plants);
+  s.base_toml = ReadTextFile(dir / "base.toml");
+  s.base = ParseBase(s.base_toml, (dir / "base.toml").string());
+  s.ranges_toml = ReadTextFile(dir / "ranges.toml");
+  s.ranges = ParseSweepRanges(s.ranges_toml, (dir / "ranges.toml").string());
+  s.digest = Digest(s);
+  if (s.digest != *digest)
+    throw ConfigError(fmt::format("{}: key 'digest': {} does not match base.toml, ranges.toml and the keys ({}): the "
+                                  "directory was edited",
+                                  spec_path.string(), *digest, s.digest));
+  for (const std::string& c : s.controllers)
+    if (!FindController(c))
+      throw ConfigError(fmt::format("{}: key 'controllers': '{}' is not a registered controller (known: {})",
+                                    spec_path.string(), c, ControllerNames()));
+  return s;
+}
+
+Shard ParseShard(const std::string& text) {
+  const auto slash = text.find('/');
+  Shard s;
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no '/'");
+    std::size_t used = 0;
+    const long long k = std::stoll(text.substr(0, slash), &used);
+    if (used != slash) throw std::invalid_argument("K");
+    const std::string n_text = text.substr(slash + 1);
+    const long long n = std::stoll(n_text, &used);
+    if (used != n_text.size()) throw std::invalid_argument("N");
+    if (k < 0 || n <= 0) throw std::out_of_range("sign");
+    s.index = static_cast<std::size_t>(k);
+    s.count = static_cast<std::size_t>(n);
+  } catch (const std::exception&) {
+    throw std::invalid_argument(fmt::format("--shard: '{}' is not K/N with integers 0 <= K < N", text));
+  }
+  if (s.index >= s.count)
+    throw std::invalid_argument(fmt::format("--shard: '{}': K = {} must be below N = {} (shards are numbered from 0)", text,
+                                            s.index, s.count));
+  return s;
+}
+
+StudyConfig SweepPlant(const SweepSpec& spec, std::size_t k, std::vector<double>* drawn, std::string* identification,
+                       std::array<double, 4>* estimate) {
+  StudyConfig c = DrawPlant(spec.base, spec.ranges, spec.seed, k, drawn);
+  const Seed seed = SeedFromIdentification(c, std::nullopt, "ols", Fits::kSeedOnly);
+  c.controllers.arc.theta0 = seed.theta0;
+  if (identification) *identification = seed.identified ? "ok" : seed.refused;
+  if (estimate) {
+    const double nan = std::nan("");
+    *estimate = seed.identified ? std::array<double, 4>{seed.identified->ols.J, seed.identified->ols.D,
+                                                        seed.identified->ols.f, seed.identified->ols.offset_Nm}
+                                : std::array<double, 4>{nan, nan, nan, nan};
+  }
+  return c;
+}
+
+std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::path& dir) {
+  const std::size_t first = o.shard.first(spec.plants), end = o.shard.end(spec.plants);
+  fs::create_directories(dir);
+  for (const char* stale : {"summary.csv", "claims.csv", "sensitivities.csv", "shard.toml"}) fs::remove(dir / stale);
+  WriteWhole(dir / "sweep.toml", SpecToml(spec));
+  WriteWhole(dir / "base.toml", spec.base_toml);
+  WriteWhole(dir / "ranges.toml", spec.ranges_toml);
+  const fs::path plants_tmp = dir / "plants.csv.partial", runs_tmp = dir / "runs.csv.partial";
+  std::ofstream plants(plants_tmp), runs(runs_tmp);
+  plants << PlantsHeader(spec);
+  runs << kRunsHeader;
+  const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t block = 4 * static_cast<std::size_t>(threads);  // rows in memory: a few plants' worth
+  Progress progress(end - first, o.progress);
+  for (std::size_t b = first; b < end; b += block) {
+    const std::size_t n = std::min(block, end - b);
+    std::vector<PlantRows> rows(n);
+    ParallelFor(n, threads, [&](std::size_t i) {
+      try {
+        rows[i] = RunPlant(spec, b + i);
+      } catch (const std::exception& e) {  // a thread must not throw; the error ends the sweep below
+        rows[i].error = fmt::format("plant {}: {}", b + i, e.what());
+      }
+    });
+    for (const PlantRows& r : rows) {
+      if (!r.error.empty()) {
+        plants.close();
+        runs.close();
+        fs::remove(plants_tmp);
+        fs::remove(runs_tmp);
+        throw std::runtime_error(r.error);
+      }
+      plants << r.plants;
+      runs << r.runs;
+    }
+    if (!plants || !runs) throw std::runtime_error(fmt::format("{}: write failed", dir.string()));
+    progress.Update(b + n - first);
+  }
+  plants.close();
+  runs.close();
+  fs::rename(plants_tmp, dir / "plants.csv");
+  fs::rename(runs_tmp, dir / "runs.csv");
+  if (o.shard.count > 1)
+    WriteWhole(dir / "shard.toml", fmt::format("# part of the sweep in sweep.toml: plants [{}, {})\nindex = {}\ncount = {}\n",
+                                               first, end, o.shard.index, o.shard.count));
+  else
+    SummariseSweep(dir);
+  return end - first;
+}
+
+void SummariseSweep(const fs::path& dir) {
+  const reports::SweepData d = reports::ReadSweep(dir);
+  reports::WriteSweepSummary(reports::Summarise(d), dir);
+}
+
+void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
+  if (parts.empty()) throw std::invalid_argument("sweep-merge: no part given");
+  std::string spec_text;
+  std::size_t count = 0;
+  std::vector<fs::path> by_index;
+  for (const fs::path& p : parts) {
+    if (fs::exists(dir) && fs::exists(p) && fs::equivalent(p, dir))
+      throw std::invalid_argument(fmt::format("sweep-merge: --out {} is one of the parts", dir.string()));
+    const SweepSpec spec = ReadSweepSpec(p);  // checks the part's own digest
+    const std::string text = ReadTextFile(p / "sweep.toml");
+    if (spec_text.empty()) spec_text = text;
+    else if (text != spec_text)
+      throw std::runtime_error(fmt::format("sweep-merge: {} is a part of another sweep (sweep.toml differs from {}'s: seed, "
+                                           "plants, controllers or the ranges/config digest)",
+                                           p.string(), parts.front().string()));
+    if (!fs::exists(p / "shard.toml"))
+      throw std::runtime_error(fmt::format("sweep-merge: {} has no shard.toml: not a part (a whole sweep, or unfinished)",
+                                           p.string()));
+    const toml::table shard = toml::parse_file((p / "shard.toml").string());
+    const auto index = shard["index"].value<std::int64_t>(), n = shard["count"].value<std::int64_t>();
+    if (!index || !n || *index < 0 || *n <= 0 || *index >= *n)
+      throw std::runtime_error(fmt::format("sweep-merge: {}: keys 'index', 'count' missing or out of range", (p / "shard.toml").string()));
+    if (count == 0) count = static_cast<std::size_t>(*n), by_index.resize(count);
+    if (static_cast<std::size_t>(*n) != count)
+      throw std::runtime_error(fmt::format("sweep-merge: {} is shard {} of {}, the others of {}", p.string(), *index, *n, count));
+    if (!by_index[static_cast<std::size_t>(*index)].empty())
+      throw std::runtime_error(fmt::format("sweep-merge: shard {} given twice ({} and {})", *index,
+                                           by_index[static_cast<std::size_t>(*index)].string(), p.string()));
+    for (const char* f : {"plants.csv", "runs.csv"})
+      if (!fs::exists(p / f)) throw std::runtime_error(fmt::format("sweep-merge: {} has no {} (unfinished?)", p.string(), f));
+    by_index[static_cast<std::size_t>(*index)] = p;
+  }
+  for (std::size_t i = 0; i < count; ++i)
+    if (by_index[i].empty()) throw std::runtime_error(fmt::format("sweep-merge: shard {} of {} is missing", i, count));
+  fs::create_directories(dir);
+  for (const char* f : {"sweep.toml", "base.toml", "ranges.toml"}) WriteWhole(dir / f, ReadTextFile(by_index.front() / f));
+  for (const char* f : {"plants.csv", "runs.csv"}) {
+    WriteFileAtomically(dir / f, [&](std::ostream& os) {
+      for (std::size_t i = 0; i < count; ++i) {
+        std::ifstream in(by_index[i] / f);
+        std::string line;
+        for (bool header = true; std::getline(in, line); header = false)
+          if (!header || i == 0) os << line << '\n';
+      }
+    });
+  }
+  fs::remove(dir / "shard.toml");
+  SummariseSweep(dir);
+}
+
+RunResult ReplaySweepRun(const fs::path& dir, std::size_t plant, int set, const std::string& controller, bool keep_trace) {
+  const SweepSpec spec = ReadSweepSpec(dir);
+  if (plant >= spec.plants)
+    throw std::invalid_argument(fmt::format("--plant: {} is not below the sweep's {} plants", plant, spec.plants));
+  if (std::find(spec.controllers.begin(), spec.controllers.end(), controller) == spec.controllers.end())
+    throw std::invalid_argument(fmt::format("--controller: '{}' was not in the sweep (it ran: {})", controller,
+                                            fmt::join(spec.controllers, ", ")));
+  return RunClosedLoop(SweepPlant(spec, plant), set, controller, keep_trace);
+}
+
+}  // namespace hydroarc

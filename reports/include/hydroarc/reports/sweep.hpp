@@ -1,0 +1,88 @@
+#pragma once
+// A sweep over a population of plants as the reports see it: plants.csv (what each plant
+// drew) and runs.csv (every controller on every set of every plant), read back, and what
+// they say across the population: quantiles of μ and M, divergence rates, each claim's pass
+// rate with a 95% Wilson interval, which drawn parameter drives each controller's M
+// (Spearman), the worst plant of each controller. Nothing here knows how a run was simulated.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hydroarc/reports/report.hpp"
+
+namespace hydroarc::reports {
+
+struct SweepRun {
+  std::uint64_t plant = 0;
+  int set = 0;
+  std::string controller, status, reason;
+  double mu = 0, max = 0, sigma = 0, rms = 0, mean_e = 0;
+};
+
+struct SweepData {
+  std::filesystem::path dir;
+  std::vector<std::string> parameters;       ///< the drawn keys, in plants.csv's order
+  std::vector<std::uint64_t> plants;         ///< plant ids, in file order
+  std::vector<std::vector<double>> drawn;    ///< drawn[i][j]: plant i's value of parameter j
+  std::vector<std::string> identification;   ///< per plant: "ok" or "refused"
+  std::vector<SweepRun> runs;                ///< plant-major, then set, then controller
+  std::vector<std::string> controllers;      ///< in first-appearance order
+};
+
+/// Reads DIR/plants.csv and DIR/runs.csv; throws std::runtime_error naming file and line.
+SweepData ReadSweep(const std::filesystem::path& dir);
+
+struct Quantiles {
+  double p05 = 0, p50 = 0, p95 = 0;
+};
+struct SweepCell {  ///< one controller on one set, over the plants
+  std::string controller;
+  int set = 0;
+  std::size_t runs = 0, diverged = 0;
+  Quantiles mu, max;  ///< over the runs that did not diverge
+};
+struct ClaimRate {
+  std::string id, text;
+  std::size_t passed = 0, plants = 0;
+  double lo = 0, hi = 0;  ///< 95% Wilson interval of the pass rate
+};
+struct Sensitivity {
+  std::string controller, parameter;
+  double rho = 0;  ///< Spearman rank correlation of the drawn value with M (max over the sets)
+};
+struct WorstPlant {
+  std::string controller;
+  std::uint64_t plant = 0;
+  int set = 0;
+  double max = 0;
+  std::string status;
+};
+struct SweepSummary {
+  std::size_t plants = 0;
+  std::vector<SweepCell> cells;             ///< controller-major, then set
+  std::vector<ClaimRate> claims;            ///< the claims metrics decide (EvaluateMetricClaims)
+  std::vector<Sensitivity> sensitivities;   ///< per controller, by |ρ| descending
+  std::vector<WorstPlant> worst;            ///< per controller
+};
+
+SweepSummary Summarise(const SweepData& data);
+
+/// Linear-interpolation quantile (type 7) of `v`, q in [0, 1]; `v` is sorted in place.
+double Quantile(std::vector<double>& v, double q);
+/// Spearman's ρ with average ranks for ties; 0 if either side is constant.
+double Spearman(const std::vector<double>& x, const std::vector<double>& y);
+/// The 95% Wilson score interval of `passed` of `n`.
+std::pair<double, double> Wilson(std::size_t passed, std::size_t n);
+
+/// summary.csv, claims.csv and sensitivities.csv of a sweep directory, written atomically.
+void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir);
+
+/// The report's "Across N plants" section, with its figures (M per controller and set as box
+/// plots, the claims' pass rates, the sensitivities) drawn into `figures_dir`.
+/// `replay` is the command prefix that replays one run, e.g. "hydroarc run --sweep results/sweep".
+std::string SweepSection(const SweepData& data, const SweepSummary& s, const std::filesystem::path& figures_dir,
+                         const std::string& replay);
+
+}  // namespace hydroarc::reports

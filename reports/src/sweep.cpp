@@ -1,0 +1,378 @@
+#include "hydroarc/reports/sweep.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "hydroarc/reports/claims.hpp"
+#include "hydroarc/reports/figures.hpp"
+
+namespace hydroarc::reports {
+
+namespace {
+
+constexpr int kSets = 4;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct CsvFile {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t Column(const std::string& name, const std::filesystem::path& path) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw std::runtime_error(fmt::format("{}: no column '{}'", path.string(), name));
+    return static_cast<std::size_t>(it - header.begin());
+  }
+};
+
+CsvFile ReadCsv(const std::filesystem::path& path) {
+  std::ifstream is(path);
+  if (!is) throw std::runtime_error(fmt::format("{}: cannot open", path.string()));
+  CsvFile f;
+  std::string line;
+  if (!std::getline(is, line)) throw std::runtime_error(fmt::format("{}: empty", path.string()));
+  f.header = SplitCsv(line);
+  for (int n = 2; std::getline(is, line); ++n) {
+    f.rows.push_back(SplitCsv(line));
+    if (f.rows.back().size() != f.header.size())
+      throw std::runtime_error(fmt::format("{}: line {}: {} fields, the header {}", path.string(), n,
+                                           f.rows.back().size(), f.header.size()));
+  }
+  return f;
+}
+
+double Number(const std::string& s, const std::filesystem::path& path, std::size_t row) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used == s.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw std::runtime_error(fmt::format("{}: line {}: '{}' is not a number", path.string(), row + 2, s));
+}
+
+// Average ranks (1-based) of v, ties sharing their mean rank; +inf ranks last.
+std::vector<double> Ranks(const std::vector<double>& v) {
+  std::vector<std::size_t> order(v.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i;
+    while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+    for (std::size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * static_cast<double>(i + j) + 1.0;
+    i = j + 1;
+  }
+  return r;
+}
+
+}  // namespace
+
+double Quantile(std::vector<double>& v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double h = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(h));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+double Spearman(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::vector<double> rx = Ranks(x), ry = Ranks(y);
+  const double n = static_cast<double>(x.size());
+  const double mean = (n + 1) / 2;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxy += (rx[i] - mean) * (ry[i] - mean);
+    sxx += (rx[i] - mean) * (rx[i] - mean);
+    syy += (ry[i] - mean) * (ry[i] - mean);
+  }
+  return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
+}
+
+std::pair<double, double> Wilson(std::size_t passed, std::size_t n) {
+  if (n == 0) return {0.0, 1.0};
+  constexpr double z = 1.959963984540054;
+  const double N = static_cast<double>(n), p = static_cast<double>(passed) / N;
+  const double denom = 1 + z * z / N;
+  const double centre = (p + z * z / (2 * N)) / denom;
+  const double half = z * std::sqrt(p * (1 - p) / N + z * z / (4 * N * N)) / denom;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+SweepData ReadSweep(const std::filesystem::path& dir) {
+  SweepData d;
+  d.dir = dir;
+  const auto plants_path = dir / "plants.csv", runs_path = dir / "runs.csv";
+  const CsvFile plants = ReadCsv(plants_path);
+  if (plants.header.size() < 3 || plants.header[0] != "plant" || plants.header[1] != "noise_seed")
+    throw std::runtime_error(fmt::format("{}: not a hydroarc sweep's plants file", plants_path.string()));
+  const std::size_t id_col = plants.Column("identification", plants_path);
+  d.parameters.assign(plants.header.begin() + 2, plants.header.begin() + static_cast<std::ptrdiff_t>(id_col));
+  std::map<std::uint64_t, std::size_t> index;
+  for (std::size_t i = 0; i < plants.rows.size(); ++i) {
+    const auto& r = plants.rows[i];
+    const auto id = static_cast<std::uint64_t>(Number(r[0], plants_path, i));
+    index[id] = d.plants.size();
+    d.plants.push_back(id);
+    std::vector<double> values;
+    for (std::size_t j = 2; j < id_col; ++j) values.push_back(Number(r[j], plants_path, i));
+    d.drawn.push_back(std::move(values));
+    d.identification.push_back(r[id_col]);
+  }
+  const CsvFile runs = ReadCsv(runs_path);
+  const std::size_t c_plant = runs.Column("plant", runs_path), c_set = runs.Column("set", runs_path),
+                    c_ctrl = runs.Column("controller", runs_path), c_mu = runs.Column("mu_rad", runs_path),
+                    c_max = runs.Column("max_rad", runs_path), c_sigma = runs.Column("sigma_rad", runs_path),
+                    c_rms = runs.Column("rms_rad", runs_path), c_mean = runs.Column("mean_e_rad", runs_path),
+                    c_status = runs.Column("status", runs_path), c_reason = runs.Column("reason", runs_path);
+  for (std::size_t i = 0; i < runs.rows.size(); ++i) {
+    const auto& r = runs.rows[i];
+    SweepRun run;
+    run.plant = static_cast<std::uint64_t>(Number(r[c_plant], runs_path, i));
+    if (!index.count(run.plant))
+      throw std::runtime_error(fmt::format("{}: line {}: plant {} is not in plants.csv", runs_path.string(), i + 2, run.plant));
+    run.set = static_cast<int>(Number(r[c_set], runs_path, i));
+    run.controller = r[c_ctrl];
+    run.mu = Number(r[c_mu], runs_path, i);
+    run.max = Number(r[c_max], runs_path, i);
+    run.sigma = Number(r[c_sigma], runs_path, i);
+    run.rms = Number(r[c_rms], runs_path, i);
+    run.mean_e = Number(r[c_mean], runs_path, i);
+    run.status = r[c_status];
+    run.reason = r[c_reason];
+    if (std::find(d.controllers.begin(), d.controllers.end(), run.controller) == d.controllers.end())
+      d.controllers.push_back(run.controller);
+    d.runs.push_back(std::move(run));
+  }
+  return d;
+}
+
+SweepSummary Summarise(const SweepData& d) {
+  SweepSummary s;
+  s.plants = d.plants.size();
+  std::map<std::uint64_t, std::size_t> index;
+  for (std::size_t i = 0; i < d.plants.size(); ++i) index[d.plants[i]] = i;
+
+  for (const std::string& c : d.controllers)
+    for (int set = 1; set <= kSets; ++set) {
+      SweepCell cell;
+      cell.controller = c;
+      cell.set = set;
+      std::vector<double> mu, max;
+      for (const SweepRun& r : d.runs) {
+        if (r.controller != c || r.set != set) continue;
+        ++cell.runs;
+        if (r.status != "ok") ++cell.diverged;
+        else mu.push_back(r.mu), max.push_back(r.max);
+      }
+      cell.mu = {Quantile(mu, 0.05), Quantile(mu, 0.5), Quantile(mu, 0.95)};
+      cell.max = {Quantile(max, 0.05), Quantile(max, 0.5), Quantile(max, 0.95)};
+      s.cells.push_back(cell);
+    }
+
+  // Claims, plant by plant, from its 16 rows as a study's metrics.
+  std::vector<StudyData> per_plant(d.plants.size());
+  for (auto& p : per_plant) p.controllers = d.controllers;
+  for (const SweepRun& r : d.runs)
+    per_plant[index.at(r.plant)].metrics.push_back({r.set, "", "", r.controller, r.status, r.mu, r.max, r.sigma, r.rms, r.mean_e});
+  for (std::size_t i = 0; i < per_plant.size(); ++i) {
+    std::vector<Claim> claims;
+    try {
+      claims = EvaluateMetricClaims(per_plant[i]);
+    } catch (const std::runtime_error& e) {  // a plant without its runs (an inconsistent draw)
+      continue;
+    }
+    if (s.claims.empty())
+      for (const Claim& c : claims) s.claims.push_back({c.id, c.text});
+    for (std::size_t k = 0; k < claims.size(); ++k) {
+      ++s.claims[k].plants;
+      s.claims[k].passed += claims[k].pass;
+    }
+  }
+  for (ClaimRate& c : s.claims) std::tie(c.lo, c.hi) = Wilson(c.passed, c.plants);
+
+  // Each controller's M over the sets per plant (a diverged run counts as the largest).
+  for (const std::string& c : d.controllers) {
+    std::vector<double> worst_M(d.plants.size(), 0.0);
+    std::vector<int> worst_set(d.plants.size(), 1);
+    std::vector<std::string> status(d.plants.size(), "ok");
+    for (const SweepRun& r : d.runs) {
+      if (r.controller != c) continue;
+      const std::size_t i = index.at(r.plant);
+      const double m = r.status == "ok" ? r.max : kInf;
+      if (m > worst_M[i]) worst_M[i] = m, worst_set[i] = r.set, status[i] = r.status;
+    }
+    for (std::size_t j = 0; j < d.parameters.size(); ++j) {
+      std::vector<double> x(d.plants.size());
+      for (std::size_t i = 0; i < d.plants.size(); ++i) x[i] = d.drawn[i][j];
+      s.sensitivities.push_back({c, d.parameters[j], Spearman(x, worst_M)});
+    }
+    if (!d.plants.empty()) {
+      const auto i = static_cast<std::size_t>(std::max_element(worst_M.begin(), worst_M.end()) - worst_M.begin());
+      s.worst.push_back({c, d.plants[i], worst_set[i], worst_M[i], status[i]});
+    }
+  }
+  std::stable_sort(s.sensitivities.begin(), s.sensitivities.end(), [&](const Sensitivity& a, const Sensitivity& b) {
+    const auto ca = std::find(d.controllers.begin(), d.controllers.end(), a.controller);
+    const auto cb = std::find(d.controllers.begin(), d.controllers.end(), b.controller);
+    return ca != cb ? ca < cb : std::abs(a.rho) > std::abs(b.rho);
+  });
+  return s;
+}
+
+namespace {
+void WriteAtomically(const std::filesystem::path& path, const std::string& text) {
+  const auto tmp = std::filesystem::path(path.string() + ".tmp");
+  {
+    std::ofstream os(tmp);
+    os << text;
+    if (!os) throw std::runtime_error(fmt::format("{}: write failed", path.string()));
+  }
+  std::filesystem::rename(tmp, path);
+}
+}  // namespace
+
+void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir) {
+  std::string summary =
+      "controller,set,runs,diverged,divergence_rate,mu_p05_rad,mu_p50_rad,mu_p95_rad,max_p05_rad,max_p50_rad,max_p95_rad\n";
+  for (const SweepCell& c : s.cells)
+    summary += fmt::format("{},{},{},{},{:.6g},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}\n", c.controller, c.set, c.runs,
+                           c.diverged, c.runs ? static_cast<double>(c.diverged) / static_cast<double>(c.runs) : 0.0,
+                           c.mu.p05, c.mu.p50, c.mu.p95, c.max.p05, c.max.p50, c.max.p95);
+  std::string claims = "claim,passed,plants,rate,wilson95_lo,wilson95_hi,text\n";
+  for (const ClaimRate& c : s.claims)
+    claims += fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},\"{}\"\n", c.id, c.passed, c.plants,
+                          c.plants ? static_cast<double>(c.passed) / static_cast<double>(c.plants) : 0.0, c.lo, c.hi, c.text);
+  std::string sens = "controller,parameter,spearman_rho_M\n";
+  for (const Sensitivity& c : s.sensitivities) sens += fmt::format("{},{},{:.6f}\n", c.controller, c.parameter, c.rho);
+  WriteAtomically(dir / "summary.csv", summary);
+  WriteAtomically(dir / "claims.csv", claims);
+  WriteAtomically(dir / "sensitivities.csv", sens);
+}
+
+namespace {
+const char* kColors[] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+const char* Colour(std::size_t i) { return kColors[i % (sizeof kColors / sizeof *kColors)]; }
+std::string Sci(double v) { return std::isfinite(v) ? fmt::format("{:.2e}", v) : "diverged"; }
+}  // namespace
+
+std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::filesystem::path& figures_dir,
+                         const std::string& replay) {
+  std::string md;
+  std::size_t refused = 0;
+  for (const auto& id : d.identification) refused += id != "ok";
+  md += fmt::format(
+      "{} plants, each drawn from the ranges of {} parameters (`{}/ranges.toml`, each range with its source), each "
+      "through the whole pipeline: identification on that plant, its seed, every controller on Sets 1-4. The "
+      "controllers' model and gains stay nominal, as on a fleet of machines; no plant is retuned for. "
+      "Identification refused on {} plants (those start from the config's θ̂(0)). Files: `plants.csv` (every drawn "
+      "value), `runs.csv` (every run), `summary.csv`, `claims.csv`, `sensitivities.csv`.\n\n",
+      s.plants, d.parameters.size(), d.dir.string(), refused);
+
+  Table t;
+  t.header = {"controller", "set", "M median [5%, 95%] (rad)", "μ median [5%, 95%] (rad)", "diverged"};
+  for (const SweepCell& c : s.cells)
+    t.rows.push_back({ControllerLabel(c.controller), fmt::format("{}", c.set),
+                      fmt::format("{} [{}, {}]", Sci(c.max.p50), Sci(c.max.p05), Sci(c.max.p95)),
+                      fmt::format("{} [{}, {}]", Sci(c.mu.p50), Sci(c.mu.p05), Sci(c.mu.p95)),
+                      fmt::format("{} of {}", c.diverged, c.runs)});
+  md += MarkdownTable(t) + "\n";
+
+  md += "Each claim that metrics decide, per plant (claims 2, 5, 6 and θ need the traces, which a sweep does not keep):\n\n";
+  Table ct;
+  ct.header = {"claim", "the paper says", "holds on", "pass rate [95% Wilson]"};
+  for (const ClaimRate& c : s.claims)
+    ct.rows.push_back({c.id, c.text, fmt::format("{} of {}", c.passed, c.plants),
+                       fmt::format("{:.0f}% [{:.0f}%, {:.0f}%]", c.plants ? 100.0 * c.passed / c.plants : 0.0, 100 * c.lo,
+                                   100 * c.hi)});
+  md += MarkdownTable(ct) + "\n";
+
+  md += "What drives each controller's M (max over the sets; Spearman's ρ with each drawn value, the three largest |ρ|), "
+        "and its worst plant:\n\n";
+  Table st;
+  st.header = {"controller", "largest |ρ|", "worst plant", "replay"};
+  for (const WorstPlant& w : s.worst) {
+    std::string top;
+    int n = 0;
+    for (const Sensitivity& x : s.sensitivities)
+      if (x.controller == w.controller && n++ < 3) top += fmt::format("{}`{}` {:+.2f}", top.empty() ? "" : ", ", x.parameter, x.rho);
+    st.rows.push_back({ControllerLabel(w.controller), top,
+                       fmt::format("plant {}, Set {}: M = {}{}", w.plant, w.set, Sci(w.max),
+                                   w.status == "ok" ? "" : " (" + w.status + ")"),
+                       fmt::format("`{} --plant {} --set {} --controller {}`", replay, w.plant, w.set, w.controller)});
+  }
+  md += MarkdownTable(st) + "\n";
+
+  // Figure: M per controller and set as box plots (5-25-50-75-95%), log scale.
+  std::string csv = "x,p05,p25,p50,p75,p95,controller,set\n";
+  std::string script = "set logscale y\nset ylabel 'max |e|  M (rad)'\nset boxwidth 0.6\nset style fill solid 0.5\n"
+                       "set title 'M across the plants: 5-25-50-75-95%'\nset xtics (";
+  const std::size_t nc = d.controllers.size();
+  for (int set = 1; set <= kSets; ++set)
+    script += fmt::format("{}'Set {}' {}", set > 1 ? ", " : "", set, (set - 1) * (nc + 1) + (nc - 1) / 2.0 + 1);
+  script += ")\nplot ";
+  for (std::size_t ci = 0; ci < nc; ++ci) {
+    for (int set = 1; set <= kSets; ++set) {
+      std::vector<double> m;
+      for (const SweepRun& r : d.runs)
+        if (r.controller == d.controllers[ci] && r.set == set && r.status == "ok") m.push_back(r.max);
+      if (m.empty()) continue;
+      const double p05 = Quantile(m, 0.05), p25 = Quantile(m, 0.25), p50 = Quantile(m, 0.5), p75 = Quantile(m, 0.75),
+                   p95 = Quantile(m, 0.95);
+      csv += fmt::format("{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{}\n", (set - 1) * (nc + 1) + ci + 1, p05, p25, p50,
+                         p75, p95, d.controllers[ci], set);
+    }
+    script += fmt::format(
+        "{}'sweep_max_box.csv' using ($7 eq '{}' ? $1 : NaN):3:2:6:5 with candlesticks whiskerbars lc rgb '{}' title '{}', "
+        "'' using ($7 eq '{}' ? $1 : NaN):4:4:4:4 with candlesticks lc rgb 'black' notitle",
+        ci ? ", " : "", d.controllers[ci], Colour(ci), ControllerLabel(d.controllers[ci]), d.controllers[ci]);
+  }
+  Plot(figures_dir, "sweep_max_box", csv, script + "\n");
+
+  // Figure: claims' pass rates with their Wilson intervals.
+  std::string ccsv = "i,rate,lo,hi,claim\n";
+  std::string xt;
+  for (std::size_t i = 0; i < s.claims.size(); ++i) {
+    const ClaimRate& c = s.claims[i];
+    ccsv += fmt::format("{},{:.6f},{:.6f},{:.6f},{}\n", i, c.plants ? 100.0 * c.passed / c.plants : 0.0, 100 * c.lo,
+                        100 * c.hi, c.id);
+    xt += fmt::format("{}'claim {}' {}", i ? ", " : "", c.id, i);
+  }
+  Plot(figures_dir, "sweep_claims", ccsv,
+       fmt::format("set yrange [0:105]\nset ylabel 'plants on which it holds (%)'\nset xrange [-0.6:{}]\nset xtics ({})\n"
+                   "set boxwidth 0.6\nset style fill solid 0.5\nset title 'Claims across {} plants, 95% Wilson intervals'\n"
+                   "plot 'sweep_claims.csv' using 1:2 with boxes lc rgb '#1f77b4' notitle, '' using 1:2:3:4 with "
+                   "yerrorbars lc rgb 'black' pt 0 notitle\n",
+                   static_cast<double>(s.claims.size()) - 0.4, xt, s.plants));
+
+  // Figure: sensitivities, ρ of every parameter for every controller.
+  std::string scsv = "parameter";
+  for (const auto& c : d.controllers) scsv += "," + ControllerLabel(c);
+  scsv += "\n";
+  for (const std::string& p : d.parameters) {
+    scsv += p.substr(p.find('.') + 1);  // "plant." is every key's
+    for (const auto& c : d.controllers)
+      for (const Sensitivity& x : s.sensitivities)
+        if (x.controller == c && x.parameter == p) scsv += fmt::format(",{:.4f}", x.rho);
+    scsv += "\n";
+  }
+  std::string plot = "set style data histogram\nset style histogram clustered gap 1\nset style fill solid 0.7\n"
+                     "set yrange [-1:1]\nset ylabel \"Spearman rho with M (max over the sets)\"\nset xtics rotate by -40 "
+                     "left font ',8'\nset bmargin 12\nset title 'What drives M across the plants'\nplot ";
+  for (std::size_t ci = 0; ci < nc; ++ci)
+    plot += fmt::format("{}'sweep_sensitivity.csv' using {}:xtic(1) lc rgb '{}' title columnhead", ci ? ", " : "", ci + 2,
+                        Colour(ci));
+  Plot(figures_dir, "sweep_sensitivity", scsv, plot + "\n");
+
+  md += "![M across the plants](figures/sweep_max_box.png)\n\n![The claims' pass rates](figures/sweep_claims.png)\n\n"
+        "![What drives M](figures/sweep_sensitivity.png)\n\n";
+  return md;
+}
+
+}  // namespace hydroarc::reports
