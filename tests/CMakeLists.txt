@@ -57,7 +57,29 @@ add_test(NAME cli_identification_fallback_runs COMMAND ${cli} run --set 1 --cont
 add_test(NAME cli_simulate_bad_csv COMMAND ${cli} simulate --input ${data}/bad_volts.csv --out ${CMAKE_CURRENT_BINARY_DIR}/never.csv)
 set_tests_properties(cli_simulate_bad_csv PROPERTIES PASS_REGULAR_EXPRESSION "bad_volts.csv: line 3: expected two numbers")
 
+# A sweep refuses bad input before it writes anything.
+foreach(bad IN ITEMS
+    "unknown_parameter|key 'plant.valve.natural_frequency_hz': no such parameter in the config"
+    "inverted_bounds|key 'plant.valve.natural_frequency_Hz': inverted bounds: min 100 > max 50"
+    "negative_log_bound|key 'plant.cylinder.leakage_m3_s_Pa': a log-uniform range needs min > 0")
+  string(REPLACE "|" ";" parts "${bad}")
+  list(GET parts 0 name)
+  list(GET parts 1 message)
+  add_test(NAME cli_sweep_${name} COMMAND ${cli} sweep --plants 2 --ranges ${data}/sweep_${name}.toml
+    --out ${CMAKE_CURRENT_BINARY_DIR}/never_sweep)
+  set_tests_properties(cli_sweep_${name} PROPERTIES PASS_REGULAR_EXPRESSION "sweep_${name}.toml: ${message}")
+  add_test(NAME cli_sweep_${name}_exit_code COMMAND ${cli} sweep --plants 2 --ranges ${data}/sweep_${name}.toml
+    --out ${CMAKE_CURRENT_BINARY_DIR}/never_sweep)
+  set_tests_properties(cli_sweep_${name}_exit_code PROPERTIES WILL_FAIL TRUE)
+endforeach()
+add_test(NAME cli_sweep_shard_out_of_range COMMAND ${cli} sweep --plants 4 --shard 4/4 --out ${CMAKE_CURRENT_BINARY_DIR}/never_sweep)
+set_tests_properties(cli_sweep_shard_out_of_range PROPERTIES PASS_REGULAR_EXPRESSION "--shard: '4/4': K = 4 must be below N = 4")
+add_test(NAME cli_sweep_wrote_nothing COMMAND ${CMAKE_COMMAND} -E rm -r ${CMAKE_CURRENT_BINARY_DIR}/never_sweep)
+set_tests_properties(cli_sweep_wrote_nothing PROPERTIES WILL_FAIL TRUE DEPENDS
+  "cli_sweep_unknown_parameter;cli_sweep_inverted_bounds;cli_sweep_negative_log_bound;cli_sweep_shard_out_of_range")
+
 hydroarc_test(test_study hydroarc_bench)
+hydroarc_test(test_sweep hydroarc_bench hydroarc_reports)
 hydroarc_test(test_no_allocation hydroarc_bench)
 
 # The whole pipeline of `make reproduce`, with the claims check: a change that breaks one of
