@@ -150,6 +150,8 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   reproduce->add_option("--config", config_path, "TOML config")->check(CLI::ExistingFile);
   reproduce->add_option("--threads", threads, "worker threads (0: all cores)");
   reproduce->add_flag("--check", check, "exit non-zero when a gating claim of the paper fails");
+  std::size_t reproduce_plants = 64;
+  reproduce->add_option("--sweep-plants", reproduce_plants, "plants of the report's sweep (0: none)");
 
   try {
     app.parse(argc, argv);
@@ -158,7 +160,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   }
 
   try {
-    if (reproduce->parsed()) return Reproduce(config_path, reproduce_out, check, threads);
+    if (reproduce->parsed()) return Reproduce(config_path, reproduce_out, check, threads, reproduce_plants);
     if (sweep->parsed()) {
       const Shard shard = ParseShard(shard_text);  // all input checked before anything is written
       const StudyConfig base = LoadStudyConfig(config_path);

@@ -18,6 +18,7 @@
 #include "hydroarc/plant/posture.hpp"
 #include "hydroarc/reports/report.hpp"
 #include "configs_toml.hpp"
+#include "hydroarc/bench/sweep.hpp"
 
 #ifndef HYDROARC_COMMIT
 #define HYDROARC_COMMIT "unknown"
@@ -265,14 +266,15 @@ std::vector<std::string> Differences(const StudyConfig& c) {
 
 }  // namespace
 
-int Reproduce(const std::string& config_path, const std::filesystem::path& out, bool check, unsigned threads) {
+int Reproduce(const std::string& config_path, const std::filesystem::path& out, bool check, unsigned threads,
+              std::size_t sweep_plants) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   StudyConfig cfg = LoadStudyConfig(config_path);
   const std::string profile = cfg.plant.profile;
 
-  fmt::print("[1/6] identification on the emulated plant ({} profile, Posture B) ...\n", profile);
+  fmt::print("[1/7] identification on the emulated plant ({} profile, Posture B) ...\n", profile);
   const Seed seed = SeedFromIdentification(cfg);
   if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
   const StudyConfig as_given = cfg;  // the config's own θ̂(0), for the seed table
@@ -315,7 +317,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
                 "ideal, first study's gains", out / "study_ideal_first", "first", false, all_bounds}},
   };
   for (std::size_t k = 0; k < plan.size(); ++k) {
-    fmt::print("[{}/6] {} ...\n", k + 2, plan[k].entry.title);
+    fmt::print("[{}/7] {} ...\n", k + 2, plan[k].entry.title);
     const auto runs = RunStudy(*plan[k].config, ControllerNameList(), true, threads);
     for (const auto& r : runs)
       if (k == 0 || r.divergence.diverged)
@@ -325,7 +327,16 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
     fmt::print("      [{:.1f} s]\n", elapsed());
   }
 
-  fmt::print("[6/6] report and figures (gnuplot) ...\n");
+  // The population: the same pipeline on plants drawn from the shipped ranges, the gains of
+  // the default study, no retuning.
+  if (sweep_plants > 0) {
+    fmt::print("[6/7] {} plants drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n", sweep_plants);
+    const SweepSpec spec = MakeSweepSpec(as_given, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml", 1, sweep_plants);
+    RunSweep(spec, {threads, {}, false}, out / "sweep");
+    fmt::print("      [{:.1f} s]\n", elapsed());
+  }
+
+  fmt::print("[7/7] report and figures (gnuplot) ...\n");
   reports::ReportInputs in;
   in.commit = HYDROARC_COMMIT;
   in.date = UtcNow();
@@ -353,6 +364,10 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   in.claim_context.theta_min = cfg.controllers.arc.theta_min;
   in.claim_context.theta_max = cfg.controllers.arc.theta_max;
   in.differences = Differences(cfg);
+  if (sweep_plants > 0) {
+    in.sweep_dir = out / "sweep";
+    in.sweep_replay = fmt::format("build/bin/hydroarc run --sweep {}", (out / "sweep").string());
+  }
   const reports::ReportResult rep = reports::WriteReport(in, out);
   fmt::print("      [{:.1f} s]\n", elapsed());
 

@@ -1,4 +1,5 @@
 #include "hydroarc/reports/report.hpp"
+#include "hydroarc/reports/sweep.hpp"
 
 #include <algorithm>
 #include <fstream>
@@ -164,6 +165,13 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   md += "## 6. What differs from the paper, and why\n\n";
   for (const auto& d : in.differences) md += "- " + d + "\n";
   md += "\n";
+
+  if (!in.sweep_dir.empty()) {
+    const SweepData sweep = ReadSweep(in.sweep_dir);
+    const SweepSummary summary = Summarise(sweep);
+    md += fmt::format("## 7. Across {} plants\n\n", summary.plants);
+    md += SweepSection(sweep, summary, out_dir / "figures", in.sweep_replay);
+  }
 
   const auto path = out_dir / "REPORT.md";
   const auto tmp = out_dir / "REPORT.md.partial";

@@ -273,7 +273,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
       "controllers' model and gains stay nominal, as on a fleet of machines; no plant is retuned for. "
       "Identification refused on {} plants (those start from the config's θ̂(0)). Files: `plants.csv` (every drawn "
       "value), `runs.csv` (every run), `summary.csv`, `claims.csv`, `sensitivities.csv`.\n\n",
-      s.plants, d.parameters.size(), d.dir.string(), refused);
+      s.plants, d.parameters.size(), d.dir.filename().string(), refused);
 
   Table t;
   t.header = {"controller", "set", "M median [5%, 95%] (rad)", "μ median [5%, 95%] (rad)", "diverged"};
@@ -312,11 +312,11 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
   // Figure: M per controller and set as box plots (5-25-50-75-95%), log scale.
   std::string csv = "x,p05,p25,p50,p75,p95,controller,set\n";
   std::string script = "set logscale y\nset ylabel 'max |e|  M (rad)'\nset boxwidth 0.6\nset style fill solid 0.5\n"
-                       "set title 'M across the plants: 5-25-50-75-95%'\nset xtics (";
+                       "set title 'M across the plants: 5-25-50-75-95%'\nset key top left\nset xtics (";
   const std::size_t nc = d.controllers.size();
   for (int set = 1; set <= kSets; ++set)
     script += fmt::format("{}'Set {}' {}", set > 1 ? ", " : "", set, (set - 1) * (nc + 1) + (nc - 1) / 2.0 + 1);
-  script += ")\nplot ";
+  script += fmt::format(")\nset xrange [0:{}]\nplot ", kSets * (nc + 1));
   for (std::size_t ci = 0; ci < nc; ++ci) {
     for (int set = 1; set <= kSets; ++set) {
       std::vector<double> m;
@@ -329,8 +329,8 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
                          p75, p95, d.controllers[ci], set);
     }
     script += fmt::format(
-        "{}'sweep_max_box.csv' using ($7 eq '{}' ? $1 : NaN):3:2:6:5 with candlesticks whiskerbars lc rgb '{}' title '{}', "
-        "'' using ($7 eq '{}' ? $1 : NaN):4:4:4:4 with candlesticks lc rgb 'black' notitle",
+        "{}'sweep_max_box.csv' using (strcol(7) eq '{}' ? $1 : NaN):3:2:6:5 with candlesticks whiskerbars lc rgb '{}' title '{}', "
+        "'' using (strcol(7) eq '{}' ? $1 : NaN):4:4:4:4 with candlesticks lc rgb 'black' notitle",
         ci ? ", " : "", d.controllers[ci], Colour(ci), ControllerLabel(d.controllers[ci]), d.controllers[ci]);
   }
   Plot(figures_dir, "sweep_max_box", csv, script + "\n");
@@ -364,7 +364,8 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
   }
   std::string plot = "set style data histogram\nset style histogram clustered gap 1\nset style fill solid 0.7\n"
                      "set yrange [-1:1]\nset ylabel \"Spearman rho with M (max over the sets)\"\nset xtics rotate by -40 "
-                     "left font ',8'\nset bmargin 12\nset title 'What drives M across the plants'\nplot ";
+                     "left font ',8'\nset bmargin 12\nset rmargin 14\nset key outside top center horizontal\n"
+                     "set title 'What drives M across the plants'\nplot ";
   for (std::size_t ci = 0; ci < nc; ++ci)
     plot += fmt::format("{}'sweep_sensitivity.csv' using {}:xtic(1) lc rgb '{}' title columnhead", ci ? ", " : "", ci + 2,
                         Colour(ci));

@@ -38,6 +38,8 @@ struct ReportInputs {
   std::vector<StudyEntry> studies;        ///< the default study first
   ClaimContext claim_context;
   std::vector<std::string> differences;   ///< section 6, one paragraph each
+  std::filesystem::path sweep_dir;        ///< a sweep's directory for section 7 (empty: no section)
+  std::string sweep_replay;               ///< the command prefix that replays one of its runs
 };
 
 struct ReportResult {
