@@ -1,5 +1,8 @@
 #include "hydroarc/bench/outputs.hpp"
 
+#include <iterator>
+#include <stdexcept>
+
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
@@ -8,16 +11,18 @@
 namespace hydroarc {
 
 void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run) {
-  WriteFileAtomically(path, [&](std::ostream& os) {
-    os << "t_s,qd_rad,q_rad,q_meas_rad,e_rad,e_true_rad,u_V,p1_Pa,p2_Pa,ps_Pa,xv,q_link_rad,ff_m2_s,fb_m2_s,"
-          "theta1,theta2,theta3,theta4,theta5,theta6,theta7\n";
-    for (const TraceRow& r : run.trace) {
-      fmt::print(os, "{:.4f},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.7g},{:.7g},{:.7g},{:.6g},{:.9g},{:.6g},{:.6g}", r.t,
-                 r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link, r.feedforward, r.feedback);
-      for (double th : r.theta) fmt::print(os, ",{:.8g}", th);
-      os << '\n';
-    }
-  });
+  // Formatted into memory, written in one piece: an ostream per number cost 3x as much.
+  fmt::memory_buffer buf;
+  fmt::format_to(std::back_inserter(buf), "t_s,qd_rad,q_rad,q_meas_rad,e_rad,e_true_rad,u_V,p1_Pa,p2_Pa,ps_Pa,xv,q_link_rad,"
+                                          "ff_m2_s,fb_m2_s,theta1,theta2,theta3,theta4,theta5,theta6,theta7\n");
+  for (const TraceRow& r : run.trace) {
+    fmt::format_to(std::back_inserter(buf),
+                   "{:.4f},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.7g},{:.7g},{:.7g},{:.6g},{:.9g},{:.6g},{:.6g}", r.t,
+                   r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link, r.feedforward, r.feedback);
+    for (double th : r.theta) fmt::format_to(std::back_inserter(buf), ",{:.8g}", th);
+    buf.push_back('\n');
+  }
+  WriteFileAtomically(path, [&](std::ostream& os) { os.write(buf.data(), static_cast<std::streamsize>(buf.size())); });
 }
 
 void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunResult>& runs) {
@@ -33,8 +38,18 @@ void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunRes
   });
 }
 
-void WriteStudyCsv(const std::filesystem::path& dir, const std::vector<RunResult>& runs) {
-  for (const auto& r : runs) WriteTraceCsv(dir / fmt::format("trace_set{}_{}.csv", r.set, r.controller), r);
+void WriteStudyCsv(const std::filesystem::path& dir, const std::vector<RunResult>& runs, unsigned threads) {
+  std::vector<std::string> errors(runs.size());
+  ParallelFor(runs.size(), threads, [&](std::size_t i) {
+    if (runs[i].trace.empty()) return;
+    try {
+      WriteTraceCsv(dir / fmt::format("trace_set{}_{}.csv", runs[i].set, runs[i].controller), runs[i]);
+    } catch (const std::exception& e) {  // a worker must not throw
+      errors[i] = e.what();
+    }
+  });
+  for (const std::string& e : errors)
+    if (!e.empty()) throw std::runtime_error(e);
   WriteMetricsCsv(dir / "metrics.csv", runs);
 }
 
