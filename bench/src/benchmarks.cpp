@@ -5,10 +5,12 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <filesystem>
 #include <thread>
 
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/runner.hpp"
+#include "hydroarc/bench/sweep.hpp"
 
 namespace hydroarc {
 namespace {
@@ -99,6 +101,20 @@ void BM_Study(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(RunStudy(Config(), ControllerNameList(), false, threads));
 }
 BENCHMARK(BM_Study)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The sweep's throughput: 16 plants drawn from the shipped ranges, each identified and run on
+// every controller and set (metrics only), files streamed to a scratch directory.
+void BM_SweepPlants(benchmark::State& state) {
+  constexpr std::size_t kPlants = 16;
+  const unsigned threads = static_cast<unsigned>(state.range(0));
+  const SweepSpec spec = MakeSweepSpec(Config(), DefaultSweepRanges(), "shipped", 1, kPlants);
+  const auto dir = std::filesystem::temp_directory_path() / "hydroarc_bench_sweep";
+  for (auto _ : state) RunSweep(spec, {threads, {}, false}, dir);
+  std::filesystem::remove_all(dir);
+  state.counters["plants_per_s"] =
+      benchmark::Counter(static_cast<double>(kPlants * state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SweepPlants)->Arg(1)->Arg(2)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 void BM_IdentifyOls(benchmark::State& state) {
   const IdentificationRecord r = RunExcitation(Config().plant, Config().identification);
