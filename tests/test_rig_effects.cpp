@@ -16,6 +16,7 @@
 
 #include "test_util.hpp"
 
+#include "hydroarc/plant/components/supply.hpp"
 #include "hydroarc/plant/sampled_plant.hpp"
 #include "hydroarc/plant/sensors.hpp"
 
@@ -512,6 +513,26 @@ TEST(Supply, ADemandBeyondThePumpDischargesTheAccumulatorAlongItsGasLaw) {
 // No demand: all the pump's flow goes over the relief, ps settles at p_set (from 8 MPa, 2 s:
 // the relief's time constant C/(Q_p/Δp_o) is 58 ms). A demand Q_d < Q_p: Q_relief = Q_p − Q_d =
 // Q_p (ps − p_crack)/Δp_o, so ps = p_set − (Q_d/Q_p) Δp_o. Tolerance 10 Pa (1 ppm: settled).
+TEST(Supply, TheGasLawsTableIsPowToRounding) {
+  // The accumulator's (p0/ps)^(1/n) comes from a Hermite table inside its range and from pow
+  // outside; both agree with pow to 1e-13 relative everywhere, and at the nodes exactly.
+  PlantParams p;
+  for (double n : {1.0, 1.4, 1.7}) {
+    p.supply.polytropic_index = n;
+    const Supply supply(p.supply, p.fluid);
+    const double p0 = p.supply.precharge_Pa;
+    double worst = 0;
+    for (int i = 0; i <= 100000; ++i) {
+      const double ps = p0 * (1.0 + 3.0 * i / 100000.0);  // up to 4 p0, past the table's end
+      const double exact = std::pow(p0 / ps, 1.0 / n);
+      worst = std::max(worst, std::abs(supply.GasRatio(ps) / exact - 1.0));
+    }
+    EXPECT_LT(worst, 1e-13) << "n = " << n;
+    EXPECT_EQ(supply.GasRatio(p0), 1.0);
+    EXPECT_EQ(supply.GasRatio(0.5 * p0), std::pow(2.0, 1.0 / n));  // below the precharge: pow
+  }
+}
+
 TEST(Supply, SettlesAtTheSetPressureOrAlongTheReliefOverride) {
   const PlantParams p = Rig();
   const Supply supply(p.supply, p.fluid);

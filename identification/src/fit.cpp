@@ -156,13 +156,13 @@ class PreslidingSearch {
   double eta2_ = 0;
 };
 
-// The x_c of least residual over [1e-6, 1e-2] rad: a grid of quarter decades finds the basin
+// The x_c of least residual over [1e-6, 1e-2] rad: a grid of half decades finds the basin
 // (the residual is not convex in x_c far from it), golden section refines it to 1% in x_c.
 // 0 if the static s(q̇) fits better still (a seal without pre-sliding, the model's own class).
 double FindPreslidingDistance(const FilteredRegression& reg) {
   PreslidingSearch search(reg);
   auto cost = [&](double log_x) { return search.ResidualSquares(std::pow(10.0, log_x)); };
-  constexpr double kLo = -6, kHi = -2, kStep = 0.25;
+  constexpr double kLo = -6, kHi = -2, kStep = 0.5;
   double best = kLo, best_cost = cost(kLo);
   for (double lx = kLo + kStep; lx <= kHi + 1e-9; lx += kStep)
     if (const double c = cost(lx); c < best_cost) best = lx, best_cost = c;

@@ -23,6 +23,8 @@ std::string CheckConsistency(const PlantParams& p) {
     return "sampling.delay_s: the delay must be shorter than the period";
   if (p.friction.model != "lugre" && p.friction.model != "static")
     return fmt::format("friction.model: '{}' is not \"lugre\" or \"static\"", p.friction.model);
+  if (p.sensors.normal_generator != "ziggurat" && p.sensors.normal_generator != "polar")
+    return fmt::format("sensors.normal_generator: '{}' is not \"ziggurat\" or \"polar\"", p.sensors.normal_generator);
   if (p.profile != "rig" && p.profile != "ideal")
     return fmt::format("profile: '{}' is not {}", p.profile, kProfiles);
   if (p.supply.enabled) {

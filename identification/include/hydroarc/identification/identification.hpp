@@ -34,7 +34,7 @@ namespace hydroarc {
 /// The default is the centring loop: on the LuGre plant it gave the smaller bias (a measured
 /// comparison is in identification/README.md).
 struct ExcitationParams {
-  double duration_s = 40.0;
+  double duration_s = 20.0;
   double triangle_amplitude_rad = 0.0;
   double speed_out_rad_s = 0.2;
   double speed_back_rad_s = 0.45;
@@ -46,7 +46,7 @@ struct ExcitationParams {
   double sign_smoothing_rad_s = 0.03;
 
   template <class V> void visit(V& v) {
-    v("duration_s", duration_s, {"s", "length of the excitation record", "chosen: 15 periods of the lowest sine", 1, 3600});
+    v("duration_s", duration_s, {"s", "length of the excitation record", "chosen: 7 periods of the lowest sine (40 s: J, D_f, f within 0.6 points of 20 s)", 1, 3600});
     v("triangle_amplitude_rad", triangle_amplitude_rad, {"rad", "amplitude of the slow triangle", "chosen: inside +-0.7 rad", 0, 1});
     v("speed_out_rad_s", speed_out_rad_s, {"rad/s", "triangle speed on the way out (q increasing)", "chosen", 0.01, 2});
     v("speed_back_rad_s", speed_back_rad_s, {"rad/s", "triangle speed on the way back", "chosen: differs from the way out, so D_f and f separate", 0.01, 2});
@@ -112,7 +112,7 @@ FilteredRegression BuildRegression(const IdentificationRecord& r, const ModelPar
 
 /// Throws std::runtime_error("regressor rank-deficient: ...", "record too short: ...",
 /// "estimates not physical: ..." or "estimate not resolved: ...").
-/// kRig searches x_c over [1e-6, 1e-2] rad (a grid of quarter decades, then golden section)
+/// kRig searches x_c over [1e-6, 1e-2] rad (a grid of half decades, then golden section)
 /// and keeps the static s(q̇) (x_c = 0) where that fits better.
 Estimate FitOls(const FilteredRegression& reg, Regressor columns = Regressor::kRig);
 /// The same equation as kRig at the x_c of `start` (an OLS kRig fit), one residual per

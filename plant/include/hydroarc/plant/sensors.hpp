@@ -5,9 +5,11 @@
 #include <concepts>
 #include <numbers>
 #include <random>
+#include <string>
 
 #include "hydroarc/plant/param.hpp"
 #include "hydroarc/plant/state.hpp"
+#include "hydroarc/plant/ziggurat.hpp"
 
 namespace hydroarc {
 
@@ -20,6 +22,7 @@ struct SensorParams {
   int pressure_bits = 16;
   double pressure_noise_Pa = 5e3;
   int seed = 1;
+  std::string normal_generator = "ziggurat";
 
   template <class V> void visit(V& v) {
     v("angle_resolution_rad", angle_resolution_rad, {"rad", "angle quantisation step", "paper: 16-bit, 2 pi / 2^16 = 9.59e-5", 0, 0.1});
@@ -29,6 +32,9 @@ struct SensorParams {
     v("pressure_bits", pressure_bits, {"bit", "pressure A/D resolution", "paper: 16-bit A/D", 4, 24});
     v("pressure_noise_Pa", pressure_noise_Pa, {"Pa", "pressure noise (std. dev.)", "chosen: 0.02% of full scale", 0, 1e6});
     v("seed", seed, {"-", "seed of the sensor-noise generator (a run's noise is fixed by it)", "default", 0, 2147483647});
+    v("normal_generator", normal_generator, {"-", "how the noise's N(0, 1) variates are drawn from the seeded mt19937_64: "
+      "\"ziggurat\" (Marsaglia-Tsang, fast) or \"polar\" (std::normal_distribution, the noise of studies before it)",
+      "chosen: ziggurat", 0, 0});
   }
 };
 
@@ -56,11 +62,14 @@ class Sensors {
 
  private:
   double NoisyPressure(double p);
+  double UnitNormal() { return polar_ ? unit_normal_(rng_) : ziggurat_(rng_); }
 
   SensorParams params_;
   double pressure_step_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> unit_normal_{0.0, 1.0};
+  ZigguratNormal ziggurat_;
+  bool polar_;
 };
 
 }  // namespace hydroarc
