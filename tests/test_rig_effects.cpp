@@ -514,22 +514,21 @@ TEST(Supply, ADemandBeyondThePumpDischargesTheAccumulatorAlongItsGasLaw) {
 // the relief's time constant C/(Q_p/Δp_o) is 58 ms). A demand Q_d < Q_p: Q_relief = Q_p − Q_d =
 // Q_p (ps − p_crack)/Δp_o, so ps = p_set − (Q_d/Q_p) Δp_o. Tolerance 10 Pa (1 ppm: settled).
 TEST(Supply, TheGasLawsTableIsPowToRounding) {
-  // The accumulator's (p0/ps)^(1/n) comes from a Hermite table inside its range and from pow
-  // outside; both agree with pow to 1e-13 relative everywhere, and at the nodes exactly.
+  // The accumulator's compliance comes from a Hermite table inside its range and from pow
+  // outside; both agree with the formula to 1e-13 relative everywhere, at the nodes exactly.
   PlantParams p;
   for (double n : {1.0, 1.4, 1.7}) {
     p.supply.polytropic_index = n;
     const Supply supply(p.supply, p.fluid);
     const double p0 = p.supply.precharge_Pa;
     double worst = 0;
-    for (int i = 0; i <= 100000; ++i) {
+    for (int i = 1; i <= 100000; ++i) {
       const double ps = p0 * (1.0 + 3.0 * i / 100000.0);  // up to 4 p0, past the table's end
-      const double exact = std::pow(p0 / ps, 1.0 / n);
-      worst = std::max(worst, std::abs(supply.GasRatio(ps) / exact - 1.0));
+      const double exact = p.supply.accumulator_volume_m3 * std::pow(p0 / ps, 1.0 / n) / (n * ps);
+      worst = std::max(worst, std::abs(supply.TabulatedAccumulatorCompliance(ps) / exact - 1.0));
     }
     EXPECT_LT(worst, 1e-13) << "n = " << n;
-    EXPECT_EQ(supply.GasRatio(p0), 1.0);
-    EXPECT_EQ(supply.GasRatio(0.5 * p0), std::pow(2.0, 1.0 / n));  // below the precharge: pow
+    EXPECT_EQ(supply.TabulatedAccumulatorCompliance(p0), supply.AccumulatorCompliance(p0));
   }
 }
 

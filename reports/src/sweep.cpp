@@ -176,16 +176,21 @@ SweepSummary Summarise(const SweepData& d) {
       s.cells.push_back(cell);
     }
 
-  // Claims, plant by plant, from its 16 rows as a study's metrics.
-  std::vector<StudyData> per_plant(d.plants.size());
-  for (auto& p : per_plant) p.controllers = d.controllers;
-  for (const SweepRun& r : d.runs)
-    per_plant[index.at(r.plant)].metrics.push_back({r.set, "", "", r.controller, r.status, r.mu, r.max, r.sigma, r.rms, r.mean_e});
-  for (std::size_t i = 0; i < per_plant.size(); ++i) {
+  // Claims, plant by plant, from its rows as a study's metrics (runs.csv is plant-major; one
+  // plant's study in memory at a time).
+  for (std::size_t begin = 0; begin < d.runs.size();) {
+    std::size_t end = begin;
+    StudyData plant;
+    plant.controllers = d.controllers;
+    for (; end < d.runs.size() && d.runs[end].plant == d.runs[begin].plant; ++end) {
+      const SweepRun& r = d.runs[end];
+      plant.metrics.push_back({r.set, "", "", r.controller, r.status, r.mu, r.max, r.sigma, r.rms, r.mean_e});
+    }
+    begin = end;
     std::vector<Claim> claims;
     try {
-      claims = EvaluateMetricClaims(per_plant[i]);
-    } catch (const std::runtime_error& e) {  // a plant without its runs (an inconsistent draw)
+      claims = EvaluateMetricClaims(plant);
+    } catch (const std::runtime_error&) {  // a plant without all of its runs
       continue;
     }
     if (s.claims.empty())

@@ -97,11 +97,9 @@ struct FluidParams {
 class Oil {
  public:
   explicit Oil(const FluidParams& f) : beta0_(f.bulk_modulus_Pa), inv_knee_(1.0 / f.cavitation_knee_Pa) {}
-  double BulkModulus(double p) const {
-    // Past 38 knees exp(-x) < 2^-54 and 1 - exp(-x) rounds to 1 exactly: skip the exp.
-    const double x = std::max(p, 0.0) * inv_knee_;
-    return x > 38.0 ? beta0_ : beta0_ * (1.0 - std::exp(-x));
-  }
+  double BulkModulus(double p) const { return Saturated(p) ? beta0_ : beta0_ * (1.0 - std::exp(-std::max(p, 0.0) * inv_knee_)); }
+  /// Past 38 knees exp(-x) < 2^-54 and 1 - exp(-x) rounds to 1: β(p) is β0 to the last bit.
+  bool Saturated(double p) const { return std::max(p, 0.0) * inv_knee_ > 38.0; }
   double beta0() const { return beta0_; }
 
  private:

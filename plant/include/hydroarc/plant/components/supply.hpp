@@ -67,16 +67,19 @@ class Supply {
   double StiffnessBound(double ps, double valve_conductance, const Oil& oil) const;
   const SupplyParams& params() const { return s_; }
 
-  /// (p0/ps)^(1/n), the gas volume over V0: from a table (cubic Hermite on the exact values
-  /// and slopes, relative error < 1e-13) over the pressures a run meets, std::pow elsewhere.
-  /// pow was a fifth of a plant period's cost (five calls per period).
-  double GasRatio(double ps) const;
+  /// The accumulator's dV_oil/dps = V0 (p0/ps)^(1/n) / (n ps), m^3/Pa, above the precharge:
+  /// exactly (std::pow), and as Compliance uses it, from a table (cubic Hermite on the exact
+  /// values and slopes, relative error < 1e-13) over the pressures a run meets, exactly
+  /// elsewhere. pow and two divisions, five times a period, were a fifth of its cost.
+  double AccumulatorCompliance(double ps) const;
+  double TabulatedAccumulatorCompliance(double ps) const;
 
  private:
   SupplyParams s_;
   double set_, crack_, relief_conductance_, inv_n_;
+  double line_over_beta0_ = 0;
   double table_lo_ = 0, table_step_ = 1, inv_table_step_ = 1;
-  std::vector<double> table_;  ///< at p = table_lo_ + i step: (p0/p)^(1/n) and its slope times the step
+  std::vector<double> table_;  ///< at p = table_lo_ + i step: the accumulator's compliance and its slope times the step
 };
 
 }  // namespace hydroarc
