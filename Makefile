@@ -4,7 +4,8 @@
 BUILD      ?= build
 JOBS       ?= $(shell nproc)
 DEB_PKGS   := cmake g++ make libeigen3-dev libceres-dev libfmt-dev libgtest-dev \
-              libbenchmark-dev libcli11-dev libtomlplusplus-dev gnuplot-nox
+              libbenchmark-dev libcli11-dev libtomlplusplus-dev gnuplot-nox \
+              libopenmpi-dev openmpi-bin
 SUDO       := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps configure build test reproduce bench sanitize clean
@@ -39,7 +40,8 @@ bench: build
 
 # The unit tests under AddressSanitizer and UBSan, in a build tree of their own.
 sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DHYDROARC_SANITIZE=ON -DHYDROARC_BENCHMARKS=OFF
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DHYDROARC_SANITIZE=ON -DHYDROARC_BENCHMARKS=OFF \
+	  -DCMAKE_DISABLE_FIND_PACKAGE_MPI=ON  # OpenMPI's own allocations are not ours to report
 	cmake --build build-asan -j $(JOBS)
 	ctest --test-dir build-asan --output-on-failure -j $(JOBS) -LE study
 

@@ -38,6 +38,15 @@ target_link_libraries(hydroarc_bench PUBLIC hydroarc_identification hydroarc_con
 add_executable(hydroarc src/main.cpp)
 target_link_libraries(hydroarc PRIVATE hydroarc_bench CLI11::CLI11)
 
+# The sweep over the ranks of an MPI job, where OpenMPI (or another MPI) is installed.
+find_package(MPI COMPONENTS CXX)
+if(MPI_CXX_FOUND)
+  add_executable(hydroarc_mpi src/mpi_main.cpp)
+  target_link_libraries(hydroarc_mpi PRIVATE hydroarc_bench CLI11::CLI11 MPI::MPI_CXX)
+else()
+  message(STATUS "MPI not found: hydroarc_mpi is not built (Debian: libopenmpi-dev openmpi-bin)")
+endif()
+
 if(HYDROARC_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(hydroarc_benchmarks src/benchmarks.cpp)

@@ -78,6 +78,14 @@ add_test(NAME cli_sweep_wrote_nothing COMMAND ${CMAKE_COMMAND} -E rm -r ${CMAKE_
 set_tests_properties(cli_sweep_wrote_nothing PROPERTIES WILL_FAIL TRUE DEPENDS
   "cli_sweep_unknown_parameter;cli_sweep_inverted_bounds;cli_sweep_negative_log_bound;cli_sweep_shard_out_of_range")
 
+# The MPI sweep on 2 ranks writes the bytes one process writes.
+if(TARGET hydroarc_mpi)
+  add_test(NAME mpi_sweep_equals_one_process COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+    -DMPI_PROGRAM=$<TARGET_FILE:hydroarc_mpi> -DCLI=$<TARGET_FILE:hydroarc> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi_sweep.cmake)
+  set_tests_properties(mpi_sweep_equals_one_process PROPERTIES TIMEOUT 300)
+endif()
+
 hydroarc_test(test_study hydroarc_bench)
 hydroarc_test(test_sweep hydroarc_bench hydroarc_reports)
 hydroarc_test(test_no_allocation hydroarc_bench)

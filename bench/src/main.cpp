@@ -18,6 +18,7 @@
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/study_config.hpp"
 #include "hydroarc/bench/sweep.hpp"
+#include "sweep_cli.hpp"
 #include "hydroarc/bench/tuning.hpp"
 
 namespace hydroarc {
@@ -91,20 +92,8 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   from_sweep->excludes("--config")->excludes("--identified")->excludes("--no-identify");
 
   auto* sweep = app.add_subcommand("sweep", "the pipeline on N plants drawn from a ranges file: plants.csv, runs.csv, summary");
-  std::size_t plants = 0;
-  std::int64_t sweep_seed = 1;
-  std::string ranges, shard_text = "0/1", sweep_out;
-  bool quiet = false;
-  sweep->add_option("--plants", plants, "number of plants N")->required()->check(CLI::PositiveNumber);
-  sweep->add_option("--seed", sweep_seed, "the sweep's seed S: plant k is a function of (S, k)")
-      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
-  sweep->add_option("--ranges", ranges, "ranges file (default: the shipped bench/configs/sweep_ranges.toml)")
-      ->check(CLI::ExistingFile);
-  sweep->add_option("--config", config_path, "TOML config every plant starts from")->check(CLI::ExistingFile);
-  sweep->add_option("--threads", threads, "worker threads (0: all cores)");
-  sweep->add_option("--shard", shard_text, "run part K of N (0 <= K < N) of the plants; join the parts with sweep-merge");
-  sweep->add_option("--out", sweep_out, "output directory")->required();
-  sweep->add_flag("--quiet", quiet, "no progress line on stderr");
+  SweepArgs sweep_args;
+  AddSweepOptions(sweep, sweep_args, true);
 
   auto* merge = app.add_subcommand("sweep-merge", "join the shards of one sweep into the files an unsharded run writes");
   std::vector<std::string> parts;
@@ -165,14 +154,10 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   try {
     if (reproduce->parsed()) return Reproduce(config_path, reproduce_out, check, threads, reproduce_plants);
     if (sweep->parsed()) {
-      const Shard shard = ParseShard(shard_text);  // all input checked before anything is written
-      const StudyConfig base = LoadStudyConfig(config_path);
-      const SweepSpec spec = ranges.empty()
-          ? MakeSweepSpec(base, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)",
-                          static_cast<std::uint64_t>(sweep_seed), plants)
-          : MakeSweepSpec(base, ReadTextFile(ranges), ranges, static_cast<std::uint64_t>(sweep_seed), plants);
-      const std::size_t n = RunSweep(spec, {threads, shard, !quiet}, sweep_out);
-      fmt::print("wrote {} plants x {} runs to {}/{}\n", n, kNumSets * spec.controllers.size(), sweep_out,
+      const Shard shard = ParseShard(sweep_args.shard);  // all input checked before anything is written
+      const SweepSpec spec = SweepSpecOf(sweep_args);
+      const std::size_t n = RunSweep(spec, {sweep_args.threads, shard, !sweep_args.quiet}, sweep_args.out);
+      fmt::print("wrote {} plants x {} runs to {}/{}\n", n, kNumSets * spec.controllers.size(), sweep_args.out,
                  shard.count > 1 ? " (a part: join with sweep-merge)" : "");
       return 0;
     }

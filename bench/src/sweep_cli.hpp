@@ -1,0 +1,48 @@
+#pragma once
+// The options of `hydroarc sweep` and `hydroarc_mpi sweep`, declared once (CLI11), and the
+// spec they make. Private to the two programs (the libraries do not link CLI11).
+
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "hydroarc/bench/files.hpp"
+#include "hydroarc/bench/sweep.hpp"
+
+namespace hydroarc {
+
+struct SweepArgs {
+  std::size_t plants = 0;
+  std::int64_t seed = 1;
+  std::string ranges, config, out, shard = "0/1";
+  unsigned threads = 0;
+  bool quiet = false;
+};
+
+/// `with_shard`: hydroarc_mpi shards by rank itself.
+inline void AddSweepOptions(CLI::App* app, SweepArgs& a, bool with_shard) {
+  app->add_option("--plants", a.plants, "number of plants N")->required()->check(CLI::PositiveNumber);
+  app->add_option("--seed", a.seed, "the sweep's seed S: plant k is a function of (S, k)")
+      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
+  app->add_option("--ranges", a.ranges, "ranges file (default: the shipped bench/configs/sweep_ranges.toml)")
+      ->check(CLI::ExistingFile);
+  app->add_option("--config", a.config, "TOML config every plant starts from")->check(CLI::ExistingFile);
+  app->add_option("--threads", a.threads, "worker threads (0: all cores)");
+  if (with_shard)
+    app->add_option("--shard", a.shard, "run part K of N (0 <= K < N) of the plants; join the parts with sweep-merge");
+  app->add_option("--out", a.out, "output directory")->required();
+  app->add_flag("--quiet", a.quiet, "no progress line on stderr");
+}
+
+/// Every input checked (config, ranges, seed, plants) before anything is written.
+inline SweepSpec SweepSpecOf(const SweepArgs& a) {
+  const StudyConfig base = LoadStudyConfig(a.config);
+  const auto seed = static_cast<std::uint64_t>(a.seed);
+  return a.ranges.empty()
+             ? MakeSweepSpec(base, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)", seed, a.plants)
+             : MakeSweepSpec(base, ReadTextFile(a.ranges), a.ranges, seed, a.plants);
+}
+
+}  // namespace hydroarc
