@@ -42,9 +42,9 @@ TEST(Identification, NoiseFreeDataOfTheModelsStructureIsRecoveredWithinHalfAPerc
 
 TEST(Identification, TheRigsRecordGivesJWithinFivePercentAndDfFWithinThree) {
   // The default plant (the rig profile: flexible links, LuGre with memory, hoses, valve
-  // imperfections, a sagging supply) through noisy sensors. Measured: J +3.0% (the links' mode
-  // at the excitation's top line: J_eff = J1 + J2/(1 - (4.3/21)^2)), D_f -0.2%, f +0.7%,
-  // k 3.93 against the hoses' 4.0, x_c 3.8e-4 against the bristles' F_c/σ0 = 3.0e-4.
+  // imperfections, a sagging supply) through noisy sensors. Measured: J +2.9% (the links' mode
+  // at the excitation's top line: J_eff = J1 + J2/(1 - (4.3/21)^2)), D_f -0.2%, f +0.6%,
+  // k 3.98 against the hoses' 4.0, x_c 3.7e-4 against the bristles' F_c/σ0 = 3.0e-4.
   const IdentificationSummary s = Identify(StudyConfig{}, std::nullopt);
   for (const Estimate* e : {&s.ols, &s.ceres}) {
     ExpectWithin(*e, s.truth, 0.05, 0.03, 0.03);

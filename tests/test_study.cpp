@@ -88,8 +88,8 @@ TEST(IdentifiedSeed, HoldsArcUnderAConstantLoadAsWellAsThePapersSeed) {
   // A constant load torque over [-30, 30] N m on the rig: the identified θ̂(0) (the OLS with
   // a constant load and a spring: θ4 = D1n/J seeded) gives ARC a max |e| no worse than 1.25x
   // what the paper's θ̂(0) gives on the same plant, and below 5e-3 rad. (Measured, max over
-  // Sets 1-4: 0.96-1.05e-3 rad at every load; the paper's θ̂(0) 0.96-3.1e-3; the paper's
-  // three-column seed 5.3e-3 at +30 N m, and its fit unphysical, f < 0, at -30.)
+  // Sets 1-4: 0.93-1.03e-3 rad at every load; the paper's θ̂(0) 0.99-3.1e-3; the paper's
+  // three-column seed 3.8e-3 at +30 N m.)
   for (double load : {-30.0, -15.0, 15.0, 30.0}) {
     StudyConfig paper;
     paper.plant.disturbance.bias_Nm = load;
