@@ -18,6 +18,13 @@ option(HYDROARC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(HYDROARC_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Portable by default. -DHYDROARC_ARCH=x86-64-v3 (or native) lets the compiler use AVX2: a sweep
+# ran 24% faster here, but the results then differ in the last bits from a portable build's
+# (Eigen's vectorised sums), so numbers depend on how the program was built (bench/README.md).
+set(HYDROARC_ARCH "" CACHE STRING "target instruction set for -march (empty: the compiler's portable default)")
+if(HYDROARC_ARCH)
+  add_compile_options(-march=${HYDROARC_ARCH} -ffp-contract=off)
+endif()
 # The plant's right-hand side and its RK4 loop live in different files; link-time
 # optimisation lets the compiler inline one into the other (measured: bench/README.md).
 if(CMAKE_BUILD_TYPE STREQUAL "Release" AND NOT HYDROARC_SANITIZE)
