@@ -1,6 +1,7 @@
 // hydroarc: the command line. Each subcommand is a thin layer over the libraries; every
 // error ends in one clear message ("hydroarc: error: ...") and a non-zero exit.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "hydroarc/bench/config_io.hpp"
 #include "hydroarc/bench/files.hpp"
@@ -145,6 +147,17 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   std::size_t reproduce_plants = 64;
   reproduce->add_option("--sweep-plants", reproduce_plants, "plants of the report's sweep (0: none)");
 
+  // CLI11 answers a mistyped subcommand with "A subcommand is required": name it, and the known ones.
+  std::vector<std::string> known;
+  for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) known.push_back(sub->get_name());
+  const bool none = argc < 2, unknown = !none && argv[1][0] != '-' &&
+                                        std::find(known.begin(), known.end(), std::string(argv[1])) == known.end();
+  if (none || unknown) {
+    fmt::print(stderr, "hydroarc: error: {} (known: {}; --help for more)\n",
+               none ? std::string("a subcommand is required") : fmt::format("unknown subcommand '{}'", argv[1]),
+               fmt::join(known, ", "));
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
