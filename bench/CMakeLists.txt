@@ -32,6 +32,8 @@ if(NOT HYDROARC_COMMIT)
   set(HYDROARC_COMMIT "unknown")
 endif()
 set_source_files_properties(src/reproduce.cpp PROPERTIES COMPILE_DEFINITIONS HYDROARC_COMMIT="${HYDROARC_COMMIT}")
+set_source_files_properties(src/sweep.cpp PROPERTIES COMPILE_DEFINITIONS
+  HYDROARC_BUILD="${HYDROARC_COMMIT}$<$<BOOL:${HYDROARC_ARCH}>: -march=${HYDROARC_ARCH}>")
 target_link_libraries(hydroarc_bench PUBLIC hydroarc_identification hydroarc_controllers hydroarc_plant hydroarc_trajectories
   tomlplusplus::tomlplusplus fmt::fmt Threads::Threads)
 

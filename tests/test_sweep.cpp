@@ -108,8 +108,8 @@ TEST(Sweep, ThreadsShardsAndMergeGiveTheBytesOfOneUnshardedRun) {
   fs::remove_all(root);
   const SweepSpec spec = SmallSweep(3, 5);
   RunSweep(spec, {2, {0, 1}, false}, root / "whole");
-  RunSweep(spec, {1, {1, 2}, false}, root / "p1");  // the later part first, on one thread
-  RunSweep(spec, {2, {0, 2}, false}, root / "p0");
+  RunSweep(spec, {1, {1, 2}, false, 2}, root / "p1");  // the later part first, one thread, blocks of 2
+  RunSweep(spec, {2, {0, 2}, false, 1}, root / "p0");
   MergeSweeps({root / "p1", root / "p0"}, root / "merged");
   for (const char* f : {"plants.csv", "runs.csv", "summary.csv", "claims.csv", "sensitivities.csv", "sweep.toml",
                         "base.toml", "ranges.toml"})
@@ -140,6 +140,34 @@ TEST(Sweep, ThreadsShardsAndMergeGiveTheBytesOfOneUnshardedRun) {
   fs::remove_all(root);
 }
 
+TEST(Sweep, AnInvalidDrawIsReportedWithItsValuesAndLeftOutOfTheStatistics) {
+  // A precharge range that crosses the relief's cracking pressure (9.4 MPa): some plants are
+  // refused by the config's checks. They keep their drawn values in plants.csv, are not run,
+  // and neither the claims nor the ranks nor the worst plant count them.
+  const fs::path root = fs::temp_directory_path() / "hydroarc_test_sweep_invalid";
+  fs::remove_all(root);
+  StudyConfig base;
+  base.identification.duration_s = 12;
+  base.trajectories.sine.periods = 2;
+  const std::string ranges =
+      "[plant.supply.precharge_Pa]\ndistribution = \"uniform\"\nmin = 8.0e6\nmax = 9.8e6\nsource = \"test\"\n"
+      "[plant.valve.natural_frequency_Hz]\ndistribution = \"uniform\"\nmin = 60.0\nmax = 100.0\nsource = \"test\"\n";
+  RunSweep(MakeSweepSpec(base, ranges, "r.toml", 2, 6), {2, {}, false}, root);
+  const reports::SweepData d = reports::ReadSweep(root);
+  const reports::SweepSummary s = reports::Summarise(d);
+  ASSERT_GT(s.invalid, 0u);
+  ASSERT_LT(s.invalid, 6u);
+  for (std::size_t i = 0; i < d.plants.size(); ++i) {
+    if (d.Valid(i)) continue;
+    EXPECT_GT(d.drawn[i][0], 9.4e6);  // the precharge that was refused, not a NaN
+    for (const reports::SweepRun& r : d.runs) EXPECT_NE(r.plant, d.plants[i]);
+  }
+  for (const reports::ClaimRate& c : s.claims) EXPECT_EQ(c.plants, 6 - s.invalid) << c.id;
+  for (const reports::Sensitivity& x : s.sensitivities) EXPECT_TRUE(std::isfinite(x.rho)) << x.parameter;
+  for (const reports::WorstPlant& w : s.worst) EXPECT_GT(w.max, 0.0);
+  fs::remove_all(root);
+}
+
 TEST(SweepStatistics, QuantilesWilsonAndSpearman) {
   std::vector<double> v{5, 1, 4, 2, 3};
   EXPECT_DOUBLE_EQ(reports::Quantile(v, 0.5), 3.0);
@@ -153,6 +181,9 @@ TEST(SweepStatistics, QuantilesWilsonAndSpearman) {
   EXPECT_DOUBLE_EQ(reports::Spearman({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0);
   EXPECT_NEAR(reports::Spearman({1, 2, 3, 4}, {1, 1, 2, 2}), 0.8944, 1e-4);  // ties share their mean rank
   EXPECT_DOUBLE_EQ(reports::Spearman({1, 2, 3}, {7, 7, 7}), 0.0);
+  EXPECT_TRUE(std::isnan(reports::Spearman({1, std::nan(""), 3}, {1, 2, 3})));
+  EXPECT_EQ(reports::Wilson(0, 10).first, 0.0);
+  EXPECT_EQ(reports::Wilson(10, 10).second, 1.0);
 }
 
 }  // namespace

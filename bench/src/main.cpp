@@ -180,6 +180,9 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
       return 0;
     }
     if (run->parsed() && !replay_sweep.empty()) {
+      if (const std::string built = ReadSweepSpec(replay_sweep).built; built != BuildId())
+        fmt::print(stderr, "hydroarc: note: the sweep was run by build '{}', this is '{}': the replay may differ in the "
+                           "last bits\n", built, BuildId());
       const RunResult r = ReplaySweepRun(replay_sweep, replay_plant, set, controller, !out.empty());
       PrintMetricsHeader();
       PrintMetricsRow(r);

@@ -2,7 +2,9 @@
 // ...). Rank r runs shard r of R into DIR/.parts/r, the ranks agree that every part is whole,
 // and rank 0 merges them into DIR: the same bytes as one process writes (sweep-merge's
 // guarantee). DIR must be on a filesystem every rank sees (a node's disk, a cluster's scratch).
+#include <climits>
 #include <filesystem>
+#include <system_error>
 #include <string>
 #include <vector>
 
@@ -19,11 +21,12 @@ namespace {
 using namespace hydroarc;
 namespace fs = std::filesystem;
 
-// True on every rank when every rank says true.
-bool AllOk(bool ok) {
-  int mine = ok ? 1 : 0, all = 0;
-  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  return all == 1;
+// The lowest rank whose `ok` is false, on every rank; -1 when all are ok. That rank reports:
+// one message, even where the error is a rank's own (a path only it cannot see).
+int FirstFailure(bool ok, int rank) {
+  int mine = ok ? INT_MAX : rank, first = INT_MAX;
+  MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  return first == INT_MAX ? -1 : first;
 }
 
 int Run(int argc, char** argv, int rank, int ranks) {
@@ -46,8 +49,8 @@ int Run(int argc, char** argv, int rank, int ranks) {
   } catch (const std::exception& e) {
     error = e.what();
   }
-  if (!AllOk(error.empty())) {
-    if (rank == 0) fmt::print(stderr, "hydroarc_mpi: error: {}\n", error);
+  if (const int failed = FirstFailure(error.empty(), rank); failed >= 0) {
+    if (rank == failed) fmt::print(stderr, "hydroarc_mpi: error: {}\n", error);
     return 2;
   }
   const fs::path out = args.out, parts = out / ".parts";
@@ -67,9 +70,10 @@ int Run(int argc, char** argv, int rank, int ranks) {
   } catch (const std::exception& e) {
     error = fmt::format("rank {}: {}", rank, e.what());
   }
-  if (!AllOk(error.empty())) {
-    if (!error.empty()) fmt::print(stderr, "hydroarc_mpi: error: {}\n", error);
-    if (rank == 0) fs::remove_all(parts);
+  if (FirstFailure(error.empty(), rank) >= 0) {
+    if (!error.empty()) fmt::print(stderr, "hydroarc_mpi: error: {}\n", error);  // every failing rank's own
+    std::error_code ignored;
+    if (rank == 0) fs::remove_all(parts, ignored);
     return 2;
   }
   int status = 0;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -37,8 +38,10 @@ std::string SpecToml(const SweepSpec& s) {
   return fmt::format(
       "# hydroarc sweep. Replay a run: hydroarc run --sweep DIR --plant K --set S --controller C\n"
       "# base.toml is the config every plant starts from, ranges.toml what is drawn.\n"
-      "seed = {}\nplants = {}\ncontrollers = [\"{}\"]\ndigest = \"{}\"\n",
-      s.seed, s.plants, fmt::join(s.controllers, "\", \""), s.digest);
+      "seed = {}\nplants = {}\ncontrollers = [\"{}\"]\ndigest = \"{}\"\n"
+      "# The build that ran it: a merge takes parts of one build only (another may differ in the last bits).\n"
+      "built = \"{}\"\n",
+      s.seed, s.plants, fmt::join(s.controllers, "\", \""), s.digest, BuildId());
 }
 
 std::string Digest(const SweepSpec& s) {
@@ -80,9 +83,9 @@ PlantRows RunPlant(const SweepSpec& spec, std::size_t k) {
   StudyConfig c;
   try {
     c = SweepPlant(spec, k, &drawn, &identification, &est);
-  } catch (const ConfigError& e) {  // an inconsistent draw: reported, not run
+  } catch (const ConfigError& e) {  // an inconsistent draw: reported with its values, not run
     out.plants = fmt::format("{},{}", k, noise_seed);
-    for (std::size_t j = 0; j < spec.ranges.parameters.size(); ++j) out.plants += ",nan";
+    for (double v : drawn) out.plants += fmt::format(",{}", v);
     out.plants += fmt::format(",invalid,nan,nan,nan,nan,{}\n", Quoted(e.what()));
     return out;
   }
@@ -136,6 +139,8 @@ void WriteWhole(const fs::path& path, const std::string& text) {
 
 const char* DefaultSweepRanges() { return k_sweep_ranges_toml; }
 
+const char* BuildId() { return HYDROARC_BUILD; }
+
 SweepSpec MakeSweepSpec(const StudyConfig& base, const std::string& ranges_toml, const std::string& ranges_file,
                         std::uint64_t seed, std::size_t plants) {
   if (plants == 0) throw std::invalid_argument("--plants: a sweep needs at least one plant");
@@ -169,6 +174,7 @@ SweepSpec ReadSweepSpec(const fs::path& dir) {
   if (!plants || *plants <= 0) throw ConfigError(fmt::format("{}: key 'plants': missing or not positive", spec_path.string()));
   if (!digest) throw ConfigError(fmt::format("{}: key 'digest': missing", spec_path.string()));
   if (!controllers) throw ConfigError(fmt::format("{}: key 'controllers': missing", spec_path.string()));
+  s.built = t["built"].value_or(std::string());
   for (const auto& c : *controllers) s.controllers.push_back(c.value_or(std::string()));
   s.seed = static_cast<std::uint64_t>(*seed);
   s.plants = static_cast<std::size_t>(*plants);
@@ -229,7 +235,9 @@ StudyConfig SweepPlant(const SweepSpec& spec, std::size_t k, std::vector<double>
 std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::path& dir) {
   const std::size_t first = o.shard.first(spec.plants), end = o.shard.end(spec.plants);
   fs::create_directories(dir);
-  for (const char* stale : {"summary.csv", "claims.csv", "sensitivities.csv", "shard.toml"}) fs::remove(dir / stale);
+  // A previous sweep's files go first: a failure below must not leave its rows beside this spec.
+  for (const char* stale : {"plants.csv", "runs.csv", "summary.csv", "claims.csv", "sensitivities.csv", "shard.toml"})
+    fs::remove(dir / stale);
   WriteWhole(dir / "sweep.toml", SpecToml(spec));
   WriteWhole(dir / "base.toml", spec.base_toml);
   WriteWhole(dir / "ranges.toml", spec.ranges_toml);
@@ -240,7 +248,7 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
   const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
   // Rows in memory: a block of plants (~2.5 kB each). Long enough that the threads rarely
   // wait for the block's slowest plant, short enough that memory stays flat in N.
-  const std::size_t block = 16 * static_cast<std::size_t>(threads);
+  const std::size_t block = o.block_plants ? o.block_plants : 16 * static_cast<std::size_t>(threads);
   Progress progress(end - first, o.progress);
   for (std::size_t b = first; b < end; b += block) {
     const std::size_t n = std::min(block, end - b);
@@ -263,7 +271,13 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
       plants << r.plants;
       runs << r.runs;
     }
-    if (!plants || !runs) throw std::runtime_error(fmt::format("{}: write failed", dir.string()));
+    if (!plants || !runs) {
+      plants.close();
+      runs.close();
+      fs::remove(plants_tmp);
+      fs::remove(runs_tmp);
+      throw std::runtime_error(fmt::format("{}: write failed (disk full?)", dir.string()));
+    }
     progress.Update(b + n - first);
   }
   plants.close();
@@ -301,7 +315,12 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
     if (!fs::exists(p / "shard.toml"))
       throw std::runtime_error(fmt::format("sweep-merge: {} has no shard.toml: not a part (a whole sweep, or unfinished)",
                                            p.string()));
-    const toml::table shard = toml::parse_file((p / "shard.toml").string());
+    toml::table shard;
+    try {
+      shard = toml::parse_file((p / "shard.toml").string());
+    } catch (const toml::parse_error& e) {
+      throw std::runtime_error(fmt::format("sweep-merge: {}: {}", (p / "shard.toml").string(), e.description()));
+    }
     const auto index = shard["index"].value<std::int64_t>(), n = shard["count"].value<std::int64_t>();
     if (!index || !n || *index < 0 || *n <= 0 || *index >= *n)
       throw std::runtime_error(fmt::format("sweep-merge: {}: keys 'index', 'count' missing or out of range", (p / "shard.toml").string()));
@@ -313,6 +332,13 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
                                            by_index[static_cast<std::size_t>(*index)].string(), p.string()));
     for (const char* f : {"plants.csv", "runs.csv"})
       if (!fs::exists(p / f)) throw std::runtime_error(fmt::format("sweep-merge: {} has no {} (unfinished?)", p.string(), f));
+    const Shard part{static_cast<std::size_t>(*index), count};
+    const std::size_t expected = part.end(spec.plants) - part.first(spec.plants);
+    std::ifstream rows(p / "plants.csv");
+    const auto lines = static_cast<std::size_t>(std::count(std::istreambuf_iterator<char>(rows), std::istreambuf_iterator<char>(), '\n'));
+    if (lines != expected + 1)
+      throw std::runtime_error(fmt::format("sweep-merge: {}/plants.csv has {} plants, shard {} of {} has {}", p.string(),
+                                           lines - 1, *index, count, expected));
     by_index[static_cast<std::size_t>(*index)] = p;
   }
   for (std::size_t i = 0; i < count; ++i)

@@ -157,7 +157,7 @@ StudyConfig DrawPlant(const StudyConfig& base, const SweepRanges& ranges, std::u
     if (drawn) drawn->push_back(v);
   }
   c.plant.sensors.seed = PlantNoiseSeed(sweep_seed, plant);
-  CheckStudyConfig(c, fmt::format("{} (plant {})", ranges.file, plant));
+  CheckStudyConfig(c, fmt::format("plant {} of the sweep", plant));  // the same text whatever the ranges' path
   return c;
 }
 

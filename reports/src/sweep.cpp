@@ -20,30 +20,27 @@ namespace {
 constexpr int kSets = 4;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-struct CsvFile {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::size_t Column(const std::string& name, const std::filesystem::path& path) const {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw std::runtime_error(fmt::format("{}: no column '{}'", path.string(), name));
-    return static_cast<std::size_t>(it - header.begin());
-  }
-};
-
-CsvFile ReadCsv(const std::filesystem::path& path) {
+// A CSV read line by line: its header handed to `head`, then each row's fields to `row`.
+template <class Head, class Row>
+void ForEachRow(const std::filesystem::path& path, Head&& head, Row&& row) {
   std::ifstream is(path);
   if (!is) throw std::runtime_error(fmt::format("{}: cannot open", path.string()));
-  CsvFile f;
   std::string line;
   if (!std::getline(is, line)) throw std::runtime_error(fmt::format("{}: empty", path.string()));
-  f.header = SplitCsv(line);
-  for (int n = 2; std::getline(is, line); ++n) {
-    f.rows.push_back(SplitCsv(line));
-    if (f.rows.back().size() != f.header.size())
-      throw std::runtime_error(fmt::format("{}: line {}: {} fields, the header {}", path.string(), n,
-                                           f.rows.back().size(), f.header.size()));
+  const std::vector<std::string> header = SplitCsv(line);
+  head(header);
+  for (std::size_t n = 0; std::getline(is, line); ++n) {
+    const std::vector<std::string> f = SplitCsv(line);
+    if (f.size() != header.size())
+      throw std::runtime_error(fmt::format("{}: line {}: {} fields, the header {}", path.string(), n + 2, f.size(), header.size()));
+    row(f, n);
   }
-  return f;
+}
+
+std::size_t Column(const std::vector<std::string>& header, const std::string& name, const std::filesystem::path& path) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) throw std::runtime_error(fmt::format("{}: no column '{}'", path.string(), name));
+  return static_cast<std::size_t>(it - header.begin());
 }
 
 double Number(const std::string& s, const std::filesystem::path& path, std::size_t row) {
@@ -83,6 +80,9 @@ double Quantile(std::vector<double>& v, double q) {
 }
 
 double Spearman(const std::vector<double>& x, const std::vector<double>& y) {
+  for (const auto* v : {&x, &y})
+    for (double e : *v)
+      if (std::isnan(e)) return std::nan("");  // ranks of a NaN mean nothing (and std::sort needs an order)
   const std::vector<double> rx = Ranks(x), ry = Ranks(y);
   const double n = static_cast<double>(x.size());
   const double mean = (n + 1) / 2;
@@ -102,73 +102,75 @@ std::pair<double, double> Wilson(std::size_t passed, std::size_t n) {
   const double denom = 1 + z * z / N;
   const double centre = (p + z * z / (2 * N)) / denom;
   const double half = z * std::sqrt(p * (1 - p) / N + z * z / (4 * N * N)) / denom;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At 0 or n of n one end is 0 or 1 exactly; rounding would leave 1e-17 there.
+  return {passed == 0 ? 0.0 : std::max(0.0, centre - half), passed == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 SweepData ReadSweep(const std::filesystem::path& dir) {
   SweepData d;
   d.dir = dir;
   const auto plants_path = dir / "plants.csv", runs_path = dir / "runs.csv";
-  const CsvFile plants = ReadCsv(plants_path);
-  if (plants.header.size() < 3 || plants.header[0] != "plant" || plants.header[1] != "noise_seed")
-    throw std::runtime_error(fmt::format("{}: not a hydroarc sweep's plants file", plants_path.string()));
-  const std::size_t id_col = plants.Column("identification", plants_path);
-  d.parameters.assign(plants.header.begin() + 2, plants.header.begin() + static_cast<std::ptrdiff_t>(id_col));
   std::map<std::uint64_t, std::size_t> index;
-  for (std::size_t i = 0; i < plants.rows.size(); ++i) {
-    const auto& r = plants.rows[i];
-    const auto id = static_cast<std::uint64_t>(Number(r[0], plants_path, i));
+  std::size_t id_col = 0;
+  auto plants_header = [&](const std::vector<std::string>& header) {
+    if (header.size() < 3 || header[0] != "plant" || header[1] != "noise_seed")
+      throw std::runtime_error(fmt::format("{}: not a hydroarc sweep's plants file", plants_path.string()));
+    id_col = Column(header, "identification", plants_path);
+    d.parameters.assign(header.begin() + 2, header.begin() + static_cast<std::ptrdiff_t>(id_col));
+  };
+  ForEachRow(plants_path, plants_header, [&](const std::vector<std::string>& r, std::size_t n) {
+    const auto id = static_cast<std::uint64_t>(Number(r[0], plants_path, n));
     index[id] = d.plants.size();
     d.plants.push_back(id);
     std::vector<double> values;
-    for (std::size_t j = 2; j < id_col; ++j) values.push_back(Number(r[j], plants_path, i));
+    for (std::size_t j = 2; j < id_col; ++j) values.push_back(Number(r[j], plants_path, n));
     d.drawn.push_back(std::move(values));
     d.identification.push_back(r[id_col]);
-  }
-  const CsvFile runs = ReadCsv(runs_path);
-  const std::size_t c_plant = runs.Column("plant", runs_path), c_set = runs.Column("set", runs_path),
-                    c_ctrl = runs.Column("controller", runs_path), c_mu = runs.Column("mu_rad", runs_path),
-                    c_max = runs.Column("max_rad", runs_path), c_sigma = runs.Column("sigma_rad", runs_path),
-                    c_rms = runs.Column("rms_rad", runs_path), c_mean = runs.Column("mean_e_rad", runs_path),
-                    c_status = runs.Column("status", runs_path), c_reason = runs.Column("reason", runs_path);
-  for (std::size_t i = 0; i < runs.rows.size(); ++i) {
-    const auto& r = runs.rows[i];
+  });
+  std::size_t c_plant = 0, c_set = 0, c_ctrl = 0, c_mu = 0, c_max = 0, c_sigma = 0, c_rms = 0, c_mean = 0, c_status = 0;
+  auto runs_header = [&](const std::vector<std::string>& h) {
+    c_plant = Column(h, "plant", runs_path), c_set = Column(h, "set", runs_path), c_ctrl = Column(h, "controller", runs_path);
+    c_mu = Column(h, "mu_rad", runs_path), c_max = Column(h, "max_rad", runs_path), c_sigma = Column(h, "sigma_rad", runs_path);
+    c_rms = Column(h, "rms_rad", runs_path), c_mean = Column(h, "mean_e_rad", runs_path);
+    c_status = Column(h, "status", runs_path);
+  };
+  ForEachRow(runs_path, runs_header, [&](const std::vector<std::string>& r, std::size_t n) {
     SweepRun run;
-    run.plant = static_cast<std::uint64_t>(Number(r[c_plant], runs_path, i));
+    run.plant = static_cast<std::uint64_t>(Number(r[c_plant], runs_path, n));
     if (!index.count(run.plant))
-      throw std::runtime_error(fmt::format("{}: line {}: plant {} is not in plants.csv", runs_path.string(), i + 2, run.plant));
-    run.set = static_cast<int>(Number(r[c_set], runs_path, i));
-    run.controller = r[c_ctrl];
-    run.mu = Number(r[c_mu], runs_path, i);
-    run.max = Number(r[c_max], runs_path, i);
-    run.sigma = Number(r[c_sigma], runs_path, i);
-    run.rms = Number(r[c_rms], runs_path, i);
-    run.mean_e = Number(r[c_mean], runs_path, i);
-    run.status = r[c_status];
-    run.reason = r[c_reason];
-    if (std::find(d.controllers.begin(), d.controllers.end(), run.controller) == d.controllers.end())
-      d.controllers.push_back(run.controller);
-    d.runs.push_back(std::move(run));
-  }
+      throw std::runtime_error(fmt::format("{}: line {}: plant {} is not in plants.csv", runs_path.string(), n + 2, run.plant));
+    run.set = static_cast<int>(Number(r[c_set], runs_path, n));
+    auto c = std::find(d.controllers.begin(), d.controllers.end(), r[c_ctrl]);
+    if (c == d.controllers.end()) c = d.controllers.insert(d.controllers.end(), r[c_ctrl]);
+    run.controller = static_cast<std::uint32_t>(c - d.controllers.begin());
+    run.mu = Number(r[c_mu], runs_path, n);
+    run.max = Number(r[c_max], runs_path, n);
+    run.sigma = Number(r[c_sigma], runs_path, n);
+    run.rms = Number(r[c_rms], runs_path, n);
+    run.mean_e = Number(r[c_mean], runs_path, n);
+    run.ok = r[c_status] == "ok";
+    d.runs.push_back(run);
+  });
   return d;
 }
 
 SweepSummary Summarise(const SweepData& d) {
   SweepSummary s;
   s.plants = d.plants.size();
+  for (std::size_t i = 0; i < d.plants.size(); ++i) s.invalid += !d.Valid(i);
   std::map<std::uint64_t, std::size_t> index;
   for (std::size_t i = 0; i < d.plants.size(); ++i) index[d.plants[i]] = i;
 
-  for (const std::string& c : d.controllers)
+  for (std::uint32_t ci = 0; ci < d.controllers.size(); ++ci)
     for (int set = 1; set <= kSets; ++set) {
       SweepCell cell;
-      cell.controller = c;
+      cell.controller = d.controllers[ci];
       cell.set = set;
       std::vector<double> mu, max;
       for (const SweepRun& r : d.runs) {
-        if (r.controller != c || r.set != set) continue;
+        if (r.controller != ci || r.set != set) continue;
         ++cell.runs;
-        if (r.status != "ok") ++cell.diverged;
+        if (!r.ok) ++cell.diverged;
         else mu.push_back(r.mu), max.push_back(r.max);
       }
       cell.mu = {Quantile(mu, 0.05), Quantile(mu, 0.5), Quantile(mu, 0.95)};
@@ -184,7 +186,8 @@ SweepSummary Summarise(const SweepData& d) {
     plant.controllers = d.controllers;
     for (; end < d.runs.size() && d.runs[end].plant == d.runs[begin].plant; ++end) {
       const SweepRun& r = d.runs[end];
-      plant.metrics.push_back({r.set, "", "", r.controller, r.status, r.mu, r.max, r.sigma, r.rms, r.mean_e});
+      plant.metrics.push_back({r.set, "", "", d.controllers[r.controller], r.ok ? "ok" : "diverged", r.mu, r.max, r.sigma,
+                               r.rms, r.mean_e});
     }
     begin = end;
     std::vector<Claim> claims;
@@ -202,25 +205,33 @@ SweepSummary Summarise(const SweepData& d) {
   }
   for (ClaimRate& c : s.claims) std::tie(c.lo, c.hi) = Wilson(c.passed, c.plants);
 
-  // Each controller's M over the sets per plant (a diverged run counts as the largest).
-  for (const std::string& c : d.controllers) {
+  // Each controller's M over the sets per plant (a diverged run counts as the largest); the
+  // plants that were not run (invalid draws) take no part.
+  std::vector<std::size_t> valid;
+  for (std::size_t i = 0; i < d.plants.size(); ++i)
+    if (d.Valid(i)) valid.push_back(i);
+  for (std::uint32_t ci = 0; ci < d.controllers.size(); ++ci) {
     std::vector<double> worst_M(d.plants.size(), 0.0);
     std::vector<int> worst_set(d.plants.size(), 1);
-    std::vector<std::string> status(d.plants.size(), "ok");
+    std::vector<bool> ok(d.plants.size(), true);
     for (const SweepRun& r : d.runs) {
-      if (r.controller != c) continue;
+      if (r.controller != ci) continue;
       const std::size_t i = index.at(r.plant);
-      const double m = r.status == "ok" ? r.max : kInf;
-      if (m > worst_M[i]) worst_M[i] = m, worst_set[i] = r.set, status[i] = r.status;
+      const double m = r.ok ? r.max : kInf;
+      if (m > worst_M[i]) worst_M[i] = m, worst_set[i] = r.set, ok[i] = r.ok;
     }
+    std::vector<double> y;
+    for (std::size_t i : valid) y.push_back(worst_M[i]);
     for (std::size_t j = 0; j < d.parameters.size(); ++j) {
-      std::vector<double> x(d.plants.size());
-      for (std::size_t i = 0; i < d.plants.size(); ++i) x[i] = d.drawn[i][j];
-      s.sensitivities.push_back({c, d.parameters[j], Spearman(x, worst_M)});
+      std::vector<double> x;
+      for (std::size_t i : valid) x.push_back(d.drawn[i][j]);
+      s.sensitivities.push_back({d.controllers[ci], d.parameters[j], Spearman(x, y)});
     }
-    if (!d.plants.empty()) {
-      const auto i = static_cast<std::size_t>(std::max_element(worst_M.begin(), worst_M.end()) - worst_M.begin());
-      s.worst.push_back({c, d.plants[i], worst_set[i], worst_M[i], status[i]});
+    if (!valid.empty()) {
+      std::size_t w = valid.front();
+      for (std::size_t i : valid)
+        if (worst_M[i] > worst_M[w]) w = i;
+      s.worst.push_back({d.controllers[ci], d.plants[w], worst_set[w], worst_M[w], ok[w] ? "ok" : "diverged"});
     }
   }
   std::stable_sort(s.sensitivities.begin(), s.sensitivities.end(), [&](const Sensitivity& a, const Sensitivity& b) {
@@ -271,14 +282,15 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
                          const std::string& replay) {
   std::string md;
   std::size_t refused = 0;
-  for (const auto& id : d.identification) refused += id != "ok";
+  for (const auto& id : d.identification) refused += id == "refused";
   md += fmt::format(
       "{} plants, each drawn from the ranges of {} parameters (`{}/ranges.toml`, each range with its source), each "
       "through the whole pipeline: identification on that plant, its seed, every controller on Sets 1-4. The "
       "controllers' model and gains stay nominal, as on a fleet of machines; no plant is retuned for. "
-      "Identification refused on {} plants (those start from the config's θ̂(0)). Files: `plants.csv` (every drawn "
-      "value), `runs.csv` (every run), `summary.csv`, `claims.csv`, `sensitivities.csv`.\n\n",
-      s.plants, d.parameters.size(), d.dir.filename().string(), refused);
+      "Identification refused on {} plants (those start from the config's θ̂(0)); {} drawn plants were refused by "
+      "the config's checks and not run (`plants.csv` says why). Files: `plants.csv` (every drawn value), `runs.csv` "
+      "(every run), `summary.csv`, `claims.csv`, `sensitivities.csv`.\n\n",
+      s.plants, d.parameters.size(), d.dir.filename().string(), refused, s.invalid);
 
   Table t;
   t.header = {"controller", "set", "M median [5%, 95%] (rad)", "μ median [5%, 95%] (rad)", "diverged"};
@@ -326,7 +338,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
     for (int set = 1; set <= kSets; ++set) {
       std::vector<double> m;
       for (const SweepRun& r : d.runs)
-        if (r.controller == d.controllers[ci] && r.set == set && r.status == "ok") m.push_back(r.max);
+        if (r.controller == ci && r.set == set && r.ok) m.push_back(r.max);
       if (m.empty()) continue;
       const double p05 = Quantile(m, 0.05), p25 = Quantile(m, 0.25), p50 = Quantile(m, 0.5), p75 = Quantile(m, 0.75),
                    p95 = Quantile(m, 0.95);

@@ -12,7 +12,7 @@ Supply::Supply(const SupplyParams& s, const FluidParams& f)
       relief_conductance_(s.pump_flow_m3_s / s.relief_override_Pa),
       inv_n_(1.0 / s.polytropic_index) {
   line_over_beta0_ = s.line_volume_m3 / f.bulk_modulus_Pa;
-  if (s.accumulator_volume_m3 <= 0) return;
+  if (!s.enabled || s.accumulator_volume_m3 <= 0) return;
   // The accumulator's dV/dp = V0 (p0/p)^(1/n) / (n p) ∝ p^-b, b = 1 + 1/n, from the precharge
   // to twice the set pressure (the relief keeps ps below the set). Cubic Hermite on exact
   // values and slopes errs by (h/p)^4 b(b+1)(b+2)(b+3)/384 relative: < 2e-14 at h = p0/2000.
@@ -20,7 +20,11 @@ Supply::Supply(const SupplyParams& s, const FluidParams& f)
   const double hi = std::max(2.0 * f.supply_pressure_Pa, 1.5 * s.precharge_Pa);
   table_step_ = 5e-4 * s.precharge_Pa;
   inv_table_step_ = 1.0 / table_step_;
-  const int n = static_cast<int>(std::ceil((hi - table_lo_) / table_step_)) + 1;
+  const double nodes = std::ceil((hi - table_lo_) / table_step_) + 1;
+  // A low precharge under a high set pressure would take millions of nodes: the exact formula then.
+  constexpr double kMaxNodes = 50000;  // 0.8 MB
+  if (nodes > kMaxNodes) return;
+  const int n = static_cast<int>(nodes);
   table_.resize(2 * static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     const double p = table_lo_ + i * table_step_, c = AccumulatorCompliance(p);
@@ -35,7 +39,7 @@ double Supply::AccumulatorCompliance(double ps) const {
 
 double Supply::TabulatedAccumulatorCompliance(double ps) const {
   const double x = (ps - table_lo_) * inv_table_step_;
-  if (!(x >= 0) || x >= static_cast<double>(table_.size() / 2 - 1)) return AccumulatorCompliance(ps);
+  if (!(x >= 0) || x >= static_cast<double>(table_.size() / 2) - 1.0) return AccumulatorCompliance(ps);
   const auto i = static_cast<std::size_t>(x);
   const double t = x - static_cast<double>(i);
   const double c0 = table_[2 * i], m0 = table_[2 * i + 1], c1 = table_[2 * i + 2], m1 = table_[2 * i + 3];

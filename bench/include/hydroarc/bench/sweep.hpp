@@ -26,7 +26,11 @@ struct SweepSpec {
   std::size_t plants = 0;
   std::vector<std::string> controllers;
   std::string digest;            ///< FNV-1a of all of the above, hex
+  std::string built;             ///< the build that ran it (commit, -march), as read back from sweep.toml
 };
+
+/// This program's build: the commit and the instruction set it was compiled for.
+const char* BuildId();
 
 /// Throws ConfigError (the ranges, naming `ranges_file`) or std::invalid_argument (plants, seed).
 SweepSpec MakeSweepSpec(const StudyConfig& base, const std::string& ranges_toml, const std::string& ranges_file,
@@ -53,6 +57,7 @@ struct SweepOptions {
   unsigned threads = 0;   ///< 0: all cores
   Shard shard;
   bool progress = true;   ///< a progress line on stderr
+  std::size_t block_plants = 0;  ///< plants per block held in memory (0: 16 per thread)
 };
 
 /// Runs the plants of `options.shard` and writes DIR (created; files appear whole, by rename).

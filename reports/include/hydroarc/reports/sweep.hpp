@@ -14,10 +14,12 @@
 
 namespace hydroarc::reports {
 
+/// One row of runs.csv, compact (~56 bytes: a sweep's summary holds every run's metrics).
 struct SweepRun {
   std::uint64_t plant = 0;
   int set = 0;
-  std::string controller, status, reason;
+  std::uint32_t controller = 0;  ///< index into SweepData::controllers
+  bool ok = true;                ///< false: diverged (runs.csv has the reason)
   double mu = 0, max = 0, sigma = 0, rms = 0, mean_e = 0;
 };
 
@@ -26,12 +28,14 @@ struct SweepData {
   std::vector<std::string> parameters;       ///< the drawn keys, in plants.csv's order
   std::vector<std::uint64_t> plants;         ///< plant ids, in file order
   std::vector<std::vector<double>> drawn;    ///< drawn[i][j]: plant i's value of parameter j
-  std::vector<std::string> identification;   ///< per plant: "ok" or "refused"
+  std::vector<std::string> identification;   ///< per plant: "ok", "refused" or "invalid" (a draw its checks refused: not run)
   std::vector<SweepRun> runs;                ///< plant-major, then set, then controller
   std::vector<std::string> controllers;      ///< in first-appearance order
+  bool Valid(std::size_t i) const { return identification[i] != "invalid"; }
 };
 
-/// Reads DIR/plants.csv and DIR/runs.csv; throws std::runtime_error naming file and line.
+/// Reads DIR/plants.csv and DIR/runs.csv, streamed row by row into numbers; throws
+/// std::runtime_error naming file and line.
 SweepData ReadSweep(const std::filesystem::path& dir);
 
 struct Quantiles {
@@ -61,6 +65,7 @@ struct WorstPlant {
 };
 struct SweepSummary {
   std::size_t plants = 0;
+  std::size_t invalid = 0;                  ///< drawn plants the config's checks refused (not run)
   std::vector<SweepCell> cells;             ///< controller-major, then set
   std::vector<ClaimRate> claims;            ///< the claims metrics decide (EvaluateMetricClaims)
   std::vector<Sensitivity> sensitivities;   ///< per controller, by |ρ| descending
@@ -71,7 +76,8 @@ SweepSummary Summarise(const SweepData& data);
 
 /// Linear-interpolation quantile (type 7) of `v`, q in [0, 1]; `v` is sorted in place.
 double Quantile(std::vector<double>& v, double q);
-/// Spearman's ρ with average ranks for ties; 0 if either side is constant.
+/// Spearman's ρ with average ranks for ties (+inf ranks last); 0 if either side is constant,
+/// NaN if either holds a NaN.
 double Spearman(const std::vector<double>& x, const std::vector<double>& y);
 /// The 95% Wilson score interval of `passed` of `n`.
 std::pair<double, double> Wilson(std::size_t passed, std::size_t n);

@@ -70,7 +70,7 @@ class Supply {
   /// The accumulator's dV_oil/dps = V0 (p0/ps)^(1/n) / (n ps), m^3/Pa, above the precharge:
   /// exactly (std::pow), and as Compliance uses it, from a table (cubic Hermite on the exact
   /// values and slopes, relative error < 1e-13) over the pressures a run meets, exactly
-  /// elsewhere. pow and two divisions, five times a period, were a fifth of its cost.
+  /// elsewhere (and everywhere when the table would exceed 50 000 nodes). pow and two divisions, five times a period, were a fifth of its cost.
   double AccumulatorCompliance(double ps) const;
   double TabulatedAccumulatorCompliance(double ps) const;
 
