@@ -248,7 +248,7 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
   const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
   // Rows in memory: a block of plants (~2.5 kB each). Long enough that the threads rarely
   // wait for the block's slowest plant, short enough that memory stays flat in N.
-  const std::size_t block = o.block_plants ? o.block_plants : 16 * static_cast<std::size_t>(threads);
+  const std::size_t block = o.block_plants ? o.block_plants : 64 * static_cast<std::size_t>(threads);
   Progress progress(end - first, o.progress);
   for (std::size_t b = first; b < end; b += block) {
     const std::size_t n = std::min(block, end - b);

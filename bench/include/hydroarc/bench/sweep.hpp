@@ -57,7 +57,7 @@ struct SweepOptions {
   unsigned threads = 0;   ///< 0: all cores
   Shard shard;
   bool progress = true;   ///< a progress line on stderr
-  std::size_t block_plants = 0;  ///< plants per block held in memory (0: 16 per thread)
+  std::size_t block_plants = 0;  ///< plants per block held in memory (0: 64 per thread)
 };
 
 /// Runs the plants of `options.shard` and writes DIR (created; files appear whole, by rename).
