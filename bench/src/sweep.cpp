@@ -243,6 +243,14 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
   WriteWhole(dir / "ranges.toml", spec.ranges_toml);
   const fs::path plants_tmp = dir / "plants.csv.partial", runs_tmp = dir / "runs.csv.partial";
   std::ofstream plants(plants_tmp), runs(runs_tmp);
+  // A failure leaves no partial file behind.
+  auto discard = [&](const std::string& why) {
+    plants.close();
+    runs.close();
+    fs::remove(plants_tmp);
+    fs::remove(runs_tmp);
+    throw std::runtime_error(why);
+  };
   plants << PlantsHeader(spec);
   runs << kRunsHeader;
   const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -261,23 +269,11 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
       }
     });
     for (const PlantRows& r : rows) {
-      if (!r.error.empty()) {
-        plants.close();
-        runs.close();
-        fs::remove(plants_tmp);
-        fs::remove(runs_tmp);
-        throw std::runtime_error(r.error);
-      }
+      if (!r.error.empty()) discard(r.error);
       plants << r.plants;
       runs << r.runs;
     }
-    if (!plants || !runs) {
-      plants.close();
-      runs.close();
-      fs::remove(plants_tmp);
-      fs::remove(runs_tmp);
-      throw std::runtime_error(fmt::format("{}: write failed (disk full?)", dir.string()));
-    }
+    if (!plants || !runs) discard(fmt::format("{}: write failed (disk full?)", dir.string()));
     progress.Update(b + n - first);
   }
   plants.close();

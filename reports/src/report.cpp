@@ -174,13 +174,7 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   }
 
   const auto path = out_dir / "REPORT.md";
-  const auto tmp = out_dir / "REPORT.md.partial";
-  {
-    std::ofstream os(tmp);
-    os << md;
-    if (!os) throw std::runtime_error(fmt::format("{}: write failed", path.string()));
-  }
-  std::filesystem::rename(tmp, path);
+  WriteTextAtomically(path, md);
   r.report = path;
   return r;
 }

@@ -10,6 +10,16 @@
 
 namespace hydroarc::reports {
 
+void WriteTextAtomically(const std::filesystem::path& path, const std::string& text) {
+  const auto tmp = std::filesystem::path(path.string() + ".partial");
+  {
+    std::ofstream os(tmp);
+    os << text;
+    if (!os) throw std::runtime_error(fmt::format("{}: write failed", path.string()));
+  }
+  std::filesystem::rename(tmp, path);
+}
+
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> out;
   std::string field;

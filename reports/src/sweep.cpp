@@ -173,8 +173,11 @@ SweepSummary Summarise(const SweepData& d) {
         if (!r.ok) ++cell.diverged;
         else mu.push_back(r.mu), max.push_back(r.max);
       }
-      cell.mu = {Quantile(mu, 0.05), Quantile(mu, 0.5), Quantile(mu, 0.95)};
-      cell.max = {Quantile(max, 0.05), Quantile(max, 0.5), Quantile(max, 0.95)};
+      auto quantiles = [](std::vector<double>& v) {
+        return Quantiles{Quantile(v, 0.05), Quantile(v, 0.25), Quantile(v, 0.5), Quantile(v, 0.75), Quantile(v, 0.95)};
+      };
+      cell.mu = quantiles(mu);
+      cell.max = quantiles(max);
       s.cells.push_back(cell);
     }
 
@@ -242,17 +245,6 @@ SweepSummary Summarise(const SweepData& d) {
   return s;
 }
 
-namespace {
-void WriteAtomically(const std::filesystem::path& path, const std::string& text) {
-  const auto tmp = std::filesystem::path(path.string() + ".tmp");
-  {
-    std::ofstream os(tmp);
-    os << text;
-    if (!os) throw std::runtime_error(fmt::format("{}: write failed", path.string()));
-  }
-  std::filesystem::rename(tmp, path);
-}
-}  // namespace
 
 void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir) {
   std::string summary =
@@ -267,9 +259,9 @@ void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir) 
                           c.plants ? static_cast<double>(c.passed) / static_cast<double>(c.plants) : 0.0, c.lo, c.hi, c.text);
   std::string sens = "controller,parameter,spearman_rho_M\n";
   for (const Sensitivity& c : s.sensitivities) sens += fmt::format("{},{},{:.6f}\n", c.controller, c.parameter, c.rho);
-  WriteAtomically(dir / "summary.csv", summary);
-  WriteAtomically(dir / "claims.csv", claims);
-  WriteAtomically(dir / "sensitivities.csv", sens);
+  WriteTextAtomically(dir / "summary.csv", summary);
+  WriteTextAtomically(dir / "claims.csv", claims);
+  WriteTextAtomically(dir / "sensitivities.csv", sens);
 }
 
 namespace {
@@ -336,14 +328,10 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
   script += fmt::format(")\nset xrange [0:{}]\nplot ", kSets * (nc + 1));
   for (std::size_t ci = 0; ci < nc; ++ci) {
     for (int set = 1; set <= kSets; ++set) {
-      std::vector<double> m;
-      for (const SweepRun& r : d.runs)
-        if (r.controller == ci && r.set == set && r.ok) m.push_back(r.max);
-      if (m.empty()) continue;
-      const double p05 = Quantile(m, 0.05), p25 = Quantile(m, 0.25), p50 = Quantile(m, 0.5), p75 = Quantile(m, 0.75),
-                   p95 = Quantile(m, 0.95);
-      csv += fmt::format("{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{}\n", (set - 1) * (nc + 1) + ci + 1, p05, p25, p50,
-                         p75, p95, d.controllers[ci], set);
+      const SweepCell& c = s.cells[ci * kSets + static_cast<std::size_t>(set - 1)];  // controller-major
+      if (c.runs == c.diverged) continue;  // no run to draw
+      csv += fmt::format("{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{}\n", (set - 1) * (nc + 1) + ci + 1, c.max.p05,
+                         c.max.p25, c.max.p50, c.max.p75, c.max.p95, d.controllers[ci], set);
     }
     script += fmt::format(
         "{}'sweep_max_box.csv' using (strcol(7) eq '{}' ? $1 : NaN):3:2:6:5 with candlesticks whiskerbars lc rgb '{}' title '{}', "

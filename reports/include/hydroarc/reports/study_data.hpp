@@ -24,6 +24,10 @@ struct Columns {
   std::size_t rows() const { return data.empty() ? 0 : data.front().size(); }
 };
 
+/// Writes `text` to a temporary beside `path`, then renames it over `path`: the file exists
+/// whole or not at all. Throws std::runtime_error naming the path.
+void WriteTextAtomically(const std::filesystem::path& path, const std::string& text);
+
 /// The fields of one CSV line; a field in double quotes may hold commas.
 std::vector<std::string> SplitCsv(const std::string& line);
 

@@ -39,7 +39,7 @@ struct SweepData {
 SweepData ReadSweep(const std::filesystem::path& dir);
 
 struct Quantiles {
-  double p05 = 0, p50 = 0, p95 = 0;
+  double p05 = 0, p25 = 0, p50 = 0, p75 = 0, p95 = 0;
 };
 struct SweepCell {  ///< one controller on one set, over the plants
   std::string controller;
