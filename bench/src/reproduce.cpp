@@ -32,11 +32,7 @@ namespace {
 
 using reports::Table;
 
-std::string Digest(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a, 64 bit
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ULL;
-  return fmt::format("{:016x}", h);
-}
+std::string Digest(const std::string& text) { return fmt::format("{:016x}", Fnv1a(text)); }
 
 std::string UtcNow() {
   const std::time_t t = std::time(nullptr);

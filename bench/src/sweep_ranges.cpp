@@ -120,11 +120,6 @@ int PlantNoiseSeed(std::uint64_t sweep_seed, std::uint64_t plant) {
   return static_cast<int>(PlantStream(sweep_seed, plant, "plant.sensors.seed").Next() >> 33);
 }
 
-std::uint64_t Fnv1a(std::string_view text, std::uint64_t h) {
-  for (unsigned char c : text) h = (h ^ c) * 0x100000001b3ULL;
-  return h;
-}
-
 SweepRanges ParseSweepRanges(const std::string& text, const std::string& file) {
   toml::table t;
   try {

@@ -54,8 +54,6 @@ class PlantStream {
 /// The sensor-noise seed of plant k (plant.sensors.seed), in [0, 2^31).
 int PlantNoiseSeed(std::uint64_t sweep_seed, std::uint64_t plant);
 
-/// FNV-1a, 64 bits: the digest that tells two sweeps apart (ranges, base config, seed).
-std::uint64_t Fnv1a(std::string_view text, std::uint64_t h = 0xcbf29ce484222325ULL);
 
 /// Plant k: `base` with the drawn values applied (in the ranges' key order) and its own
 /// sensor-noise seed. `drawn` receives the values in the same order. Throws ConfigError
