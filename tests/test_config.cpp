@@ -72,13 +72,13 @@ TEST(Config, ValuesOnlyTomlReadsBackAndIgnoresTheDocumentation) {
 TEST(Config, PrintedConfigReadsBackToTheSameValues) {
   StudyConfig c;
   c.plant.valve.gain_AT = 1.07;
-  c.controllers.arc.gamma[3] = 1.5e-6;
+  c.controllers.Get<ArcParams>("arc").gamma[3] = 1.5e-6;
   const std::string text = ToToml(c);
   StudyConfig d;
   ApplyToml(toml::parse(text), "printed.toml", d);
   EXPECT_EQ(ToToml(d), text);
   EXPECT_EQ(d.plant.valve.gain_AT, 1.07);
-  EXPECT_EQ(d.controllers.arc.gamma[3], 1.5e-6);
+  EXPECT_EQ(d.controllers.Get<ArcParams>("arc").gamma[3], 1.5e-6);
 }
 
 TEST(ModelTable, DefaultsToTheNominalPlantButTheControllersBulkModulus) {

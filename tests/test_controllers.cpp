@@ -64,7 +64,7 @@ TEST(ArcVirtualForce, CentralDifferencesAgreeToo) {
 
 TEST(Drc, IsArcWithZeroAdaptationGainStepForStep) {
   StudyConfig zero;
-  zero.controllers.arc.gamma.fill(0.0);
+  zero.controllers.Get<ArcParams>("arc").gamma.fill(0.0);
   const RunResult drc = RunClosedLoop(StudyConfig{}, 3, "drc", true);
   const RunResult arc0 = RunClosedLoop(zero, 3, "arc", true);
   const RunResult arc = RunClosedLoop(StudyConfig{}, 3, "arc", true);
@@ -75,15 +75,15 @@ TEST(Drc, IsArcWithZeroAdaptationGainStepForStep) {
     arc_differs = arc_differs || arc.trace[k].u_V != drc.trace[k].u_V;
   }
   EXPECT_TRUE(arc_differs);  // adaptation does act
-  EXPECT_EQ(drc.trace.back().theta, StudyConfig{}.controllers.arc.theta0);
+  EXPECT_EQ(drc.trace.back().theta, StudyConfig{}.controllers.Get<ArcParams>("arc").theta0);
 }
 
 TEST(ArcProjection, KeepsThetaInsideItsBoundsUnderAggressiveAdaptation) {
   StudyConfig c;
-  for (double& g : c.controllers.arc.gamma) g *= 1e3;
-  c.controllers.arc.gamma[4] = 1e3;  // let θ5 move too
+  for (double& g : c.controllers.Get<ArcParams>("arc").gamma) g *= 1e3;
+  c.controllers.Get<ArcParams>("arc").gamma[4] = 1e3;  // let θ5 move too
   const RunResult r = RunClosedLoop(c, 4, "arc", true);
-  const ArcParams& a = c.controllers.arc;
+  const ArcParams& a = c.controllers.Get<ArcParams>("arc");
   int at_bound = 0;
   for (const TraceRow& row : r.trace)
     for (int i = 0; i < 7; ++i) {

@@ -200,7 +200,7 @@ TEST(Identification, ARecordThatCannotSeparateTheParametersFallsBackToTheConfigs
     const Seed seed = SeedFromIdentification(*config);
     EXPECT_FALSE(seed.identified) << reason;
     EXPECT_NE(seed.refused.find(reason), std::string::npos) << seed.refused;
-    EXPECT_EQ(seed.theta0, config->controllers.arc.theta0) << reason;
+    EXPECT_EQ(seed.theta0, config->controllers.Get<ArcParams>("arc").theta0) << reason;
   }
   const Seed ok = SeedFromIdentification(StudyConfig{});
   ASSERT_TRUE(ok.identified) << ok.refused;

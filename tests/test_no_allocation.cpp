@@ -33,7 +33,7 @@ TEST(NoAllocation, ControlStepsAndPlantPeriods) {
   const auto trajectory = MakeSine(c.trajectories.sine);
   Sensors sensors(c.plant.sensors);
   for (const auto& entry : Registry()) {
-    const auto ctrl = entry.make({c.controllers, model, c.model.command_limit_V, plant.period()});
+    const auto ctrl = MakeController(entry, c.controllers, model, c.model.command_limit_V, plant.period());
     SampledState s;
     s.x = plant.joint().RestState(0.0, 5.15e6);
     ControlLog log;

@@ -18,7 +18,7 @@ namespace {
 const StudyConfig& Config() {
   static const StudyConfig c = [] {
     StudyConfig s;
-    s.controllers.arc.theta0 = Identify(s, std::nullopt).theta0;
+    s.controllers.Get<ArcParams>("arc").theta0 = Identify(s, std::nullopt).theta0;
     return s;
   }();
   return c;
@@ -40,7 +40,7 @@ std::vector<ControlInput> Inputs(std::size_t n) {
 void BM_ControlStep(benchmark::State& state, const std::string& name) {
   const StudyConfig& c = Config();
   const ActuatorModel model = ActuatorModel::FromModel(c.model);
-  const auto ctrl = FindController(name)->make({c.controllers, model, c.model.command_limit_V, 1e-3});
+  const auto ctrl = MakeController(*FindController(name), c.controllers, model, c.model.command_limit_V, 1e-3);
   const auto inputs = Inputs(4096);
   ctrl->Reset(inputs.front());
   ControlLog log;

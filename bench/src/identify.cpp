@@ -53,7 +53,7 @@ IdentificationSummary Identify(const StudyConfig& c, const std::optional<Identif
 Seed SeedFromIdentification(const StudyConfig& c, const std::optional<IdentificationRecord>& record,
                             const std::string& seed_from, Fits fits) {
   Seed s;
-  s.theta0 = c.controllers.arc.theta0;
+  s.theta0 = c.controllers.Get<ArcParams>("arc").theta0;
   try {
     s.record = record ? *record : RunExcitation(c.plant, c.identification, Posture::B);
     s.identified = Identify(c, s.record, seed_from, fits);

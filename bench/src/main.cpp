@@ -129,8 +129,8 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
 
   auto* tune = app.add_subcommand("tune", "grid-search three gains of a controller family over Sets 1-4");
   std::string tune_controller;
-  tune->add_option("--controller", tune_controller, "arc (shared by drc), pid or ffpid")
-      ->required()->check(CLI::IsMember({"arc", "pid", "ffpid"}));
+  tune->add_option("--controller", tune_controller, "a controller that declares a grid (built in: arc, shared by drc; pid; ffpid)")
+      ->required();
   tune->add_option("--config", config_path, "TOML config")->check(CLI::ExistingFile);
   tune->add_option("--threads", threads, "worker threads (0: all cores)");
   tune->add_option("--identified", identified, "θ̂(0) overlay (default: identify first, as the study does)")
@@ -196,7 +196,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
         ApplyOverlay(cfg, identified);
       } else if (!no_identify) {
         const Seed seed = SeedFromIdentification(cfg);
-        cfg.controllers.arc.theta0 = seed.theta0;
+        cfg.controllers.Get<ArcParams>("arc").theta0 = seed.theta0;
         if (seed.identified)
           fmt::print("identified (OLS, Posture B): J = {:.4f} kg m^2, D_f = {:.3f} N m s/rad, f = {:.3f} N m\n",
                      seed.identified->ols.J, seed.identified->ols.D, seed.identified->ols.f);
@@ -256,15 +256,17 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
     }
     if (tune->parsed()) {
       seed();
-      const TuningResult t = TuneBaseline(cfg, tune_controller, threads);
-      const bool arc = tune_controller == "arc";
-      fmt::print("{:>10} {:>8} {:>8} {:>12} {:>12} {:>12}\n", arc ? "k1" : "Kp", arc ? "k2s1" : "Ti_s",
-                 arc ? "k3s1" : "Td_s", "cost_rad", "nominal_rad", "margin_rad");
+      const TuningResult t = TuneController(cfg, tune_controller, threads);
+      std::string head;
+      for (const auto& k : t.keys) head += fmt::format("{:>12} ", k);
+      fmt::print("{}{:>12} {:>12} {:>12}\n", head, "cost_rad", "nominal_rad", "margin_rad");
       for (const auto& c : t.candidates)
-        fmt::print("{:>10.4g} {:>8.3g} {:>8.3g} {:>12.5g} {:>12.5g} {:>12.5g}\n", c.kp, c.ti, c.td, c.cost,
-                   c.cost_nominal, c.cost_margin);
-      fmt::print("best {}: {} = {:.4g}, {} = {:.3g}, {} = {:.3g}, cost Σ(μ+σ+M) = {:.5g} rad\n", t.controller,
-                 arc ? "k1" : "Kp", t.best.kp, arc ? "k2s1" : "Ti", t.best.ti, arc ? "k3s1" : "Td", t.best.td,
+        fmt::print("{:>12.4g} {:>12.5g} {:>12.5g} {:>12.5g}\n", fmt::join(c.gains, " "), c.cost, c.cost_nominal,
+                   c.cost_margin);
+      std::string best;
+      for (std::size_t i = 0; i < t.keys.size(); ++i)
+        best += fmt::format("{}{} = {:.4g}", i ? ", " : "", t.keys[i], t.best.gains[i]);
+      fmt::print("best {} ([controllers.{}]): {}, cost Σ(μ+σ+M) = {:.5g} rad\n", t.controller, t.table, best,
                  t.best.cost);
       return 0;
     }

@@ -1,5 +1,6 @@
 #include "hydroarc/bench/outputs.hpp"
 
+#include <algorithm>
 #include <iterator>
 #include <stdexcept>
 
@@ -50,7 +51,26 @@ void WriteStudyCsv(const std::filesystem::path& dir, const std::vector<RunResult
   });
   for (const std::string& e : errors)
     if (!e.empty()) throw std::runtime_error(e);
+  std::vector<std::string> names;
+  for (const RunResult& r : runs)
+    if (std::find(names.begin(), names.end(), r.controller) == names.end()) names.push_back(r.controller);
+  WriteFileAtomically(dir / "controllers.csv", [&](std::ostream& os) { os << ControllersCsv(names); });
   WriteMetricsCsv(dir / "metrics.csv", runs);
+}
+
+std::string ControllersCsv(const std::vector<std::string>& names) {
+  auto quoted = [](const std::string& s) {  // the report's CSV reader takes no escaped quotes
+    std::string q;
+    for (char c : s) q += c == '"' ? '\'' : c;
+    return '"' + q + '"';
+  };
+  std::string csv = "name,label,description\n";
+  for (const std::string& n : names) {
+    const ControllerEntry* e = FindController(n);
+    if (!e) throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", n, ControllerNames()));
+    csv += fmt::format("{},{},{}\n", n, quoted(ControllerLabel(*e)), quoted(e->description));
+  }
+  return csv;
 }
 
 void WriteOpenLoopCsv(const std::filesystem::path& path, const OpenLoopResult& r, double ps_Pa) {

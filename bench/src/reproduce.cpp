@@ -114,9 +114,9 @@ Table PlantTable(const PlantParams& p) {
 }
 
 Table GainsTable(const StudyConfig& used, const StudyConfig& paper) {
-  const ArcParams &a = used.controllers.arc, &pa = paper.controllers.arc;
-  const PidParams &d = used.controllers.pid, &pd = paper.controllers.pid;
-  const FfPidParams &f = used.controllers.ffpid, &pf = paper.controllers.ffpid;
+  const ArcParams &a = used.controllers.Get<ArcParams>("arc"), &pa = paper.controllers.Get<ArcParams>("arc");
+  const PidParams &d = used.controllers.Get<PidParams>("pid"), &pd = paper.controllers.Get<PidParams>("pid");
+  const FfPidParams &f = used.controllers.Get<FfPidParams>("ffpid"), &pf = paper.controllers.Get<FfPidParams>("ffpid");
   auto g = [](double v) { return fmt::format("{:.4g}", v); };
   Table t;
   t.header = {"controller", "gain", "paper", "used (default study)", "unit"};
@@ -176,7 +176,7 @@ Table SeedTable(const StudyConfig& cfg, const Seed& seed, unsigned threads) {
     const Seed s = load == 0.0 ? seed : SeedFromIdentification(plant);
     const std::string name = load == 0 ? "default" : fmt::format("with a {:+.0f} N m load", load);
     std::vector<std::pair<std::string, std::optional<std::array<double, 7>>>> seeds = {
-        {"the paper's θ̂(0) (the config's)", cfg.controllers.arc.theta0}};
+        {"the paper's θ̂(0) (the config's)", cfg.controllers.Get<ArcParams>("arc").theta0}};
     const double beta = cfg.model.bulk_modulus_Pa;
     if (!s.identified) {
       seeds.push_back({"identification refused: " + s.refused, std::nullopt});
@@ -194,7 +194,7 @@ Table SeedTable(const StudyConfig& cfg, const Seed& seed, unsigned threads) {
         continue;
       }
       StudyConfig run = plant;
-      run.controllers.arc.theta0 = *theta0;
+      run.controllers.Get<ArcParams>("arc").theta0 = *theta0;
       const auto runs = RunStudy(run, {"arc"}, false, threads);
       double mu = 0, M = 0;
       for (const auto& r : runs) mu += r.metrics.mu_rad / static_cast<double>(runs.size()), M = std::max(M, r.metrics.max_rad);
@@ -274,7 +274,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   const Seed seed = SeedFromIdentification(cfg);
   if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
   const StudyConfig as_given = cfg;  // the config's own θ̂(0), for the seed table
-  cfg.controllers.arc.theta0 = seed.theta0;
+  cfg.controllers.Get<ArcParams>("arc").theta0 = seed.theta0;
   if (seed.identified) {
     const IdentificationSummary& id = *seed.identified;
     WriteFileAtomically(out / "identification" / "identified.toml", [&](std::ostream& os) { os << IdentifiedToml(id); });
@@ -291,11 +291,11 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   StudyConfig ideal = cfg;
   ApplyConfigToml(toml::parse(k_ideal_profile_toml), "bench/configs/ideal_profile.toml", ideal);
   const Seed ideal_seed = SeedFromIdentification(ideal);  // the ideal plant's own seed
-  ideal.controllers.arc.theta0 = ideal_seed.theta0;
+  ideal.controllers.Get<ArcParams>("arc").theta0 = ideal_seed.theta0;
   StudyConfig first = cfg;
   ApplyConfigToml(toml::parse(k_ideal_first_study_toml), "bench/configs/ideal_first_study.toml", first);
   // As that study seeded: the paper's three columns, from the same ideal plant's record.
-  first.controllers.arc.theta0 = SeedFromIdentification(first, ideal_seed.record, "paper").theta0;
+  first.controllers.Get<ArcParams>("arc").theta0 = SeedFromIdentification(first, ideal_seed.record, "paper").theta0;
   struct Planned {
     const StudyConfig* config;
     reports::StudyEntry entry;
@@ -354,11 +354,11 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
       "identification on the ideal plant: θ̂(0) = [{:.4g}].",
       cfg.identification.duration_s, fmt::join(cfg.identification.frequencies_Hz, ", "), cfg.identification.filter_wn_rad_s,
       cfg.identification.filter_xi, seed.identified->ols.condition_number, seed.identified->ceres.termination,
-      seed.identified->ceres.offset_Nm, seed.identified->ceres.se_offset, fmt::join(ideal.controllers.arc.theta0, ", "));
+      seed.identified->ceres.offset_Nm, seed.identified->ceres.se_offset, fmt::join(ideal.controllers.Get<ArcParams>("arc").theta0, ", "));
   for (const Planned& p : plan) in.studies.push_back(p.entry);
   in.claim_context.encoder_resolution_rad = cfg.plant.sensors.angle_resolution_rad;
-  in.claim_context.theta_min = cfg.controllers.arc.theta_min;
-  in.claim_context.theta_max = cfg.controllers.arc.theta_max;
+  in.claim_context.theta_min = cfg.controllers.Get<ArcParams>("arc").theta_min;
+  in.claim_context.theta_max = cfg.controllers.Get<ArcParams>("arc").theta_max;
   in.differences = Differences(cfg);
   if (sweep_plants > 0) {
     in.sweep_dir = out / "sweep";

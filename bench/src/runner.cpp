@@ -45,7 +45,7 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& con
   Sensors sensors(c.plant.sensors, static_cast<unsigned>(set_id));
   // The controller's own nominal model, from the [model] table: never from the plant it runs on.
   const ActuatorModel model = ActuatorModel::FromModel(c.model);
-  const auto ctrl = entry->make({c.controllers, model, c.model.command_limit_V, plant.period()});
+  const auto ctrl = MakeController(*entry, c.controllers, model, c.model.command_limit_V, plant.period());
 
   const double T = plant.period();
   const long n = std::lround(trajectory->duration() / T) + 1;

@@ -17,7 +17,7 @@ void CheckStudyConfig(const StudyConfig& c, const std::string& origin) {
       {"model.", CheckConsistency(c.model)},
       {"trajectories.", CheckConsistency(c.trajectories.p2p)},
       {"trajectories.", CheckConsistency(c.trajectories.sine)},
-      {"controllers.", CheckConsistency(c.controllers.arc)}};
+      {"controllers.", c.controllers.Check()}};
   for (const auto& [prefix, e] : checks) {
     if (e.empty()) continue;
     const auto colon = e.find(':');

@@ -18,6 +18,7 @@
 #include "hydroarc/bench/config_io.hpp"
 #include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/identify.hpp"
+#include "hydroarc/bench/outputs.hpp"
 #include "hydroarc/reports/sweep.hpp"
 #include "configs_toml.hpp"
 
@@ -221,7 +222,7 @@ StudyConfig SweepPlant(const SweepSpec& spec, std::size_t k, std::vector<double>
                        std::array<double, 4>* estimate) {
   StudyConfig c = DrawPlant(spec.base, spec.ranges, spec.seed, k, drawn);
   const Seed seed = SeedFromIdentification(c, std::nullopt, "ols", Fits::kSeedOnly);
-  c.controllers.arc.theta0 = seed.theta0;
+  c.controllers.Get<ArcParams>("arc").theta0 = seed.theta0;
   if (identification) *identification = seed.identified ? "ok" : seed.refused;
   if (estimate) {
     const double nan = std::nan("");
@@ -241,6 +242,7 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
   WriteWhole(dir / "sweep.toml", SpecToml(spec));
   WriteWhole(dir / "base.toml", spec.base_toml);
   WriteWhole(dir / "ranges.toml", spec.ranges_toml);
+  WriteWhole(dir / "controllers.csv", ControllersCsv(spec.controllers));
   const fs::path plants_tmp = dir / "plants.csv.partial", runs_tmp = dir / "runs.csv.partial";
   std::ofstream plants(plants_tmp), runs(runs_tmp);
   // A failure leaves no partial file behind.
@@ -340,7 +342,7 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
   for (std::size_t i = 0; i < count; ++i)
     if (by_index[i].empty()) throw std::runtime_error(fmt::format("sweep-merge: shard {} of {} is missing", i, count));
   fs::create_directories(dir);
-  for (const char* f : {"sweep.toml", "base.toml", "ranges.toml"}) WriteWhole(dir / f, ReadTextFile(by_index.front() / f));
+  for (const char* f : {"sweep.toml", "base.toml", "ranges.toml", "controllers.csv"}) WriteWhole(dir / f, ReadTextFile(by_index.front() / f));
   for (const char* f : {"plants.csv", "runs.csv"}) {
     WriteFileAtomically(dir / f, [&](std::ostream& os) {
       for (std::size_t i = 0; i < count; ++i) {

@@ -4,59 +4,59 @@
 #include <limits>
 #include <stdexcept>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "hydroarc/bench/config_io.hpp"
 #include "hydroarc/bench/runner.hpp"
 
 namespace hydroarc {
 
 namespace {
 
-struct Grid {
-  std::vector<double> kp, ti, td;
-};
-
-// Each family gets a grid of about 220-240 candidates that contains the paper's values
-// (where they are usable) and spans about two decades around them. The optimum must lie
-// inside its grid (a best value on an edge means the grid is to be widened).
-Grid GridFor(const std::string& controller) {
-  if (controller == "arc")  // k1, k2s1, k3s1 (1/s); the paper's 80, 60, 60 are on the grid
-    return {{80, 120, 160, 200, 240, 320}, {15, 30, 60, 100, 150, 250, 400, 600}, {30, 60, 100, 200, 400}};
-  if (controller == "pid")  // Kp1 (V/rad), Ti1, Td1 (s)
-    return {{10, 20, 40, 70, 100, 150, 200}, {0.003, 0.005, 0.01, 0.02, 0.05, 0.1, 0.3, 1.2}, {0, 0.003, 0.01, 0.03}};
-  if (controller == "ffpid")  // Kp2 (m^2/(s rad)), Ti2, Td2 (s); the paper's 0.005, 2.4, 0.006 are on it
-    return {{0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1}, {0.003, 0.005, 0.01, 0.02, 0.05, 0.1, 0.3, 2.4}, {0, 0.003, 0.006, 0.03}};
-  throw std::invalid_argument("tuning is defined for 'arc' (which DRC shares), 'pid' and 'ffpid'");
-}
-
-void SetGains(StudyConfig& c, const std::string& controller, const TuningCandidate& g) {
-  if (controller == "arc") {
-    c.controllers.arc.k1 = g.kp;
-    c.controllers.arc.k2s1 = g.ti;
-    c.controllers.arc.k3s1 = g.td;
-  } else if (controller == "pid") {
-    c.controllers.pid.kp_V_rad = g.kp;
-    c.controllers.pid.ti_s = g.ti;
-    c.controllers.pid.td_s = g.td;
-  } else {
-    c.controllers.ffpid.kp_m2_s_rad = g.kp;
-    c.controllers.ffpid.ti_s = g.ti;
-    c.controllers.ffpid.td_s = g.td;
+// Sets the candidate's gains by their keys, through the same finder as the config's overrides.
+void SetGains(StudyConfig& c, const TuningResult& r, const std::vector<double>& gains) {
+  for (std::size_t i = 0; i < r.keys.size(); ++i) {
+    FieldFinder finder("controllers." + r.table + "." + r.keys[i]);
+    c.visit(finder);
+    if (!finder.number()) throw std::logic_error("tuning key " + r.keys[i] + " is not a real number");
+    *finder.number() = gains[i];
   }
 }
 
 }  // namespace
 
-TuningResult TuneBaseline(const StudyConfig& config, const std::string& controller, unsigned threads) {
-  const Grid grid = GridFor(controller);
+TuningResult TuneController(const StudyConfig& config, const std::string& controller, unsigned threads) {
+  const ControllerEntry* entry = FindController(controller);
+  if (!entry) throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", controller, ControllerNames()));
+  std::vector<std::string> tunable;
+  for (const auto& e : Registry())
+    if (!e.tuning.empty()) tunable.push_back(e.name);
+  if (entry->tuning.empty())
+    throw std::invalid_argument(fmt::format("controller '{}' declares no tuning grid (tunable: {}{})", controller,
+                                            fmt::join(tunable, ", "),
+                                            entry->table.empty() ? "" : "; it reads [controllers." + entry->table + "]"));
   TuningResult r;
   r.controller = controller;
-  for (double kp : grid.kp)
-    for (double ti : grid.ti)
-      for (double td : grid.td) r.candidates.push_back({kp, ti, td});
+  r.table = entry->table;
+  for (const auto& axis : entry->tuning) r.keys.push_back(axis.key);
+  // The grid's points, first axis outermost (an odometer over the axes).
+  std::vector<std::size_t> at(entry->tuning.size(), 0);
+  for (bool more = true; more;) {
+    TuningCandidate cand;
+    for (std::size_t i = 0; i < at.size(); ++i) cand.gains.push_back(entry->tuning[i].values[at[i]]);
+    r.candidates.push_back(std::move(cand));
+    more = false;
+    for (std::size_t i = at.size(); i-- > 0;) {
+      if (++at[i] < entry->tuning[i].values.size()) { more = true; break; }
+      at[i] = 0;
+    }
+  }
 
   ParallelFor(r.candidates.size(), threads, [&](std::size_t j) {
       TuningCandidate& cand = r.candidates[j];
       StudyConfig nominal = config;
-      SetGains(nominal, controller, cand);
+      SetGains(nominal, r, cand.gains);
       StudyConfig doubled = nominal;  // the same gains on a rig whose valve flows twice as much
       doubled.plant.valve.rated_flow_m3_s *= kValveGainMargin;
       for (const StudyConfig* c : {&nominal, &doubled}) {
@@ -78,6 +78,6 @@ TuningResult TuneBaseline(const StudyConfig& config, const std::string& controll
   return r;
 }
 
-void ApplyTuning(const TuningResult& r, StudyConfig& config) { SetGains(config, r.controller, r.best); }
+void ApplyTuning(const TuningResult& r, StudyConfig& config) { SetGains(config, r, r.best.gains); }
 
 }  // namespace hydroarc

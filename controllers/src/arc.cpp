@@ -13,13 +13,13 @@ Theta ToTheta(const std::array<double, 7>& a) { return Eigen::Map<const Theta>(a
 std::string CheckConsistency(const ArcParams& p) {
   for (int i = 0; i < 7; ++i) {
     if (!(p.theta_min[i] <= p.theta_max[i]))
-      return fmt::format("arc.theta_min[{}]: lower bound {} exceeds upper bound {}", i, p.theta_min[i], p.theta_max[i]);
+      return fmt::format("theta_min[{}]: lower bound {} exceeds upper bound {}", i, p.theta_min[i], p.theta_max[i]);
     if (!(p.theta0[i] >= p.theta_min[i] && p.theta0[i] <= p.theta_max[i]))
-      return fmt::format("arc.theta0[{}]: initial estimate {} is outside [{}, {}]", i, p.theta0[i],
+      return fmt::format("theta0[{}]: initial estimate {} is outside [{}, {}]", i, p.theta0[i],
                          p.theta_min[i], p.theta_max[i]);
   }
-  if (!(p.theta_min[0] > 0)) return "arc.theta_min[0]: θ1 = 1/J must be bounded away from 0";
-  if (!(p.theta_min[4] > 0)) return "arc.theta_min[4]: θ5 = βe must be bounded away from 0";
+  if (!(p.theta_min[0] > 0)) return "theta_min[0]: θ1 = 1/J must be bounded away from 0";
+  if (!(p.theta_min[4] > 0)) return "theta_min[4]: θ5 = βe must be bounded away from 0";
   return {};
 }
 

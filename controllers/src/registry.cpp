@@ -1,29 +1,115 @@
 #include "hydroarc/controllers/registry.hpp"
 
+#include <algorithm>
+
+#include "hydroarc/controllers/arc.hpp"
+#include "hydroarc/controllers/pid.hpp"
+
 namespace hydroarc {
 
-const std::vector<ControllerEntry>& Registry() {
-  static const std::vector<ControllerEntry> entries = {
-      {"arc", "adaptive robust control (paper, Section 3)",
-       [](const ControllerContext& c) -> std::unique_ptr<Controller> {
-         return std::make_unique<ArcController>(c.params.arc, c.model, c.period_s);
-       }},
-      {"drc", "deterministic robust control: ARC with Γ = 0",
-       [](const ControllerContext& c) -> std::unique_ptr<Controller> {
-         ArcParams p = c.params.arc;
-         p.gamma.fill(0.0);
-         return std::make_unique<ArcController>(p, c.model, c.period_s);
-       }},
-      {"pid", "PID on the angle error, volts out",
-       [](const ControllerContext& c) -> std::unique_ptr<Controller> {
-         return std::make_unique<PidController>(c.params.pid, c.command_limit_V, c.period_s);
-       }},
-      {"ffpid", "velocity feedforward + PID in flow, through the valve inverse (26)",
-       [](const ControllerContext& c) -> std::unique_ptr<Controller> {
-         return std::make_unique<FfPidController>(c.params.ffpid, c.model, c.command_limit_V, c.period_s);
-       }},
-  };
+namespace {
+
+// Each family's tuning grid has about 220-240 candidates, contains the paper's values (where
+// they are usable) and spans about two decades around them. The optimum must lie inside its
+// grid (a best value on an edge means the grid is to be widened).
+std::deque<ControllerEntry> BuiltIns() {
+  std::deque<ControllerEntry> e;
+  e.push_back({"arc", "ARC", "adaptive robust control (paper, Section 3)", "arc", DefaultTable<ArcParams>,
+               [](const ControllerContext& c) -> std::unique_ptr<Controller> {
+                 return std::make_unique<ArcController>(c.Params<ArcParams>(), c.model, c.period_s);
+               },
+               // k1, k2s1, k3s1 (1/s); the paper's 80, 60, 60 are on the grid
+               {{"k1", {80, 120, 160, 200, 240, 320}},
+                {"k2s1", {15, 30, 60, 100, 150, 250, 400, 600}},
+                {"k3s1", {30, 60, 100, 200, 400}}}});
+  e.push_back({"drc", "DRC", "deterministic robust control: ARC with Γ = 0", "arc", nullptr,
+               [](const ControllerContext& c) -> std::unique_ptr<Controller> {
+                 ArcParams p = c.Params<ArcParams>();
+                 p.gamma.fill(0.0);
+                 return std::make_unique<ArcController>(p, c.model, c.period_s);
+               },
+               {}});
+  e.push_back({"pid", "PID", "PID on the angle error, volts out", "pid", DefaultTable<PidParams>,
+               [](const ControllerContext& c) -> std::unique_ptr<Controller> {
+                 return std::make_unique<PidController>(c.Params<PidParams>(), c.command_limit_V, c.period_s);
+               },
+               {{"kp_V_rad", {10, 20, 40, 70, 100, 150, 200}},
+                {"ti_s", {0.003, 0.005, 0.01, 0.02, 0.05, 0.1, 0.3, 1.2}},
+                {"td_s", {0, 0.003, 0.01, 0.03}}}});
+  e.push_back({"ffpid", "FF-PID", "velocity feedforward + PID in flow, through the valve inverse (26)", "ffpid",
+               DefaultTable<FfPidParams>,
+               [](const ControllerContext& c) -> std::unique_ptr<Controller> {
+                 return std::make_unique<FfPidController>(c.Params<FfPidParams>(), c.model, c.command_limit_V,
+                                                          c.period_s);
+               },
+               // Kp2 (m^2/(s rad)), Ti2, Td2 (s); the paper's 0.005, 2.4, 0.006 are on it
+               {{"kp_m2_s_rad", {0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1}},
+                {"ti_s", {0.003, 0.005, 0.01, 0.02, 0.05, 0.1, 0.3, 2.4}},
+                {"td_s", {0, 0.003, 0.006, 0.03}}}});
+  return e;
+}
+
+std::deque<ControllerEntry>& MutableRegistry() {
+  static std::deque<ControllerEntry> entries = BuiltIns();
   return entries;
+}
+
+const ControllerEntry* TableOwner(std::string_view table) {
+  for (const auto& e : Registry())
+    if (e.make_table && e.table == table) return &e;
+  return nullptr;
+}
+
+// Is `key` a real number of the table? (The tuning sets it.)
+class RealKeyFinder final : public ParamVisitor {
+ public:
+  explicit RealKeyFinder(std::string_view key) : key_(key) {}
+  void operator()(std::string_view k, double&, const ParamMeta&) override { found_ = found_ || k == key_; }
+  void operator()(std::string_view, int&, const ParamMeta&) override {}
+  void operator()(std::string_view, bool&, const ParamMeta&) override {}
+  void operator()(std::string_view, std::string&, const ParamMeta&) override {}
+  void operator()(std::string_view, std::span<double>, const ParamMeta&) override {}
+  void group(std::string_view, ParamGroup&) override {}  // tuning keys are top-level
+  bool found() const { return found_; }
+
+ private:
+  std::string_view key_;
+  bool found_ = false;
+};
+
+bool ValidName(std::string_view n) {
+  if (n.empty() || n.size() > 32 || n[0] < 'a' || n[0] > 'z') return false;
+  return std::all_of(n.begin(), n.end(), [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_'; });
+}
+
+}  // namespace
+
+const std::deque<ControllerEntry>& Registry() { return MutableRegistry(); }
+
+void RegisterController(ControllerEntry e) {
+  auto refuse = [&](const std::string& why) {
+    throw std::invalid_argument("controller '" + e.name + "': " + why);
+  };
+  if (!ValidName(e.name)) refuse("a name is 1-32 characters of a-z, 0-9 and _, starting with a letter");
+  if (FindController(e.name)) refuse("the name is already registered (known: " + ControllerNames() + ")");
+  if (!e.make) refuse("no factory (make)");
+  if (!e.table.empty() && !ValidName(e.table)) refuse("table '" + e.table + "' is not a valid key");
+  const ControllerEntry* owner = e.table.empty() ? nullptr : TableOwner(e.table);
+  if (e.make_table && owner) refuse("table [controllers." + e.table + "] already belongs to '" + owner->name + "'");
+  if (!e.make_table && !e.table.empty() && !owner)
+    refuse("it reads [controllers." + e.table + "], which no registered controller owns (give make_table)");
+  if (e.make_table && e.table.empty()) refuse("make_table given without a table name");
+  if (!e.tuning.empty()) {
+    if (!e.make_table) refuse("only the owner of a table can declare its tuning grid");
+    const auto table = e.make_table();
+    for (const auto& axis : e.tuning) {
+      RealKeyFinder finder(axis.key);
+      table->VisitErased(finder);
+      if (!finder.found()) refuse("tuning key '" + axis.key + "' is not a real number of [controllers." + e.table + "]");
+      if (axis.values.empty()) refuse("tuning key '" + axis.key + "' has no values");
+    }
+  }
+  MutableRegistry().push_back(std::move(e));
 }
 
 const ControllerEntry* FindController(std::string_view name) {
@@ -42,6 +128,64 @@ std::string ControllerNames() {
   std::string s;
   for (const auto& e : Registry()) s += (s.empty() ? "" : ", ") + e.name;
   return s;
+}
+
+std::unique_ptr<Controller> MakeController(const ControllerEntry& e, const ControllerParams& params,
+                                           const ActuatorModel& model, double command_limit_V, double period_s) {
+  const ControllerTable* table = nullptr;
+  if (!e.table.empty()) {
+    table = params.Find(e.table);
+    if (!table)
+      throw std::logic_error("controller '" + e.name + "': no [controllers." + e.table +
+                             "] in this config (was it registered after the config was made?)");
+  }
+  return e.make({table, model, command_limit_V, period_s});
+}
+
+std::string ControllerLabel(const ControllerEntry& e) { return e.label.empty() ? e.name : e.label; }
+
+// ---- ControllerParams ----
+
+ControllerParams::ControllerParams() {
+  for (const auto& e : Registry())
+    if (e.make_table) tables_.emplace_back(e.table, e.make_table());
+}
+
+ControllerParams::ControllerParams(const ControllerParams& o) {
+  tables_.reserve(o.tables_.size());
+  for (const auto& [name, t] : o.tables_) tables_.emplace_back(name, t->Clone());
+}
+
+ControllerParams& ControllerParams::operator=(const ControllerParams& o) {
+  if (this != &o) {
+    ControllerParams copy(o);
+    tables_ = std::move(copy.tables_);
+  }
+  return *this;
+}
+
+const ControllerTable* ControllerParams::Find(std::string_view table) const {
+  for (const auto& [name, t] : tables_)
+    if (name == table) return t.get();
+  return nullptr;
+}
+
+ControllerTable* ControllerParams::Find(std::string_view table) {
+  return const_cast<ControllerTable*>(static_cast<const ControllerParams*>(this)->Find(table));
+}
+
+const ControllerTable& ControllerParams::At(std::string_view table) const {
+  const ControllerTable* t = Find(table);
+  if (!t)
+    throw std::logic_error("no [controllers." + std::string(table) +
+                           "] table in this config (was its controller registered after the config was made?)");
+  return *t;
+}
+
+std::string ControllerParams::Check() const {
+  for (const auto& [name, t] : tables_)
+    if (std::string e = t->Check(); !e.empty()) return name + "." + e;
+  return {};
 }
 
 }  // namespace hydroarc

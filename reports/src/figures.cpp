@@ -11,7 +11,7 @@ namespace hydroarc::reports {
 
 namespace {
 
-const char* kColors[] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e"};  // arc, drc, pid, ffpid
+const char* kColors[] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e"};  // ARC's traces, and one per set
 std::string Header(const std::string& name, int width, int height) {
   // One script, two terminals: the body is replayed for the SVG.
   return fmt::format(
@@ -68,7 +68,7 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
                                                        {"sigma", "sigma of e, as printed (rad)"}};
   for (const auto& [stat, ylabel] : stats) {
     std::string csv = "set";
-    for (const auto& c : s.controllers) csv += "," + ControllerLabel(c);
+    for (const auto& c : s.controllers) csv += "," + s.labels(c);
     csv += "\n";
     for (int set = 1; set <= 4; ++set) {
       csv += fmt::format("Set {}", set);
@@ -84,7 +84,7 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
         "set title '{}: {} per set and controller (log scale)'\nplot ",
         ylabel, GnuplotQuoted(title), stat);
     for (std::size_t i = 0; i < s.controllers.size(); ++i)
-      plot += fmt::format("{}'{}_{}.csv' using {}:xtic(1) lc rgb '{}'", i ? ", " : "", prefix, stat, i + 2, kColors[i % 4]);
+      plot += fmt::format("{}'{}_{}.csv' using {}:xtic(1) lc rgb '{}'", i ? ", " : "", prefix, stat, i + 2, ControllerColour(i));
     Plot(dir, fmt::format("{}_{}", prefix, stat), csv, plot);
     names.push_back(fmt::format("{}_{}", prefix, stat));
   }
@@ -93,7 +93,7 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
   // Figures 4-7: reference above, the four errors below on the same axes.
   for (int set = 1; set <= 4; ++set) {
     std::string csv = "t_s,qd_rad";
-    for (const auto& c : s.controllers) csv += "," + ControllerLabel(c);
+    for (const auto& c : s.controllers) csv += "," + s.labels(c);
     csv += "\n";
     const Columns& ref = s.Trace(set, s.controllers.front());
     for (std::size_t k = 0; k < ref.rows(); k += 5) {
@@ -111,7 +111,7 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
         "set ylabel 'e (rad)'\nset xlabel 't (s)'\nset key top right horizontal\nset format y '%.1e'\nplot ",
         SetTitle(s, set), name);
     for (std::size_t i = 0; i < s.controllers.size(); ++i)
-      plot += fmt::format("{}'{}.csv' using 1:{} with lines lw 1.2 lc rgb '{}'", i ? ", " : "", name, i + 3, kColors[i % 4]);
+      plot += fmt::format("{}'{}.csv' using 1:{} with lines lw 1.2 lc rgb '{}'", i ? ", " : "", name, i + 3, ControllerColour(i));
     plot += "\nunset multiplot\nunset format\n";
     Plot(dir, name, csv, plot);
     names.push_back(name);

@@ -17,7 +17,7 @@ namespace {
 std::string MetricTable(const StudyData& s, double MetricsRow::*field) {
   Table t;
   t.header = {"set"};
-  for (const auto& c : s.controllers) t.header.push_back(ControllerLabel(c));
+  for (const auto& c : s.controllers) t.header.push_back(s.labels(c));
   for (int set = 1; set <= 4; ++set) {
     std::vector<std::string> row = {SetTitle(s, set, true)};
     double best = 1e300;

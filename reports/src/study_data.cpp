@@ -69,12 +69,32 @@ const Columns& StudyData::Trace(int set, const std::string& controller) const {
   return it->second;
 }
 
-std::string ControllerLabel(const std::string& c) {
-  if (c == "arc") return "ARC";
-  if (c == "drc") return "DRC";
-  if (c == "pid") return "PID";
-  if (c == "ffpid") return "FF-PID";
-  return c;
+std::string ControllerLabels::operator()(const std::string& name) const {
+  const auto it = label.find(name);
+  return it == label.end() || it->second.empty() ? name : it->second;
+}
+
+ControllerLabels ReadControllerLabels(const std::filesystem::path& dir) {
+  ControllerLabels l;
+  const auto path = dir / "controllers.csv";
+  std::ifstream is(path);
+  if (!is) return l;
+  std::string line;
+  std::getline(is, line);
+  if (SplitCsv(line).size() < 2 || SplitCsv(line)[0] != "name")
+    throw std::runtime_error(fmt::format("{}: not a hydroarc controllers file (header name,label,...)", path.string()));
+  for (int n = 2; std::getline(is, line); ++n) {
+    const auto f = SplitCsv(line);
+    if (f.size() < 2) throw std::runtime_error(fmt::format("{}: line {}: too few fields", path.string(), n));
+    l.label[f[0]] = f[1];
+  }
+  return l;
+}
+
+const char* ControllerColour(std::size_t i) {
+  static const char* colours[] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e",
+                                  "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+  return colours[i % (sizeof colours / sizeof *colours)];
 }
 
 std::string SetTitle(const StudyData& s, int set, bool short_form) {
@@ -107,6 +127,7 @@ StudyData ReadStudy(const std::filesystem::path& dir) {
       s.controllers.push_back(m.controller);
     s.metrics.push_back(m);
   }
+  s.labels = ReadControllerLabels(dir);
   return s;
 }
 

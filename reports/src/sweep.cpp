@@ -109,6 +109,7 @@ std::pair<double, double> Wilson(std::size_t passed, std::size_t n) {
 SweepData ReadSweep(const std::filesystem::path& dir) {
   SweepData d;
   d.dir = dir;
+  d.labels = ReadControllerLabels(dir);
   const auto plants_path = dir / "plants.csv", runs_path = dir / "runs.csv";
   std::map<std::uint64_t, std::size_t> index;
   std::size_t id_col = 0;
@@ -265,8 +266,6 @@ void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir) 
 }
 
 namespace {
-const char* kColors[] = {"#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
-const char* Colour(std::size_t i) { return kColors[i % (sizeof kColors / sizeof *kColors)]; }
 std::string Sci(double v) { return std::isfinite(v) ? fmt::format("{:.2e}", v) : "diverged"; }
 }  // namespace
 
@@ -287,7 +286,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
   Table t;
   t.header = {"controller", "set", "M median [5%, 95%] (rad)", "μ median [5%, 95%] (rad)", "diverged"};
   for (const SweepCell& c : s.cells)
-    t.rows.push_back({ControllerLabel(c.controller), fmt::format("{}", c.set),
+    t.rows.push_back({d.labels(c.controller), fmt::format("{}", c.set),
                       fmt::format("{} [{}, {}]", Sci(c.max.p50), Sci(c.max.p05), Sci(c.max.p95)),
                       fmt::format("{} [{}, {}]", Sci(c.mu.p50), Sci(c.mu.p05), Sci(c.mu.p95)),
                       fmt::format("{} of {}", c.diverged, c.runs)});
@@ -311,7 +310,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
     int n = 0;
     for (const Sensitivity& x : s.sensitivities)
       if (x.controller == w.controller && n++ < 3) top += fmt::format("{}`{}` {:+.2f}", top.empty() ? "" : ", ", x.parameter, x.rho);
-    st.rows.push_back({ControllerLabel(w.controller), top,
+    st.rows.push_back({d.labels(w.controller), top,
                        fmt::format("plant {}, Set {}: M = {}{}", w.plant, w.set, Sci(w.max),
                                    w.status == "ok" ? "" : " (" + w.status + ")"),
                        fmt::format("`{} --plant {} --set {} --controller {}`", replay, w.plant, w.set, w.controller)});
@@ -336,7 +335,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
     script += fmt::format(
         "{}'sweep_max_box.csv' using (strcol(7) eq '{}' ? $1 : NaN):3:2:6:5 with candlesticks whiskerbars lc rgb '{}' title '{}', "
         "'' using (strcol(7) eq '{}' ? $1 : NaN):4:4:4:4 with candlesticks lc rgb 'black' notitle",
-        ci ? ", " : "", d.controllers[ci], Colour(ci), ControllerLabel(d.controllers[ci]), d.controllers[ci]);
+        ci ? ", " : "", d.controllers[ci], ControllerColour(ci), d.labels(d.controllers[ci]), d.controllers[ci]);
   }
   Plot(figures_dir, "sweep_max_box", csv, script + "\n");
 
@@ -358,7 +357,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
 
   // Figure: sensitivities, ρ of every parameter for every controller.
   std::string scsv = "parameter";
-  for (const auto& c : d.controllers) scsv += "," + ControllerLabel(c);
+  for (const auto& c : d.controllers) scsv += "," + d.labels(c);
   scsv += "\n";
   for (const std::string& p : d.parameters) {
     scsv += p.substr(p.find('.') + 1);  // "plant." is every key's
@@ -373,7 +372,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
                      "set title 'What drives M across the plants'\nplot ";
   for (std::size_t ci = 0; ci < nc; ++ci)
     plot += fmt::format("{}'sweep_sensitivity.csv' using {}:xtic(1) lc rgb '{}' title columnhead", ci ? ", " : "", ci + 2,
-                        Colour(ci));
+                        ControllerColour(ci));
   Plot(figures_dir, "sweep_sensitivity", scsv, plot + "\n");
 
   md += "![M across the plants](figures/sweep_max_box.png)\n\n![The claims' pass rates](figures/sweep_claims.png)\n\n"

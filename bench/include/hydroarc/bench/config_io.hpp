@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -54,8 +55,8 @@ class RangeChecker {
   }
   void operator()(std::string_view key, double& v, const ParamMeta& m) { Check(key, v, m); }
   void operator()(std::string_view key, int& v, const ParamMeta& m) { Check(key, v, m); }
-  template <std::size_t N> void operator()(std::string_view key, std::array<double, N>& v, const ParamMeta& m) {
-    for (std::size_t i = 0; i < N; ++i) Check(fmt::format("{}[{}]", key, i), v[i], m);
+  void operator()(std::string_view key, std::span<double> v, const ParamMeta& m) {
+    for (std::size_t i = 0; i < v.size(); ++i) Check(fmt::format("{}[{}]", key, i), v[i], m);
   }
   void operator()(std::string_view, std::string&, const ParamMeta&) {}  // checked by CheckConsistency
   void operator()(std::string_view, bool&, const ParamMeta&) {}
@@ -98,7 +99,7 @@ class FieldFinder {
   void operator()(std::string_view key, int&, const ParamMeta&) { if (Is(key)) kind_ = "an integer"; }
   void operator()(std::string_view key, bool&, const ParamMeta&) { if (Is(key)) kind_ = "a switch (true/false)"; }
   void operator()(std::string_view key, std::string&, const ParamMeta&) { if (Is(key)) kind_ = "a string"; }
-  template <std::size_t N> void operator()(std::string_view key, std::array<double, N>&, const ParamMeta&) {
+  void operator()(std::string_view key, std::span<double>, const ParamMeta&) {
     if (Is(key)) kind_ = "an array";
   }
   double* number() const { return number_; }
@@ -163,13 +164,13 @@ class TomlReader {
     if (!str) Fail(key, "expected a string");
     v = *str;
   }
-  template <std::size_t N> void operator()(std::string_view key, std::array<double, N>& v, const ParamMeta&) {
+  void operator()(std::string_view key, std::span<double> v, const ParamMeta&) {
     seen_.push_back(std::string(key));
     const toml::node* node = table_.get(key);
     if (!node) return;
     const toml::array* a = node->as_array();
-    if (!a || a->size() != N) Fail(key, fmt::format("expected an array of {} numbers", N));
-    for (std::size_t i = 0; i < N; ++i) {
+    if (!a || a->size() != v.size()) Fail(key, fmt::format("expected an array of {} numbers", v.size()));
+    for (std::size_t i = 0; i < v.size(); ++i) {
       const toml::node& e = *a->get(i);
       if (auto d = e.value_exact<double>()) v[i] = *d;
       else if (auto n = e.value_exact<int64_t>()) v[i] = static_cast<double>(*n);
@@ -211,9 +212,9 @@ class TomlWriter {
   void operator()(std::string_view key, int& v, const ParamMeta& m) { Line(key, fmt::format("{}", v), m); }
   void operator()(std::string_view key, std::string& v, const ParamMeta& m) { Line(key, "\"" + v + "\"", m); }
   void operator()(std::string_view key, bool& v, const ParamMeta& m) { Line(key, v ? "true" : "false", m); }
-  template <std::size_t N> void operator()(std::string_view key, std::array<double, N>& v, const ParamMeta& m) {
+  void operator()(std::string_view key, std::span<double> v, const ParamMeta& m) {
     std::string s = "[";
-    for (std::size_t i = 0; i < N; ++i) s += fmt::format("{}{}", i ? ", " : "", Number(v[i]));
+    for (std::size_t i = 0; i < v.size(); ++i) s += fmt::format("{}{}", i ? ", " : "", Number(v[i]));
     Line(key, s + "]", m);
   }
 
@@ -248,7 +249,7 @@ class MarkdownWriter {
   }
   void operator()(std::string_view key, double& v, const ParamMeta& m) { Row(key, fmt::format("{:.6g}", v), m); }
   void operator()(std::string_view key, int& v, const ParamMeta& m) { Row(key, fmt::format("{}", v), m); }
-  template <std::size_t N> void operator()(std::string_view key, std::array<double, N>& v, const ParamMeta& m) {
+  void operator()(std::string_view key, std::span<double> v, const ParamMeta& m) {
     Row(key, fmt::format("{:.4g}", fmt::join(v, ", ")), m);
   }
   void operator()(std::string_view key, std::string& v, const ParamMeta& m) { Row(key, "\"" + v + "\"", m); }

@@ -14,8 +14,11 @@ void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run);
 /// set,trajectory,posture,controller,mu_rad,max_rad,sigma_rad,rms_rad (+ status columns)
 void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunResult>& runs);
 
+/// name,label,description of each named controller, from the registry: the report's labels.
+std::string ControllersCsv(const std::vector<std::string>& names);
+
 /// A study's files: one trace per run that kept one (trace_setN_NAME.csv, written on
-/// `threads` workers, 0: all cores) and metrics.csv, in `dir`.
+/// `threads` workers, 0: all cores), metrics.csv and controllers.csv, in `dir`.
 void WriteStudyCsv(const std::filesystem::path& dir, const std::vector<RunResult>& runs, unsigned threads = 0);
 
 /// t_s,u_V,q_rad,qdot_rad_s,p1_Pa,p2_Pa,ps_Pa,xv and the measured q_meas_rad,p1_meas_Pa,...

@@ -6,6 +6,8 @@
 
 #include <toml++/toml.h>
 
+#include "hydroarc/controllers/arc.hpp"  // the built-in tables, for controllers.Get<ArcParams>("arc")
+#include "hydroarc/controllers/pid.hpp"
 #include "hydroarc/controllers/registry.hpp"
 #include "hydroarc/identification/identification.hpp"
 #include "hydroarc/plant/actuator_model.hpp"

@@ -1,46 +1,134 @@
 #pragma once
-// Controllers by name. To add one: write a class deriving from Controller, give its
-// parameters a struct with visit() inside ControllerParams, and add one entry to
-// Registry() in registry.cpp.
+// Controllers by name: an open registry. Every controller, built in or loaded from a plug-in,
+// registers the same way: a name, a label for the report, its parameter table (a struct with
+// visit(), read from [controllers.TABLE]), a factory and, if `hydroarc tune` may tune it, a grid.
+// The study, the sweep, the tuning, the metrics and the report take whatever is registered.
+// See controllers/README.md ("Adding a controller").
 
+#include <deque>
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <typeinfo>
+#include <utility>
 #include <vector>
 
-#include "hydroarc/controllers/arc.hpp"
-#include "hydroarc/controllers/pid.hpp"
+#include "hydroarc/controllers/controller.hpp"
+#include "hydroarc/plant/actuator_model.hpp"
+#include "hydroarc/plant/param.hpp"
 
 namespace hydroarc {
 
-/// The gains of every registered controller; one [controllers.NAME] table each in a config.
-struct ControllerParams {
-  ArcParams arc;
-  PidParams pid;
-  FfPidParams ffpid;
-  template <class V> void visit(V& v) {
-    v.section("arc", arc);  // DRC uses these too, with Γ = 0
-    v.section("pid", pid);
-    v.section("ffpid", ffpid);
-  }
+/// One controller's parameters behind an interface; TableOf<P> makes one of any struct P with visit().
+class ControllerTable : public ParamGroup {
+ public:
+  virtual std::unique_ptr<ControllerTable> Clone() const = 0;
+  /// "key: reason" when the values are inconsistent (P's CheckConsistency(P), if it has one); "" else.
+  virtual std::string Check() const = 0;
+  /// typeid(P).name(): compared as text, so that a table made in a plug-in is recognised.
+  virtual std::string_view TypeName() const = 0;
 };
 
-/// What a factory gets: the gains, the controller's model of the actuator, the rig's limits.
+template <class P> class TableOf final : public ControllerTable {
+ public:
+  P value{};
+  void VisitErased(ParamVisitor& v) override { value.visit(v); }
+  std::unique_ptr<ControllerTable> Clone() const override { return std::make_unique<TableOf>(*this); }
+  std::string Check() const override {
+    if constexpr (requires(const P& p) { { CheckConsistency(p) } -> std::convertible_to<std::string>; })
+      return CheckConsistency(value);
+    else
+      return {};
+  }
+  std::string_view TypeName() const override { return typeid(P).name(); }
+};
+
+/// The value of a table of type P; throws std::logic_error if it holds another type.
+template <class P> const P& TableValue(const ControllerTable& t) {
+  if (t.TypeName() != typeid(P).name())
+    throw std::logic_error(std::string("controller table holds ") + std::string(t.TypeName()) + ", not " +
+                           typeid(P).name());
+  return static_cast<const TableOf<P>&>(t).value;
+}
+template <class P> P& TableValue(ControllerTable& t) {
+  return const_cast<P&>(TableValue<P>(static_cast<const ControllerTable&>(t)));
+}
+
+/// The gains of every registered controller, one [controllers.TABLE] each, in registry order.
+/// A default-constructed ControllerParams holds every table registered at that moment.
+class ControllerParams {
+ public:
+  ControllerParams();
+  ControllerParams(const ControllerParams& o);
+  ControllerParams& operator=(const ControllerParams& o);
+  ControllerParams(ControllerParams&&) noexcept = default;
+  ControllerParams& operator=(ControllerParams&&) noexcept = default;
+
+  /// nullptr if there is no such table.
+  const ControllerTable* Find(std::string_view table) const;
+  ControllerTable* Find(std::string_view table);
+  /// The table's struct; throws std::logic_error for an unknown table or another type.
+  template <class P> const P& Get(std::string_view table) const { return TableValue<P>(At(table)); }
+  template <class P> P& Get(std::string_view table) { return TableValue<P>(At(table)); }
+
+  /// "TABLE.key: reason" for the first inconsistent table, "" if all are consistent.
+  std::string Check() const;
+
+  template <class V> void visit(V& v) {
+    for (auto& [name, table] : tables_) v.section(name, *table);
+  }
+
+ private:
+  const ControllerTable& At(std::string_view table) const;
+  ControllerTable& At(std::string_view table) {
+    return const_cast<ControllerTable&>(static_cast<const ControllerParams*>(this)->At(table));
+  }
+  std::vector<std::pair<std::string, std::unique_ptr<ControllerTable>>> tables_;
+};
+
+/// What a factory gets: its table, the controller's model of the actuator, the rig's limits.
 struct ControllerContext {
-  const ControllerParams& params;
+  const ControllerTable* table;  ///< nullptr for a controller without parameters
   const ActuatorModel& model;
   double command_limit_V;
   double period_s;
+  /// Its table as the struct it registered; throws std::logic_error for another type.
+  template <class P> const P& Params() const {
+    if (!table) throw std::logic_error("this controller registered no parameter table");
+    return TableValue<P>(*table);
+  }
+};
+
+/// One gain of a tuning grid: a real-number key of the controller's table and its candidate values.
+struct TuningAxis {
+  std::string key;
+  std::vector<double> values;
 };
 
 struct ControllerEntry {
-  std::string name;
-  std::string description;
+  std::string name;         ///< [a-z][a-z0-9_]*: the CLI's and the CSVs' name
+  std::string label;        ///< the report's ("FF-PID"); empty: the name
+  std::string description;  ///< one line
+  /// The [controllers.TABLE] it reads: by default its own name. Another entry's table to share
+  /// it (DRC reads ARC's), or "" for none.
+  std::string table;
+  /// The table's defaults, e.g. `DefaultTable<MyParams>`; empty when it reads another's table or none.
+  std::function<std::unique_ptr<ControllerTable>()> make_table;
   std::function<std::unique_ptr<Controller>(const ControllerContext&)> make;
+  /// The grid of `hydroarc tune --controller NAME` (nested loops, first axis outermost); empty: not tunable.
+  std::vector<TuningAxis> tuning;
 };
 
-const std::vector<ControllerEntry>& Registry();
+template <class P> std::unique_ptr<ControllerTable> DefaultTable() { return std::make_unique<TableOf<P>>(); }
+
+/// Every registered controller, in order of registration (the built-in four first).
+const std::deque<ControllerEntry>& Registry();
+
+/// Adds `e`. Throws std::invalid_argument, naming it, when its name is malformed or taken, its table
+/// is taken by another owner, it reads a table nobody owns, it has no factory, or a tuning key is unknown.
+void RegisterController(ControllerEntry e);
 
 /// nullptr if the name is not registered.
 const ControllerEntry* FindController(std::string_view name);
@@ -50,5 +138,13 @@ std::vector<std::string> ControllerNameList();
 
 /// "arc, drc, pid, ffpid" for messages.
 std::string ControllerNames();
+
+/// Builds `e`'s controller from its table in `params`; throws std::logic_error when `params` lacks
+/// the table (a config made before the controller was registered).
+std::unique_ptr<Controller> MakeController(const ControllerEntry& e, const ControllerParams& params,
+                                           const ActuatorModel& model, double command_limit_V, double period_s);
+
+/// Its label, or its name when it has none.
+std::string ControllerLabel(const ControllerEntry& e);
 
 }  // namespace hydroarc

@@ -34,10 +34,23 @@ std::vector<std::string> SplitCsv(const std::string& line);
 /// Reads a CSV whose fields are all numbers; throws std::runtime_error naming file and line.
 Columns ReadNumericCsv(const std::filesystem::path& path);
 
+/// The report's names for the controllers, from the controllers.csv (name,label,description)
+/// that a study or a sweep writes beside its metrics: the registry's, so a plug-in's label
+/// appears too. A name the file does not hold (or a directory without one) is shown as it is.
+struct ControllerLabels {
+  std::map<std::string, std::string> label;
+  std::string operator()(const std::string& name) const;
+};
+ControllerLabels ReadControllerLabels(const std::filesystem::path& dir);
+
+/// The colour of the i-th controller in every figure (the paper's four first: red, blue, green, orange).
+const char* ControllerColour(std::size_t i);
+
 struct StudyData {
   std::filesystem::path dir;
   std::vector<MetricsRow> metrics;
   std::vector<std::string> controllers;  ///< in file order
+  ControllerLabels labels;
   const MetricsRow& At(int set, const std::string& controller) const;
   /// The trace of one run (read on first use).
   const Columns& Trace(int set, const std::string& controller) const;
@@ -47,9 +60,6 @@ struct StudyData {
 };
 
 StudyData ReadStudy(const std::filesystem::path& dir);
-
-/// "ARC", "DRC", "PID", "FF-PID"; another controller by its registered name.
-std::string ControllerLabel(const std::string& name);
 
 /// From the set's own rows of metrics.csv: "Set 1: P2P, Posture A", or short "Set 1 (P2P, A)".
 std::string SetTitle(const StudyData& s, int set, bool short_form = false);

@@ -31,6 +31,7 @@ struct SweepData {
   std::vector<std::string> identification;   ///< per plant: "ok", "refused" or "invalid" (a draw its checks refused: not run)
   std::vector<SweepRun> runs;                ///< plant-major, then set, then controller
   std::vector<std::string> controllers;      ///< in first-appearance order
+  ControllerLabels labels;                   ///< from DIR/controllers.csv
   bool Valid(std::size_t i) const { return identification[i] != "invalid"; }
 };
 
