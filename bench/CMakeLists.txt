@@ -4,13 +4,16 @@ add_library(hydroarc_bench
   src/identify.cpp
   src/metrics.cpp
   src/outputs.cpp
+  src/plugins.cpp
   src/reproduce.cpp
   src/runner.cpp
   src/study_config.cpp
   src/sweep.cpp
   src/sweep_ranges.cpp
   src/tuning.cpp)
-target_include_directories(hydroarc_bench PUBLIC include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_include_directories(hydroarc_bench PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+hydroarc_library(hydroarc_bench bench)
 target_link_libraries(hydroarc_bench PRIVATE hydroarc_reports)
 
 # The configs the report runs ship as TOML files; the program embeds them so it runs from
@@ -35,7 +38,7 @@ set_source_files_properties(src/reproduce.cpp PROPERTIES COMPILE_DEFINITIONS HYD
 set_source_files_properties(src/sweep.cpp PROPERTIES COMPILE_DEFINITIONS
   HYDROARC_BUILD="${HYDROARC_COMMIT}$<$<BOOL:${HYDROARC_ARCH}>: -march=${HYDROARC_ARCH}>")
 target_link_libraries(hydroarc_bench PUBLIC hydroarc_identification hydroarc_controllers hydroarc_plant hydroarc_trajectories
-  tomlplusplus::tomlplusplus fmt::fmt Threads::Threads)
+  tomlplusplus::tomlplusplus fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
 
 add_executable(hydroarc src/main.cpp)
 target_link_libraries(hydroarc PRIVATE hydroarc_bench CLI11::CLI11)

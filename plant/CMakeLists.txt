@@ -11,5 +11,6 @@ add_library(hydroarc_plant
   src/posture.cpp
   src/sampled_plant.cpp
   src/sensors.cpp)
-target_include_directories(hydroarc_plant PUBLIC include)
+target_include_directories(hydroarc_plant PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+hydroarc_library(hydroarc_plant plant)
 target_link_libraries(hydroarc_plant PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)

@@ -106,3 +106,32 @@ set_tests_properties(reproduce_outputs PROPERTIES LABELS study FIXTURES_REQUIRED
 # plant/README.md carries the parameter table the code prints: they must not drift apart.
 add_test(NAME plant_readme_table COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hydroarc>
   -DREADME=${PROJECT_SOURCE_DIR}/plant/README.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_table.cmake)
+
+# Plug-ins: an example built against the installed package, and the ones the program refuses.
+foreach(name duplicate_name other_version not_a_plugin)
+  add_library(test_plugin_${name} MODULE plugins/${name}.cpp)
+  target_link_libraries(test_plugin_${name} PRIVATE hydroarc_controllers)
+endforeach()
+foreach(bad IN ITEMS
+    "duplicate_name|controller 'pid': the name is already registered"
+    "other_version|built against hydroarc 0.0.9 \\(interface 0123456789abcdef\\), this is hydroarc ${PROJECT_VERSION}"
+    "not_a_plugin|not a hydroarc plug-in")
+  string(REPLACE "|" ";" parts "${bad}")
+  list(GET parts 0 name)
+  list(GET parts 1 message)
+  add_test(NAME cli_plugin_${name} COMMAND ${cli} study --traces none --no-identify --plugin $<TARGET_FILE:test_plugin_${name}>
+    --out ${CMAKE_CURRENT_BINARY_DIR}/never_study)
+  set_tests_properties(cli_plugin_${name} PROPERTIES PASS_REGULAR_EXPRESSION
+    "plug-in [^ ]*test_plugin_${name}.so: ${message}")
+  add_test(NAME cli_plugin_${name}_exit_code COMMAND ${cli} study --traces none --no-identify
+    --plugin $<TARGET_FILE:test_plugin_${name}> --out ${CMAKE_CURRENT_BINARY_DIR}/never_study)
+  set_tests_properties(cli_plugin_${name}_exit_code PROPERTIES WILL_FAIL TRUE)
+endforeach()
+add_test(NAME cli_plugin_missing COMMAND ${cli} run --set 1 --controller arc --plugin ${CMAKE_CURRENT_BINARY_DIR}/no_such.so)
+set_tests_properties(cli_plugin_missing PROPERTIES PASS_REGULAR_EXPRESSION "plug-in [^ ]*no_such.so: cannot be loaded \\(")
+# The example of examples/sliding_mode: install this build, build the example against the
+# installed package in a fresh CMake project, load it into the installed program's reproduce.
+add_test(NAME plugin_example_against_installed_package COMMAND ${CMAKE_COMMAND}
+  -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/plugin_example
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_plugin_example.cmake)
+set_tests_properties(plugin_example_against_installed_package PROPERTIES LABELS study TIMEOUT 600)

@@ -76,7 +76,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   std::string controller;
   run->add_option("--set", set, "experiment set 1..4 (1: P2P/A, 2: P2P/B, 3: sine/A, 4: sine/B)")
       ->required()->check(CLI::Range(1, 4));
-  run->add_option("--controller", controller, "controller name: " + ControllerNames())->required();
+  run->add_option("--controller", controller, "controller name: " + ControllerNames() + " or a plug-in's")->required();
   run->add_option("--config", config_path, "TOML config")->check(CLI::ExistingFile);
   run->add_option("--out", out, "write the trace CSV here");
   std::string identified;
@@ -147,6 +147,10 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   std::size_t reproduce_plants = 64;
   reproduce->add_option("--sweep-plants", reproduce_plants, "plants of the report's sweep (0: none)");
 
+  // Plug-ins for every subcommand that makes controllers (the sweep's own option is in sweep_cli.hpp).
+  std::vector<std::string> plugins;
+  for (CLI::App* sub : {config, run, study, tune, reproduce}) AddPluginOption(sub, plugins);
+
   // CLI11 answers a mistyped subcommand with "A subcommand is required": name it, and the known ones.
   std::vector<std::string> known;
   for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) known.push_back(sub->get_name());
@@ -165,6 +169,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   }
 
   try {
+    LoadPlugins(plugins);  // before any config is read: a config may set a plug-in's table
     if (reproduce->parsed()) return Reproduce(config_path, reproduce_out, check, threads, reproduce_plants);
     if (sweep->parsed()) {
       const Shard shard = ParseShard(sweep_args.shard);  // all input checked before anything is written

@@ -5,10 +5,12 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "hydroarc/bench/files.hpp"
+#include "hydroarc/bench/plugins.hpp"
 #include "hydroarc/bench/sweep.hpp"
 
 namespace hydroarc {
@@ -19,7 +21,18 @@ struct SweepArgs {
   std::string ranges, config, out, shard = "0/1";
   unsigned threads = 0;
   bool quiet = false;
+  std::vector<std::string> plugins;
 };
+
+/// --plugin, repeatable: shared libraries whose controllers join the registered ones.
+inline void AddPluginOption(CLI::App* app, std::vector<std::string>& plugins) {
+  app->add_option("--plugin", plugins, "load controllers from this plug-in (a shared library; repeatable)");
+}
+
+/// Loads each plug-in; the first refusal throws, naming its path and reason.
+inline void LoadPlugins(const std::vector<std::string>& plugins) {
+  for (const auto& p : plugins) LoadPlugin(p);
+}
 
 /// `with_shard`: hydroarc_mpi shards by rank itself.
 inline void AddSweepOptions(CLI::App* app, SweepArgs& a, bool with_shard) {
@@ -34,10 +47,12 @@ inline void AddSweepOptions(CLI::App* app, SweepArgs& a, bool with_shard) {
     app->add_option("--shard", a.shard, "run part K of N (0 <= K < N) of the plants; join the parts with sweep-merge");
   app->add_option("--out", a.out, "output directory")->required();
   app->add_flag("--quiet", a.quiet, "no progress line on stderr");
+  AddPluginOption(app, a.plugins);
 }
 
-/// Every input checked (config, ranges, seed, plants) before anything is written.
+/// Every input checked (plug-ins, config, ranges, seed, plants) before anything is written.
 inline SweepSpec SweepSpecOf(const SweepArgs& a) {
+  LoadPlugins(a.plugins);  // first: a config may set a plug-in's table
   const StudyConfig base = LoadStudyConfig(a.config);
   const auto seed = static_cast<std::uint64_t>(a.seed);
   return a.ranges.empty()

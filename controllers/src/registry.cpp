@@ -54,8 +54,8 @@ std::deque<ControllerEntry>& MutableRegistry() {
   return entries;
 }
 
-const ControllerEntry* TableOwner(std::string_view table) {
-  for (const auto& e : Registry())
+const ControllerEntry* TableOwner(const std::deque<ControllerEntry>& registry, std::string_view table) {
+  for (const auto& e : registry)
     if (e.make_table && e.table == table) return &e;
   return nullptr;
 }
@@ -86,30 +86,43 @@ bool ValidName(std::string_view n) {
 
 const std::deque<ControllerEntry>& Registry() { return MutableRegistry(); }
 
-void RegisterController(ControllerEntry e) {
-  auto refuse = [&](const std::string& why) {
-    throw std::invalid_argument("controller '" + e.name + "': " + why);
-  };
-  if (!ValidName(e.name)) refuse("a name is 1-32 characters of a-z, 0-9 and _, starting with a letter");
-  if (FindController(e.name)) refuse("the name is already registered (known: " + ControllerNames() + ")");
-  if (!e.make) refuse("no factory (make)");
-  if (!e.table.empty() && !ValidName(e.table)) refuse("table '" + e.table + "' is not a valid key");
-  const ControllerEntry* owner = e.table.empty() ? nullptr : TableOwner(e.table);
-  if (e.make_table && owner) refuse("table [controllers." + e.table + "] already belongs to '" + owner->name + "'");
-  if (!e.make_table && !e.table.empty() && !owner)
-    refuse("it reads [controllers." + e.table + "], which no registered controller owns (give make_table)");
-  if (e.make_table && e.table.empty()) refuse("make_table given without a table name");
-  if (!e.tuning.empty()) {
-    if (!e.make_table) refuse("only the owner of a table can declare its tuning grid");
-    const auto table = e.make_table();
-    for (const auto& axis : e.tuning) {
-      RealKeyFinder finder(axis.key);
-      table->VisitErased(finder);
-      if (!finder.found()) refuse("tuning key '" + axis.key + "' is not a real number of [controllers." + e.table + "]");
-      if (axis.values.empty()) refuse("tuning key '" + axis.key + "' has no values");
+void RegisterControllers(std::vector<ControllerEntry> batch) {
+  std::deque<ControllerEntry> next = Registry();  // checked and built aside: all or none
+  for (ControllerEntry& e : batch) {
+    auto refuse = [&](const std::string& why) {
+      throw std::invalid_argument("controller '" + e.name + "': " + why);
+    };
+    std::string known;
+    for (const auto& k : next) known += (known.empty() ? "" : ", ") + k.name;
+    if (!ValidName(e.name)) refuse("a name is 1-32 characters of a-z, 0-9 and _, starting with a letter");
+    for (const auto& k : next)
+      if (k.name == e.name) refuse("the name is already registered (known: " + known + ")");
+    if (!e.make) refuse("no factory (make)");
+    if (!e.table.empty() && !ValidName(e.table)) refuse("table '" + e.table + "' is not a valid key");
+    const ControllerEntry* owner = e.table.empty() ? nullptr : TableOwner(next, e.table);
+    if (e.make_table && e.table.empty()) refuse("make_table given without a table name");
+    if (e.make_table && owner) refuse("table [controllers." + e.table + "] already belongs to '" + owner->name + "'");
+    if (!e.make_table && !e.table.empty() && !owner)
+      refuse("it reads [controllers." + e.table + "], which no registered controller owns (give make_table)");
+    if (!e.tuning.empty()) {
+      if (!e.make_table) refuse("only the owner of a table can declare its tuning grid");
+      const auto table = e.make_table();
+      for (const auto& axis : e.tuning) {
+        RealKeyFinder finder(axis.key);
+        table->VisitErased(finder);
+        if (!finder.found()) refuse("tuning key '" + axis.key + "' is not a real number of [controllers." + e.table + "]");
+        if (axis.values.empty()) refuse("tuning key '" + axis.key + "' has no values");
+      }
     }
+    next.push_back(std::move(e));
   }
-  MutableRegistry().push_back(std::move(e));
+  MutableRegistry() = std::move(next);
+}
+
+void RegisterController(ControllerEntry e) {
+  std::vector<ControllerEntry> batch;
+  batch.push_back(std::move(e));
+  RegisterControllers(std::move(batch));
 }
 
 const ControllerEntry* FindController(std::string_view name) {

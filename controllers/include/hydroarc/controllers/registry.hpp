@@ -107,28 +107,35 @@ struct TuningAxis {
   std::vector<double> values;
 };
 
+/// Every member has a default, so that an entry can name only what it has: {.name = ..., .make = ...}.
 struct ControllerEntry {
-  std::string name;         ///< [a-z][a-z0-9_]*: the CLI's and the CSVs' name
-  std::string label;        ///< the report's ("FF-PID"); empty: the name
-  std::string description;  ///< one line
-  /// The [controllers.TABLE] it reads: by default its own name. Another entry's table to share
-  /// it (DRC reads ARC's), or "" for none.
-  std::string table;
+  std::string name{};       ///< [a-z][a-z0-9_]*: the CLI's and the CSVs' name
+  std::string label{};      ///< the report's ("FF-PID"); empty: the name
+  std::string description{};  ///< one line
+  /// The [controllers.TABLE] it reads: usually its own name; another entry's table to share it
+  /// (DRC reads ARC's); "" for none.
+  std::string table{};
   /// The table's defaults, e.g. `DefaultTable<MyParams>`; empty when it reads another's table or none.
-  std::function<std::unique_ptr<ControllerTable>()> make_table;
-  std::function<std::unique_ptr<Controller>(const ControllerContext&)> make;
+  std::function<std::unique_ptr<ControllerTable>()> make_table{};
+  std::function<std::unique_ptr<Controller>(const ControllerContext&)> make{};
   /// The grid of `hydroarc tune --controller NAME` (nested loops, first axis outermost); empty: not tunable.
-  std::vector<TuningAxis> tuning;
+  std::vector<TuningAxis> tuning{};
 };
 
 template <class P> std::unique_ptr<ControllerTable> DefaultTable() { return std::make_unique<TableOf<P>>(); }
 
-/// Every registered controller, in order of registration (the built-in four first).
+/// Every registered controller, in order of registration (the built-in four first). A
+/// registration replaces the whole list: do not keep references across one.
 const std::deque<ControllerEntry>& Registry();
 
 /// Adds `e`. Throws std::invalid_argument, naming it, when its name is malformed or taken, its table
 /// is taken by another owner, it reads a table nobody owns, it has no factory, or a tuning key is unknown.
 void RegisterController(ControllerEntry e);
+
+/// Adds every entry of `batch` in order (a later one may read an earlier one's table), or,
+/// if one is refused, none; throws like RegisterController. Call before any run starts:
+/// registering while runs read the registry is a data race.
+void RegisterControllers(std::vector<ControllerEntry> batch);
 
 /// nullptr if the name is not registered.
 const ControllerEntry* FindController(std::string_view name);

@@ -1,0 +1,16 @@
+#pragma once
+// Loading controller plug-ins (see hydroarc/controllers/plugin.hpp for writing one).
+
+#include <string>
+#include <vector>
+
+namespace hydroarc {
+
+/// dlopens `path`, checks that it was built against this hydroarc's headers, and registers its
+/// controllers: all of them or, if any is refused, none. Returns their names. Throws
+/// std::runtime_error naming the path and the reason (cannot be loaded, not a hydroarc plug-in,
+/// built against another version, a name already taken, an invalid entry). The library stays
+/// loaded for the life of the process (its code is the controllers').
+std::vector<std::string> LoadPlugin(const std::string& path);
+
+}  // namespace hydroarc

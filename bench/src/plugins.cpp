@@ -1,0 +1,66 @@
+#include "hydroarc/bench/plugins.hpp"
+
+#include <dlfcn.h>
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "hydroarc/controllers/plugin.hpp"
+
+namespace hydroarc {
+
+namespace {
+
+class CollectingRegistrar final : public PluginRegistrar {
+ public:
+  void Add(ControllerEntry entry) override { entries.push_back(std::move(entry)); }
+  std::vector<ControllerEntry> entries;
+};
+
+}  // namespace
+
+std::vector<std::string> LoadPlugin(const std::string& path) {
+  auto refuse = [&](const std::string& why) {
+    return std::runtime_error(fmt::format("plug-in {}: {}", path, why));
+  };
+  // A path without a slash would be searched for on the library path: load what was named.
+  const std::string name = path.find('/') == std::string::npos ? "./" + path : path;
+  void* handle = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
+    const char* e = dlerror();
+    throw refuse(fmt::format("cannot be loaded ({})", e ? e : "unknown reason"));
+  }
+  using InfoFn = PluginInfo (*)();
+  using RegisterFn = void (*)(PluginRegistrar&);
+  auto info_fn = reinterpret_cast<InfoFn>(dlsym(handle, "hydroarc_plugin_info"));
+  auto register_fn = reinterpret_cast<RegisterFn>(dlsym(handle, "hydroarc_plugin_register"));
+  auto fail = [&](const std::string& why) {
+    dlclose(handle);  // nothing of it was called but its info: safe to unload
+    return refuse(why);
+  };
+  if (!info_fn || !register_fn)
+    throw fail("not a hydroarc plug-in (no hydroarc_plugin_info / hydroarc_plugin_register; use HYDROARC_PLUGIN)");
+  const PluginInfo info = info_fn();
+  if (std::string(info.version) != HYDROARC_VERSION || std::string(info.interface_digest) != HYDROARC_INTERFACE_DIGEST)
+    throw fail(fmt::format("built against hydroarc {} (interface {}), this is hydroarc {} (interface {}): rebuild it "
+                           "against this installation",
+                           info.version, info.interface_digest, HYDROARC_VERSION, HYDROARC_INTERFACE_DIGEST));
+  CollectingRegistrar registrar;
+  try {
+    register_fn(registrar);
+  } catch (const std::exception& e) {
+    throw refuse(fmt::format("its registration threw: {}", e.what()));
+  }
+  if (registrar.entries.empty()) throw refuse("registers no controller");
+  std::vector<std::string> names;
+  for (const ControllerEntry& e : registrar.entries) names.push_back(e.name);
+  try {
+    RegisterControllers(std::move(registrar.entries));  // all or none
+  } catch (const std::invalid_argument& e) {
+    throw refuse(e.what());
+  }
+  return names;
+}
+
+}  // namespace hydroarc
