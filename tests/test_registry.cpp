@@ -1,0 +1,143 @@
+// The open registry: a controller registered from outside (as a plug-in does) gets a config
+// table with the same checks as the built-in ones, runs in the study, can be tuned, and bad
+// entries are refused all or none. Its own binary: registration is global to the process.
+#include <gtest/gtest.h>
+
+#include "hydroarc/bench/config_io.hpp"
+#include "hydroarc/bench/runner.hpp"
+#include "hydroarc/bench/tuning.hpp"
+
+namespace hydroarc {
+namespace {
+
+// A proportional law in volts, the smallest controller with a table.
+struct GainParams {
+  double gain_V_rad = 50.0;
+  std::array<double, 2> spare{1.0, 2.0};
+  template <class V> void visit(V& v) {
+    v("gain_V_rad", gain_V_rad, {"V/rad", "proportional gain", "test", 0, 1e4});
+    v("spare", spare, {"-", "an array, to test arrays through the interface", "test", 0, 10});
+  }
+};
+std::string CheckConsistency(const GainParams& p) {
+  return p.spare[0] <= p.spare[1] ? "" : "spare[0]: must not exceed spare[1]";
+}
+
+class Proportional final : public Controller {
+ public:
+  explicit Proportional(double k) : k_(k) {}
+  void Reset(const ControlInput&) override {}
+  double Step(const ControlInput& in, ControlLog& log) noexcept override {
+    log = {};
+    return log.u_V = -k_ * (in.y.q_rad - in.ref.q);
+  }
+
+ private:
+  double k_;
+};
+
+ControllerEntry Entry(std::string name, std::string table = "p_only") {
+  return {.name = std::move(name), .label = "P-only", .description = "test", .table = table,
+          .make_table = DefaultTable<GainParams>,
+          .make = [](const ControllerContext& c) -> std::unique_ptr<Controller> {
+            return std::make_unique<Proportional>(c.Params<GainParams>().gain_V_rad);
+          },
+          .tuning = {{"gain_V_rad", {10, 50}}}};
+}
+
+class Registered : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    if (!FindController("p_only")) RegisterController(Entry("p_only"));
+  }
+};
+
+TEST_F(Registered, ItsTableIsReadWrittenAndCheckedLikeABuiltIn) {
+  StudyConfig c;
+  EXPECT_EQ(c.controllers.Get<GainParams>("p_only").gain_V_rad, 50.0);
+  EXPECT_NE(ToToml(c).find("[controllers.p_only]\ngain_V_rad = 50.0"), std::string::npos);
+  ApplyConfigToml(toml::parse("[controllers.p_only]\ngain_V_rad = 20\nspare = [3, 4]\n"), "t.toml", c);
+  EXPECT_EQ(c.controllers.Get<GainParams>("p_only").gain_V_rad, 20.0);
+  EXPECT_EQ(c.controllers.Get<GainParams>("p_only").spare[1], 4.0);
+  auto error = [](const std::string& text) {
+    StudyConfig d;
+    try {
+      ApplyConfigToml(toml::parse(text), "t.toml", d);
+      CheckStudyConfig(d, "t.toml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("[controllers.p_only]\ngain_V_rad = -1\n").rfind("t.toml: key 'controllers.p_only.gain_V_rad': -1 V/rad", 0), 0u);
+  EXPECT_EQ(error("[controllers.p_only]\nspare = [1]\n"), "t.toml: key 'controllers.p_only.spare': expected an array of 2 numbers");
+  EXPECT_EQ(error("[controllers.p_only]\nspare = [5, 4]\n"), "t.toml: key 'controllers.p_only.spare[0]': must not exceed spare[1]");
+  EXPECT_EQ(error("[controllers.p_only]\ngain = 1\n"), "t.toml: key 'controllers.p_only.gain': unknown key");
+  // A copy is deep: changing it leaves the original.
+  StudyConfig copy = c;
+  copy.controllers.Get<GainParams>("p_only").gain_V_rad = 7;
+  EXPECT_EQ(c.controllers.Get<GainParams>("p_only").gain_V_rad, 20.0);
+  EXPECT_THROW(c.controllers.Get<ArcParams>("p_only"), std::logic_error);  // another type
+  EXPECT_THROW(c.controllers.Get<GainParams>("nosuch"), std::logic_error);
+}
+
+TEST_F(Registered, ItRunsInTheStudyAndItsGainMatters) {
+  StudyConfig c;
+  const auto names = ControllerNameList();
+  ASSERT_EQ(names.back(), "p_only");
+  const RunResult a = RunClosedLoop(c, 2, "p_only", false);
+  c.controllers.Get<GainParams>("p_only").gain_V_rad = 10;
+  const RunResult b = RunClosedLoop(c, 2, "p_only", false);
+  EXPECT_FALSE(a.divergence.diverged);
+  EXPECT_LT(a.metrics.max_rad, 0.05);
+  EXPECT_GT(b.metrics.mu_rad, 1.5 * a.metrics.mu_rad);  // a fifth of the gain: a larger error
+}
+
+TEST_F(Registered, TheTuningSearchesItsOwnGrid) {
+  const StudyConfig c;
+  const TuningResult t = TuneController(c, "p_only", 2);
+  ASSERT_EQ(t.candidates.size(), 2u);
+  EXPECT_EQ(t.keys, std::vector<std::string>{"gain_V_rad"});
+  EXPECT_EQ(t.best.gains, std::vector<double>{50});  // the stiffer of the two
+  StudyConfig tuned;
+  tuned.controllers.Get<GainParams>("p_only").gain_V_rad = 1;
+  ApplyTuning(t, tuned);
+  EXPECT_EQ(tuned.controllers.Get<GainParams>("p_only").gain_V_rad, 50.0);
+  EXPECT_THROW(TuneController(c, "drc", 1), std::invalid_argument);  // it shares ARC's table: no grid of its own
+}
+
+std::string Refusal(std::vector<ControllerEntry> batch) {
+  try {
+    RegisterControllers(std::move(batch));
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return {};
+}
+
+TEST_F(Registered, BadEntriesAreRefusedAllOrNone) {
+  const std::size_t before = Registry().size();
+  EXPECT_NE(Refusal({Entry("pid", "t1")}).find("controller 'pid': the name is already registered"), std::string::npos);
+  EXPECT_NE(Refusal({Entry("Bad-Name", "t2")}).find("a name is 1-32 characters"), std::string::npos);
+  EXPECT_NE(Refusal({Entry("other", "arc")}).find("table [controllers.arc] already belongs to 'arc'"), std::string::npos);
+  ControllerEntry reader = Entry("reader", "nobody");
+  reader.make_table = nullptr;
+  reader.tuning.clear();
+  EXPECT_NE(Refusal({reader}).find("reads [controllers.nobody], which no registered controller owns"), std::string::npos);
+  ControllerEntry badkey = Entry("badkey", "t3");
+  badkey.tuning = {{"spare", {1}}};
+  EXPECT_NE(Refusal({badkey}).find("tuning key 'spare' is not a real number"), std::string::npos);
+  // The first of the batch is fine, the second is not: neither is added.
+  EXPECT_NE(Refusal({Entry("good", "t4"), Entry("good", "t5")}).find("already registered"), std::string::npos);
+  EXPECT_EQ(Registry().size(), before);
+  EXPECT_EQ(FindController("good"), nullptr);
+  // A later entry of a batch may read an earlier one's table.
+  ControllerEntry sharer = Entry("sharer", "t6");
+  sharer.make_table = nullptr;
+  sharer.tuning.clear();
+  EXPECT_EQ(Refusal({Entry("owner", "t6"), sharer}), "");
+  EXPECT_EQ(Registry().size(), before + 2);
+}
+
+}  // namespace
+}  // namespace hydroarc
