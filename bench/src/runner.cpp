@@ -35,23 +35,28 @@ std::string CheckHealth(const SampledPlant& plant, const JointState& x, double u
 }
 
 RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& controller, bool keep_trace) {
-  const ExperimentSet& set = SetById(set_id);
   const ControllerEntry* entry = FindController(controller);
   if (!entry)
     throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", controller, ControllerNames()));
+  // The controller's own nominal model, from the [model] table: never from the plant it runs on.
+  const ActuatorModel model = ActuatorModel::FromModel(c.model);
+  const auto ctrl = MakeController(*entry, c.controllers, model, c.model.command_limit_V, c.plant.sampling.period_s);
+  return RunClosedLoop(c, set_id, controller, *ctrl, keep_trace);
+}
 
+RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& name, Controller& controller,
+                        bool keep_trace) {
+  const ExperimentSet& set = SetById(set_id);
   const SampledPlant plant(c.plant, set.posture);
   const auto trajectory = MakeTrajectory(c, set_id);
   Sensors sensors(c.plant.sensors, static_cast<unsigned>(set_id));
-  // The controller's own nominal model, from the [model] table: never from the plant it runs on.
-  const ActuatorModel model = ActuatorModel::FromModel(c.model);
-  const auto ctrl = MakeController(*entry, c.controllers, model, c.model.command_limit_V, plant.period());
+  Controller* const ctrl = &controller;
 
   const double T = plant.period();
   const long n = std::lround(trajectory->duration() / T) + 1;
   RunResult r;
   r.set = set_id;
-  r.controller = controller;
+  r.controller = name;
   if (keep_trace) r.trace.reserve(static_cast<std::size_t>(n));
   std::vector<double> errors;
   errors.reserve(static_cast<std::size_t>(n));

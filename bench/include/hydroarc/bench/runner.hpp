@@ -48,6 +48,11 @@ std::string CheckHealth(const SampledPlant& plant, const JointState& x, double u
 /// unknown controller; never throws for a diverging run.
 RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& controller, bool keep_trace);
 
+/// The same loop with a controller object made elsewhere (e.g. one written in Python), named
+/// `name` in the result. It is Reset() at the first sample.
+RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& name, Controller& controller,
+                        bool keep_trace);
+
 /// Every registered controller of `controllers` on every set, over `threads` workers
 /// (0: all cores). Results in the order set-major, controller-minor; deterministic.
 std::vector<RunResult> RunStudy(const StudyConfig& config, const std::vector<std::string>& controllers,
