@@ -57,3 +57,22 @@ if(HYDROARC_BENCHMARKS)
   add_executable(hydroarc_benchmarks src/benchmarks.cpp)
   target_link_libraries(hydroarc_benchmarks PRIVATE hydroarc_bench benchmark::benchmark)
 endif()
+
+# The Python module `hydroarc` (pybind11), for the Python that Debian's python3-numpy and
+# python3-pytest install into: /usr/bin/python3 unless -DHYDROARC_PYTHON=... says otherwise.
+find_program(HYDROARC_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(HYDROARC_PYTHON NAMES python3)
+if(HYDROARC_PYTHON AND NOT HYDROARC_SANITIZE)  # an instrumented module cannot load into python3
+  set(Python_EXECUTABLE ${HYDROARC_PYTHON})
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(pybind11_FOUND)
+  pybind11_add_module(hydroarc_python python/hydroarc_module.cpp)
+  set_target_properties(hydroarc_python PROPERTIES OUTPUT_NAME hydroarc
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  target_link_libraries(hydroarc_python PRIVATE hydroarc_bench hydroarc_reports)
+  set(HYDROARC_PYTHON_MODULE_DIR ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
+else()
+  message(STATUS "pybind11 not found: the Python module is not built (Debian: pybind11-dev python3-dev)")
+endif()

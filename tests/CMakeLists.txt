@@ -113,6 +113,9 @@ foreach(name duplicate_name other_version not_a_plugin)
   add_library(test_plugin_${name} MODULE plugins/${name}.cpp)
   target_link_libraries(test_plugin_${name} PRIVATE hydroarc_controllers)
 endforeach()
+# The example's source built in the tree too, for the Python tests.
+add_library(test_plugin_smc MODULE ${PROJECT_SOURCE_DIR}/examples/sliding_mode/sliding_mode.cpp)
+target_link_libraries(test_plugin_smc PRIVATE hydroarc_controllers)
 foreach(bad IN ITEMS
     "duplicate_name|controller 'pid': the name is already registered"
     "other_version|built against hydroarc 0.0.9 \\(interface 0123456789abcdef\\), this is hydroarc ${PROJECT_VERSION}"
@@ -132,7 +135,16 @@ add_test(NAME cli_plugin_missing COMMAND ${cli} run --set 1 --controller arc --p
 set_tests_properties(cli_plugin_missing PROPERTIES PASS_REGULAR_EXPRESSION "plug-in [^ ]*no_such.so: cannot be loaded \\(")
 # The example of examples/sliding_mode: install this build, build the example against the
 # installed package in a fresh CMake project, load it into the installed program's reproduce.
+if(NOT HYDROARC_SANITIZE)  # the installed libraries would carry the sanitizers into a plain build
 add_test(NAME plugin_example_against_installed_package COMMAND ${CMAKE_COMMAND}
   -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/plugin_example
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_plugin_example.cmake)
 set_tests_properties(plugin_example_against_installed_package PROPERTIES LABELS study TIMEOUT 600)
+endif()
+
+# The Python module's tests (pytest), where the module was built.
+if(TARGET hydroarc_python)
+  add_test(NAME python_tests COMMAND ${HYDROARC_PYTHON} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_tests PROPERTIES LABELS unit ENVIRONMENT
+    "PYTHONPATH=${HYDROARC_PYTHON_MODULE_DIR};HYDROARC_PLUGIN_SMC=$<TARGET_FILE:test_plugin_smc>;HYDROARC_PLUGIN_DUPLICATE=$<TARGET_FILE:test_plugin_duplicate_name>")
+endif()

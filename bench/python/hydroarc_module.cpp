@@ -1,0 +1,314 @@
+// The `hydroarc` Python module (pybind11): configs, the open loop into numpy arrays, a set, a
+// study or a sweep with their metrics, plug-ins, and controllers written in Python running in
+// the same closed loop as the C++ ones. Runs of C++ controllers release the GIL; a Python
+// controller's run holds it (its step is Python code). README.md, "Python", shows it in use.
+
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <sstream>
+
+#include "hydroarc/bench/config_io.hpp"
+#include "hydroarc/bench/identify.hpp"
+#include "hydroarc/bench/plugins.hpp"
+#include "hydroarc/bench/runner.hpp"
+#include "hydroarc/bench/study_config.hpp"
+#include "hydroarc/bench/sweep.hpp"
+#include "hydroarc/controllers/velocity_filter.hpp"
+#include "hydroarc/reports/sweep.hpp"
+#include "hydroarc/version.hpp"
+
+namespace py = pybind11;
+using namespace hydroarc;
+
+namespace {
+
+template <class T> py::array_t<double> Column(const std::vector<T>& rows, double (*get)(const T&)) {
+  py::array_t<double> a(static_cast<py::ssize_t>(rows.size()));
+  auto m = a.mutable_unchecked<1>();
+  for (std::size_t i = 0; i < rows.size(); ++i) m(static_cast<py::ssize_t>(i)) = get(rows[i]);
+  return a;
+}
+
+py::dict MetricsDict(const RunResult& r) {
+  py::dict d;
+  d["set"] = r.set;
+  d["controller"] = r.controller;
+  d["mu_rad"] = r.metrics.mu_rad;
+  d["max_rad"] = r.metrics.max_rad;
+  d["sigma_rad"] = r.metrics.sigma_rad;
+  d["rms_rad"] = r.metrics.rms_rad;
+  d["mean_e_rad"] = r.metrics.mean_e_rad;
+  d["diverged"] = r.divergence.diverged;
+  d["diverged_at_s"] = r.divergence.time_s;
+  d["reason"] = r.divergence.reason;
+  return d;
+}
+
+py::dict RunDict(const RunResult& r) {
+  py::dict d = MetricsDict(r);
+  if (!r.trace.empty()) {
+    py::dict t;
+    t["t_s"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.t; });
+    t["qd_rad"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.qd; });
+    t["q_rad"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.q; });
+    t["q_meas_rad"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.q_meas; });
+    t["e_rad"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.e; });
+    t["u_V"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.u_V; });
+    t["p1_Pa"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.p1; });
+    t["p2_Pa"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.p2; });
+    d["trace"] = t;
+  }
+  return d;
+}
+
+// A controller written in Python: any object with reset(input) and step(input) -> volts.
+// Step is noexcept; an exception is kept, the command becomes NaN (the run stops as
+// diverged on the next check) and the exception is raised again when the run returns.
+class PythonController final : public Controller {
+ public:
+  explicit PythonController(py::object obj) : obj_(std::move(obj)) {
+    for (const char* m : {"reset", "step"})
+      if (!py::hasattr(obj_, m)) throw py::type_error(std::string("a controller needs a method ") + m + "(input)");
+    reset_ = obj_.attr("reset");
+    step_ = obj_.attr("step");
+  }
+  void Reset(const ControlInput& first) override {
+    if (!error_) Call(reset_, first);
+  }
+  double Step(const ControlInput& in, ControlLog& log) noexcept override {
+    log = {};
+    if (error_) return std::numeric_limits<double>::quiet_NaN();
+    try {
+      log.u_V = Call(step_, in).cast<double>();
+    } catch (...) {  // a Python exception, or a step that returned no number
+      error_ = std::current_exception();
+      log.u_V = std::numeric_limits<double>::quiet_NaN();
+    }
+    return log.u_V;
+  }
+  void RaiseIfFailed() {
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+  }
+
+ private:
+  py::object Call(const py::object& f, const ControlInput& in) {
+    return f(py::cast(&in, py::return_value_policy::reference));
+  }
+  py::object obj_, reset_, step_;
+  std::exception_ptr error_;
+};
+
+template <class F> auto Checked(F&& f) {  // hydroarc's errors as Python's ValueError
+  try {
+    return f();
+  } catch (const ConfigError& e) {
+    throw py::value_error(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  } catch (const std::out_of_range& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+double* RealField(StudyConfig& c, const std::string& key) {
+  FieldFinder finder(key);
+  c.visit(finder);
+  if (!finder.number())
+    throw py::key_error(finder.kind().empty() ? "no key '" + key + "' in the config"
+                                              : "key '" + key + "' is " + finder.kind() + ", not a real number");
+  return finder.number();
+}
+
+Posture ParsePosture(const std::string& s) {
+  if (s == "A" || s == "a") return Posture::A;
+  if (s == "B" || s == "b") return Posture::B;
+  throw py::value_error("posture '" + s + "' is not A or B");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(hydroarc, m) {
+  m.doc() = "hydroarc: the emulated hydraulic swing joint of Xia et al. (2022), its controllers and the study";
+
+  py::class_<StudyConfig>(m, "Config", "a study's whole configuration (the defaults, or a TOML file over them)")
+      .def(py::init<>())
+      .def_static("load", [](const std::string& path) { return Checked([&] { return LoadStudyConfig(path); }); },
+                  py::arg("path"), "the defaults overridden by a TOML file; ValueError names the file, key and reason")
+      .def("toml", [](const StudyConfig& c, bool comments) { return ToToml(c, comments); }, py::arg("comments") = true,
+           "the effective config as TOML, each value with its unit, meaning and source")
+      .def("__str__", [](const StudyConfig& c) { return ToToml(c); })
+      .def("get", [](StudyConfig& c, const std::string& key) { return *RealField(c, key); }, py::arg("key"),
+           "a real number by its dotted key, e.g. 'plant.valve.natural_frequency_Hz'")
+      .def("set",
+           [](StudyConfig& c, const std::string& key, double value) {
+             StudyConfig copy = c;
+             *RealField(copy, key) = value;
+             Checked([&] { CheckStudyConfig(copy, "set('" + key + "')"); return 0; });
+             c = copy;
+           },
+           py::arg("key"), py::arg("value"), "sets a real number, checked like a config file (all or nothing)")
+      .def("identify",
+           [](StudyConfig& c) {
+             const Seed seed = SeedFromIdentification(c);
+             c.controllers.Get<ArcParams>("arc").theta0 = seed.theta0;
+             py::dict d;
+             d["theta0"] = seed.theta0;
+             d["refused"] = seed.refused;
+             if (seed.identified) {
+               d["J_kg_m2"] = seed.identified->ols.J;
+               d["Df_N_m_s_rad"] = seed.identified->ols.D;
+               d["f_N_m"] = seed.identified->ols.f;
+             }
+             return d;
+           },
+           "the excitation run and the fit on this plant, seeding ARC's θ̂(0) as the study does");
+
+  py::class_<ControlInput>(m, "ControlInput", "what a controller gets at each sample (SI units)")
+      .def_property_readonly("t", [](const ControlInput& i) { return i.t; }, "s")
+      .def_property_readonly("q", [](const ControlInput& i) { return i.y.q_rad; }, "measured angle, rad")
+      .def_property_readonly("p1", [](const ControlInput& i) { return i.y.p1_Pa; }, "measured head-side pressure, Pa")
+      .def_property_readonly("p2", [](const ControlInput& i) { return i.y.p2_Pa; }, "measured rod-side pressure, Pa")
+      .def_property_readonly("ps", [](const ControlInput& i) { return i.y.ps_Pa; }, "measured supply pressure, Pa")
+      .def_property_readonly("qd", [](const ControlInput& i) { return i.ref.q; }, "reference angle, rad")
+      .def_property_readonly("qd_dot", [](const ControlInput& i) { return i.ref.qd; }, "rad/s")
+      .def_property_readonly("qd_ddot", [](const ControlInput& i) { return i.ref.qdd; }, "rad/s^2")
+      .def_property_readonly("qd_dddot", [](const ControlInput& i) { return i.ref.qddd; }, "rad/s^3");
+
+  py::class_<VelocityFilter>(m, "VelocityFilter", "the controllers' online differentiator (exact first-order hold)")
+      .def(py::init<double, double, double>(), py::arg("wn_rad_s"), py::arg("xi"), py::arg("period_s"))
+      .def("reset", &VelocityFilter::Reset, py::arg("q"))
+      .def("update", &VelocityFilter::Update, py::arg("q"), "feeds one sample, returns the velocity estimate (rad/s)");
+
+  m.def("controllers", [] {
+    py::list l;
+    for (const auto& e : Registry()) {
+      py::dict d;
+      d["name"] = e.name;
+      d["label"] = ControllerLabel(e);
+      d["description"] = e.description;
+      l.append(d);
+    }
+    return l;
+  }, "the registered controllers (built-in and loaded plug-ins)");
+
+  m.def("load_plugin", [](const std::string& path) {
+    try {
+      return LoadPlugin(path);
+    } catch (const std::runtime_error& e) {
+      throw py::value_error(e.what());
+    }
+  }, py::arg("path"), "registers a plug-in's controllers; a Config made afterwards has their tables");
+
+  m.def("simulate",
+        [](const StudyConfig& c, py::array_t<double, py::array::c_style | py::array::forcecast> volts,
+           const std::string& posture, double q0) {
+          const auto v = volts.unchecked<1>();
+          std::vector<double> u(static_cast<std::size_t>(v.shape(0)));
+          for (py::ssize_t i = 0; i < v.shape(0); ++i) u[static_cast<std::size_t>(i)] = v(i);
+          OpenLoopResult r;
+          {
+            py::gil_scoped_release release;
+            r = RunOpenLoop(c.plant, ParsePosture(posture), u, q0);
+          }
+          py::dict d;
+          d["t_s"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.t; });
+          d["u_V"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.u_V; });
+          d["q_rad"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.x[kQ]; });
+          d["qdot_rad_s"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.x[kQdot]; });
+          d["p1_Pa"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.x[kP1]; });
+          d["p2_Pa"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.x[kP2]; });
+          d["xv"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.x[kXv]; });
+          d["q_meas_rad"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.y.q_rad; });
+          d["p1_meas_Pa"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.y.p1_Pa; });
+          d["p2_meas_Pa"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.y.p2_Pa; });
+          d["diverged"] = r.divergence.diverged;
+          d["reason"] = r.divergence.reason;
+          return d;
+        },
+        py::arg("config"), py::arg("volts"), py::arg("posture") = "B", py::arg("initial_angle_rad") = 0.0,
+        "open loop: one voltage per sample (zero-order hold); the true and the measured signals as numpy arrays");
+
+  m.def("run",
+        [](const StudyConfig& c, int set, py::object controller, bool trace, const std::string& name) {
+          if (set < 1 || set > kNumSets) throw py::value_error("set must be 1, 2, 3 or 4");
+          if (py::isinstance<py::str>(controller)) {
+            const std::string n = controller.cast<std::string>();
+            RunResult r;
+            {
+              py::gil_scoped_release release;
+              r = Checked([&] { return RunClosedLoop(c, set, n, trace); });
+            }
+            return RunDict(r);
+          }
+          PythonController ctrl(controller);
+          const RunResult r = RunClosedLoop(c, set, name, ctrl, trace);
+          ctrl.RaiseIfFailed();
+          return RunDict(r);
+        },
+        py::arg("config"), py::arg("set"), py::arg("controller"), py::arg("trace") = false, py::arg("name") = "python",
+        "one set (1-4) with a registered controller (by name) or a Python object with reset(input) and "
+        "step(input) -> volts; returns the metrics (and the trace's columns as numpy arrays if trace=True)");
+
+  m.def("study",
+        [](const StudyConfig& c, std::optional<std::vector<std::string>> names, unsigned threads) {
+          std::vector<RunResult> runs;
+          {
+            py::gil_scoped_release release;
+            runs = Checked([&] { return RunStudy(c, names ? *names : ControllerNameList(), false, threads); });
+          }
+          py::list l;
+          for (const auto& r : runs) l.append(MetricsDict(r));
+          return l;
+        },
+        py::arg("config"), py::arg("controllers") = py::none(), py::arg("threads") = 0,
+        "every controller (default: all registered) on Sets 1-4; one metrics dict per run");
+
+  m.def("sweep",
+        [](std::size_t plants, std::uint64_t seed, const std::string& out, std::optional<StudyConfig> base,
+           unsigned threads) {
+          const StudyConfig b = base ? *base : StudyConfig{};
+          {
+            py::gil_scoped_release release;
+            Checked([&] {
+              const SweepSpec spec = MakeSweepSpec(b, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)",
+                                                   seed, plants);
+              return RunSweep(spec, {threads, {}, false}, out);
+            });
+          }
+          const reports::SweepData d = reports::ReadSweep(out);
+          py::list controller;
+          py::array_t<double> plant(static_cast<py::ssize_t>(d.runs.size())), set(plant.size()), mu(plant.size()),
+              max(plant.size()), ok(plant.size());
+          auto P = plant.mutable_unchecked<1>(), S = set.mutable_unchecked<1>(), MU = mu.mutable_unchecked<1>(),
+               MX = max.mutable_unchecked<1>(), OK = ok.mutable_unchecked<1>();
+          for (std::size_t i = 0; i < d.runs.size(); ++i) {
+            const auto& r = d.runs[i];
+            const auto k = static_cast<py::ssize_t>(i);
+            P(k) = static_cast<double>(r.plant);
+            S(k) = r.set;
+            MU(k) = r.mu;
+            MX(k) = r.max;
+            OK(k) = r.ok;
+            controller.append(d.controllers[r.controller]);
+          }
+          py::dict res;
+          res["plant"] = plant;
+          res["set"] = set;
+          res["controller"] = controller;
+          res["mu_rad"] = mu;
+          res["max_rad"] = max;
+          res["ok"] = ok;
+          res["dir"] = out;
+          return res;
+        },
+        py::arg("plants"), py::arg("seed") = 1, py::arg("out"), py::arg("base") = py::none(), py::arg("threads") = 0,
+        "`hydroarc sweep` on the shipped ranges into OUT; returns every run's metrics as numpy arrays");
+
+  m.attr("__version__") = HYDROARC_VERSION;
+}

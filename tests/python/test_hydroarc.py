@@ -1,0 +1,135 @@
+"""The Python module: configs, the open loop, a set, a study, a sweep, plug-ins, and a
+controller written in Python in the same closed loop as the C++ ones."""
+import math
+import os
+import time
+
+import numpy as np
+import pytest
+
+import hydroarc
+
+
+class PythonPid:
+    """The PID of controllers/src/pid.cpp, line for line: U = -Kp (z1 + I/Ti + Td ż1), conditional
+    anti-windup, ż1 from the same online differentiator."""
+
+    def __init__(self, config):
+        self.kp = config.get("controllers.pid.kp_V_rad")
+        self.ti = config.get("controllers.pid.ti_s")
+        self.td = config.get("controllers.pid.td_s")
+        self.limit = config.get("model.command_limit_V")
+        self.period = config.get("plant.sampling.period_s")
+        self.filter = hydroarc.VelocityFilter(config.get("controllers.pid.velocity_filter_wn_rad_s"),
+                                              config.get("controllers.pid.velocity_filter_xi"), self.period)
+        self.integral = 0.0
+
+    def reset(self, first):
+        self.integral = 0.0
+        self.filter.reset(first.q)
+
+    def step(self, inp):
+        qdot = self.filter.update(inp.q)
+        z1 = inp.q - inp.qd
+        u = -(self.kp * (z1 + self.integral / self.ti + self.td * (qdot - inp.qd_dot)))
+        saturated, pushes_out = abs(u) >= self.limit, (z1 > 0) == (u < 0)
+        if not (saturated and pushes_out):
+            self.integral += z1 * self.period
+        return u
+
+
+def test_a_python_pid_gives_the_cpp_pids_metrics():
+    config = hydroarc.Config()
+    for s in (1, 4):
+        cpp = hydroarc.run(config, s, "pid")
+        start = time.perf_counter()
+        py = hydroarc.run(config, s, PythonPid(config), name="pypid")
+        seconds = time.perf_counter() - start
+        print(f"set {s}: one Python-controller run in {seconds:.2f} s ({1 / seconds:.2f} runs/s)")
+        assert py["controller"] == "pypid" and not py["diverged"]
+        for key in ("mu_rad", "max_rad", "sigma_rad", "rms_rad", "mean_e_rad"):
+            assert py[key] == cpp[key], key  # the same law in the same loop: the same numbers, bit for bit
+
+
+def test_the_controller_matters():
+    """The test above would pass if the loop ignored the controller: a weaker Python PID must differ."""
+    config = hydroarc.Config()
+    weak = hydroarc.Config()
+    weak.set("controllers.pid.kp_V_rad", 10.0)
+    a = hydroarc.run(config, 2, PythonPid(config))
+    b = hydroarc.run(config, 2, PythonPid(weak))
+    assert b["mu_rad"] > 1.5 * a["mu_rad"]
+
+
+def test_a_python_exception_reaches_the_caller():
+    class Broken:
+        def reset(self, first):
+            pass
+
+        def step(self, inp):
+            raise ZeroDivisionError("inside step")
+
+    with pytest.raises(ZeroDivisionError, match="inside step"):
+        hydroarc.run(hydroarc.Config(), 1, Broken())
+    with pytest.raises(TypeError, match="needs a method reset"):
+        hydroarc.run(hydroarc.Config(), 1, object())
+
+
+def test_config_load_print_get_set(tmp_path):
+    config = hydroarc.Config()
+    assert "[controllers.arc]" in str(config)
+    assert config.get("plant.sampling.period_s") == 1e-3
+    path = tmp_path / "c.toml"
+    path.write_text("[plant.valve]\nnatural_frequency_Hz = 50.0\n")
+    assert hydroarc.Config.load(str(path)).get("plant.valve.natural_frequency_Hz") == 50.0
+    path.write_text("[plant.valve]\nnatural_frequency_hz = 50.0\n")
+    with pytest.raises(ValueError, match="key 'plant.valve.natural_frequency_hz': unknown key"):
+        hydroarc.Config.load(str(path))
+    with pytest.raises(ValueError, match="outside the admissible range"):
+        config.set("plant.valve.natural_frequency_Hz", -1.0)
+    assert config.get("plant.valve.natural_frequency_Hz") != -1.0  # all or nothing
+    with pytest.raises(KeyError):
+        config.get("plant.nosuch")
+
+
+def test_open_loop_into_numpy():
+    config = hydroarc.Config()
+    volts = np.full(500, 1.0)
+    r = hydroarc.simulate(config, volts, posture="B")
+    assert isinstance(r["q_rad"], np.ndarray) and r["q_rad"].shape == (500,)
+    assert not r["diverged"]
+    assert r["q_rad"][-1] > r["q_rad"][0]  # a positive command raises q
+    down = hydroarc.simulate(config, -volts)
+    assert down["q_rad"][-1] < down["q_rad"][0]
+
+
+def test_study_and_traces():
+    config = hydroarc.Config()
+    runs = hydroarc.study(config, ["arc", "pid"], threads=2)
+    assert [(r["set"], r["controller"]) for r in runs] == [(s, c) for s in (1, 2, 3, 4) for c in ("arc", "pid")]
+    one = hydroarc.run(config, 3, "arc", trace=True)
+    e = one["trace"]["e_rad"]
+    assert np.max(np.abs(e)) == pytest.approx(one["max_rad"], rel=1e-12)
+    assert runs[4]["max_rad"] == one["max_rad"]  # the study's run, the same numbers
+    assert {c["name"] for c in hydroarc.controllers()} >= {"arc", "drc", "pid", "ffpid"}
+    with pytest.raises(ValueError, match="unknown controller 'nosuch'"):
+        hydroarc.run(config, 1, "nosuch")
+
+
+def test_sweep_metrics_as_arrays(tmp_path):
+    r = hydroarc.sweep(plants=2, seed=3, out=str(tmp_path / "sweep"), threads=2)
+    n = 2 * 4 * len(hydroarc.controllers())
+    assert r["mu_rad"].shape == (n,) and len(r["controller"]) == n
+    assert os.path.exists(tmp_path / "sweep" / "summary.csv")
+
+
+def test_plugins_load_into_the_module():
+    with pytest.raises(ValueError, match="no_such.so: cannot be loaded"):
+        hydroarc.load_plugin("/nonexistent/no_such.so")
+    with pytest.raises(ValueError, match="controller 'pid': the name is already registered"):
+        hydroarc.load_plugin(os.environ["HYDROARC_PLUGIN_DUPLICATE"])
+    assert hydroarc.load_plugin(os.environ["HYDROARC_PLUGIN_SMC"]) == ["smc"]
+    config = hydroarc.Config()  # made after the load: it has the plug-in's table
+    assert "[controllers.smc]" in str(config)
+    r = hydroarc.run(config, 2, "smc")
+    assert not r["diverged"] and r["max_rad"] < 0.01
