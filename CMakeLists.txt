@@ -3,7 +3,7 @@ project(hydroarc VERSION 0.1.0 LANGUAGES CXX)
 
 # hydroarc: an emulated hydraulic swing joint, the controllers of Xia et al. (2022),
 # and the comparative study. One library per folder; dependencies run one way:
-#   plant, trajectories  <-  controllers, identification  <-  bench (runner, CLI)
+#   common  <-  plant, trajectories  <-  controllers, identification  <-  bench (runner, CLI)
 #   reports (markdown + figures from CSV) knows nothing of how a run was simulated.
 
 set(CMAKE_CXX_STANDARD 20)
@@ -60,7 +60,7 @@ find_package(Threads REQUIRED)
 # built against other headers is refused (bench/src/plugins.cpp). configure_file rewrites it
 # only when it changes.
 set(hydroarc_public_headers "")
-foreach(lib plant trajectories controllers identification reports bench)
+foreach(lib common plant trajectories controllers identification reports bench)
   file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${lib}/include/*.hpp)
   list(APPEND hydroarc_public_headers ${headers})
 endforeach()
@@ -91,6 +91,7 @@ function(hydroarc_library target name)
   install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
 
+add_subdirectory(common)
 add_subdirectory(plant)
 add_subdirectory(trajectories)
 add_subdirectory(controllers)
@@ -99,7 +100,7 @@ add_subdirectory(reports)
 add_subdirectory(bench)
 
 # The installed package: `cmake --install build --prefix DIR`, then find_package(hydroarc CONFIG)
-# with -DCMAKE_PREFIX_PATH=DIR gives hydroarc::plant, ::trajectories, ::controllers,
+# with -DCMAKE_PREFIX_PATH=DIR gives hydroarc::common, ::plant, ::trajectories, ::controllers,
 # ::identification, ::reports, ::bench (examples/ builds a plug-in that way).
 include(CMakePackageConfigHelpers)
 set(hydroarc_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/hydroarc)
@@ -108,8 +109,8 @@ install(TARGETS hydroarc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(EXPORT hydroarcTargets NAMESPACE hydroarc:: DESTINATION ${hydroarc_cmake_dir})
 file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/hydroarcConfig.cmake.in CONTENT [=[
 @PACKAGE_INIT@
-# hydroarc's libraries as imported targets: hydroarc::plant, ::trajectories, ::controllers,
-# ::identification, ::reports, ::bench. A plug-in links hydroarc::controllers.
+# hydroarc's libraries as imported targets: hydroarc::common, ::plant, ::trajectories,
+# ::controllers, ::identification, ::reports, ::bench. A plug-in links hydroarc::controllers.
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.4 NO_MODULE)
 find_dependency(Ceres)

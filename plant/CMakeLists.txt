@@ -13,4 +13,4 @@ add_library(hydroarc_plant
   src/sensors.cpp)
 target_include_directories(hydroarc_plant PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 hydroarc_library(hydroarc_plant plant)
-target_link_libraries(hydroarc_plant PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
+target_link_libraries(hydroarc_plant PUBLIC hydroarc_common Eigen3::Eigen PRIVATE fmt::fmt)

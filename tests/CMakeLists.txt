@@ -148,3 +148,7 @@ if(TARGET hydroarc_python)
   set_tests_properties(python_tests PROPERTIES LABELS unit ENVIRONMENT
     "PYTHONPATH=${HYDROARC_PYTHON_MODULE_DIR};HYDROARC_PLUGIN_SMC=$<TARGET_FILE:test_plugin_smc>;HYDROARC_PLUGIN_DUPLICATE=$<TARGET_FILE:test_plugin_duplicate_name>")
 endif()
+
+# The libraries' one-way dependencies (README "Layout"), on every source's includes.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+set_tests_properties(layering PROPERTIES LABELS unit)

@@ -19,7 +19,7 @@
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/study_config.hpp"
 #include "hydroarc/bench/sweep.hpp"
-#include "hydroarc/controllers/velocity_filter.hpp"
+#include "hydroarc/common/velocity_filter.hpp"
 #include "hydroarc/reports/sweep.hpp"
 #include "hydroarc/version.hpp"
 

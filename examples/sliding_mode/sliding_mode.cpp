@@ -14,7 +14,7 @@
 #include <memory>
 
 #include "hydroarc/controllers/plugin.hpp"
-#include "hydroarc/controllers/velocity_filter.hpp"
+#include "hydroarc/common/velocity_filter.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <ceres/ceres.h>
 #include <fmt/format.h>
 
-#include "hydroarc/controllers/velocity_filter.hpp"
+#include "hydroarc/common/velocity_filter.hpp"
 #include "hydroarc/identification/identification.hpp"
 #include "hydroarc/plant/actuator_model.hpp"
 

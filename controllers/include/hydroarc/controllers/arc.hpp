@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 
 #include "hydroarc/controllers/controller.hpp"
-#include "hydroarc/controllers/velocity_filter.hpp"
+#include "hydroarc/common/velocity_filter.hpp"
 #include "hydroarc/plant/actuator_model.hpp"
 
 namespace hydroarc {

@@ -8,7 +8,7 @@
 // saturated and the error would drive it further into saturation).
 
 #include "hydroarc/controllers/controller.hpp"
-#include "hydroarc/controllers/velocity_filter.hpp"
+#include "hydroarc/common/velocity_filter.hpp"
 #include "hydroarc/plant/actuator_model.hpp"
 
 namespace hydroarc {

@@ -17,7 +17,7 @@
 
 #include "hydroarc/controllers/controller.hpp"
 #include "hydroarc/plant/actuator_model.hpp"
-#include "hydroarc/plant/param.hpp"
+#include "hydroarc/common/param.hpp"
 
 namespace hydroarc {
 

@@ -14,7 +14,7 @@
 #include "hydroarc/plant/components/structure.hpp"
 #include "hydroarc/plant/components/supply.hpp"
 #include "hydroarc/plant/components/valve.hpp"
-#include "hydroarc/plant/param.hpp"
+#include "hydroarc/common/param.hpp"
 #include "hydroarc/plant/sensors.hpp"
 
 namespace hydroarc {

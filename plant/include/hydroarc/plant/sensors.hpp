@@ -7,7 +7,7 @@
 #include <random>
 #include <string>
 
-#include "hydroarc/plant/param.hpp"
+#include "hydroarc/common/param.hpp"
 #include "hydroarc/plant/state.hpp"
 #include "hydroarc/plant/ziggurat.hpp"
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "hydroarc/plant/param.hpp"
+#include "hydroarc/common/param.hpp"
 
 namespace hydroarc {
 

@@ -12,7 +12,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "hydroarc/plant/param.hpp"
+#include "hydroarc/common/param.hpp"
 
 namespace hydroarc {
 

@@ -19,7 +19,7 @@
 #include <cmath>
 #include <string>
 
-#include "hydroarc/plant/param.hpp"
+#include "hydroarc/common/param.hpp"
 
 namespace hydroarc {
 

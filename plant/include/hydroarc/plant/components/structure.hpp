@@ -16,7 +16,7 @@
 // modes stay below 150 Hz, ωh < 0.95): no part in the stiffness bound but the damper's c/J1;
 // accuracy is in plant/README.md.
 
-#include "hydroarc/plant/param.hpp"
+#include "hydroarc/common/param.hpp"
 
 namespace hydroarc {
 

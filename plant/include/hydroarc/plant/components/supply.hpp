@@ -14,7 +14,7 @@
 // edges' conductance) / C.
 
 #include "hydroarc/plant/components/cylinder.hpp"
-#include "hydroarc/plant/param.hpp"
+#include "hydroarc/common/param.hpp"
 
 #include <vector>
 

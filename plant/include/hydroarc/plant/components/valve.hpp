@@ -17,7 +17,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hydroarc/plant/param.hpp"
+#include "hydroarc/common/param.hpp"
 
 namespace hydroarc {
 

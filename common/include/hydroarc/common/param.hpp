@@ -2,8 +2,9 @@
 // Declarative parameters. A parameter struct lists its fields once, in `visit(V&)`, each with
 // its unit, meaning, source and admissible range. One declaration then gives parsing,
 // printing, validation and the documentation table (in the manner of Drake's Serialize()).
-// The plant library itself does no file I/O: the visitors that read and write TOML live in
-// bench/, so this header has no dependency beyond the standard library.
+// Every library's parameter structs use it (plant, trajectories, controllers, identification);
+// none of them does file I/O: the visitors that read and write TOML live in bench/, so this
+// header has no dependency beyond the standard library.
 
 #include <limits>
 #include <span>

@@ -1,4 +1,4 @@
-#include "hydroarc/controllers/velocity_filter.hpp"
+#include "hydroarc/common/velocity_filter.hpp"
 
 #include <unsupported/Eigen/MatrixFunctions>
 
