@@ -68,7 +68,7 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
                                                        {"sigma", "sigma of e, as printed (rad)"}};
   for (const auto& [stat, ylabel] : stats) {
     std::string csv = "set";
-    for (const auto& c : s.controllers) csv += "," + s.labels(c);
+    for (const auto& c : s.controllers) csv += fmt::format(",{}", s.labels(c));
     csv += "\n";
     for (int set = 1; set <= 4; ++set) {
       csv += fmt::format("Set {}", set);
@@ -90,10 +90,10 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
   }
   if (!all) return names;
 
-  // Figures 4-7: reference above, the four errors below on the same axes.
+  // Figures 4-7: reference above, every controller's error below on the same axes.
   for (int set = 1; set <= 4; ++set) {
     std::string csv = "t_s,qd_rad";
-    for (const auto& c : s.controllers) csv += "," + s.labels(c);
+    for (const auto& c : s.controllers) csv += fmt::format(",{}", s.labels(c));
     csv += "\n";
     const Columns& ref = s.Trace(set, s.controllers.front());
     for (std::size_t k = 0; k < ref.rows(); k += 5) {
@@ -106,7 +106,7 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
     }
     const std::string name = fmt::format("{}_error_set{}", prefix, set);
     std::string plot = fmt::format(
-        "set multiplot layout 2,1 title '{}: tracking error e = q - q_d of the four controllers'\n"
+        "set multiplot layout 2,1 title '{}: tracking error e = q - q_d of every controller'\n"
         "set ylabel 'q_d (rad)'\nunset xlabel\nset key off\nplot '{}.csv' using 1:2 with lines lw 2 lc rgb 'black'\n"
         "set ylabel 'e (rad)'\nset xlabel 't (s)'\nset key top right horizontal\nset format y '%.1e'\nplot ",
         SetTitle(s, set), name);

@@ -71,13 +71,13 @@ std::string MarkdownTable(const Table& t) {
     return s;
   };
   std::string out = "|";
-  for (const auto& h : t.header) out += " " + esc(h) + " |";
+  for (const auto& h : t.header) out += fmt::format(" {} |", esc(h));
   out += "\n|";
   for (std::size_t i = 0; i < t.header.size(); ++i) out += "---|";
   out += "\n";
   for (const auto& r : t.rows) {
     out += "|";
-    for (const auto& c : r) out += " " + esc(c) + " |";
+    for (const auto& c : r) out += fmt::format(" {} |", esc(c));
     out += "\n";
   }
   return out + "\n";
@@ -148,7 +148,7 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   md += "## 4. Tracking errors, ARC's error, feedforward and feedback, θ̂ (" + in.studies.front().label + ")\n\n";
   for (int set = 1; set <= 4; ++set)
     md += Figure(fmt::format("{}_error_set{}", p0, set),
-                 fmt::format("Figure {} redrawn: {}, reference above, the four errors below on one scale", set + 3,
+                 fmt::format("Figure {} redrawn: {}, reference above, every controller's error below on one scale", set + 3,
                              SetTitle(s, set, true)));
   md += Figure(p0 + "_arc_error", "Figure 13 redrawn: ARC's error per set; dashed lines at +-1 encoder count");
   md += Figure(p0 + "_ff_fb_p2p", "Figure 11 redrawn: feedforward and feedback parts of ARC (Q_Lda, Q_Lds) and FF-PID (Kf q̇_d, PID), Set 2");

@@ -357,7 +357,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
 
   // Figure: sensitivities, ρ of every parameter for every controller.
   std::string scsv = "parameter";
-  for (const auto& c : d.controllers) scsv += "," + d.labels(c);
+  for (const auto& c : d.controllers) scsv += fmt::format(",{}", d.labels(c));
   scsv += "\n";
   for (const std::string& p : d.parameters) {
     scsv += p.substr(p.find('.') + 1);  // "plant." is every key's
