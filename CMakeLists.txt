@@ -56,8 +56,8 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
 
-# hydroarc/version.hpp: the version and a digest of every public header, so that a plug-in
-# built against other headers is refused (bench/src/plugins.cpp). configure_file rewrites it
+# hydroarc/version.hpp: the version and a digest of every public header, the compiler and the
+# instruction set, so that a plug-in built against other headers is refused (bench/src/plugins.cpp). configure_file rewrites it
 # only when it changes.
 set(hydroarc_public_headers "")
 foreach(lib common plant trajectories controllers identification reports bench)
@@ -71,6 +71,9 @@ foreach(h IN LISTS hydroarc_public_headers)
   file(RELATIVE_PATH rel ${PROJECT_SOURCE_DIR} ${h})
   string(APPEND hydroarc_headers_text "${rel}\n${text}")
 endforeach()
+# Code compiled from the headers must also agree on the instruction set (Eigen's alignment).
+string(APPEND hydroarc_headers_text "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} -march=${HYDROARC_ARCH}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${hydroarc_public_headers})  # a header edit re-digests
 string(SHA256 HYDROARC_INTERFACE_DIGEST "${hydroarc_headers_text}")
 string(SUBSTRING ${HYDROARC_INTERFACE_DIGEST} 0 16 HYDROARC_INTERFACE_DIGEST)
 set(HYDROARC_GENERATED_INCLUDE ${CMAKE_BINARY_DIR}/generated/include)

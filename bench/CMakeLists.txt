@@ -72,6 +72,7 @@ if(pybind11_FOUND)
   set_target_properties(hydroarc_python PROPERTIES OUTPUT_NAME hydroarc
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
   target_link_libraries(hydroarc_python PRIVATE hydroarc_bench hydroarc_reports)
+  target_link_options(hydroarc_python PRIVATE -Wl,--exclude-libs,ALL)  # only PyInit_hydroarc is exported
   set(HYDROARC_PYTHON_MODULE_DIR ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
 else()
   message(STATUS "pybind11 not found: the Python module is not built (Debian: pybind11-dev python3-dev)")

@@ -109,13 +109,18 @@ add_test(NAME plant_readme_table COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hy
   -DREADME=${PROJECT_SOURCE_DIR}/plant/README.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_readme_table.cmake)
 
 # Plug-ins: an example built against the installed package, and the ones the program refuses.
-foreach(name duplicate_name other_version not_a_plugin)
-  add_library(test_plugin_${name} MODULE plugins/${name}.cpp)
+# The example's source is built in the tree too, for the Python tests. Each exports only its
+# entry points, as examples/sliding_mode/CMakeLists.txt does.
+foreach(name duplicate_name other_version not_a_plugin smc)
+  if(name STREQUAL "smc")
+    add_library(test_plugin_${name} MODULE ${PROJECT_SOURCE_DIR}/examples/sliding_mode/sliding_mode.cpp)
+  else()
+    add_library(test_plugin_${name} MODULE plugins/${name}.cpp)
+  endif()
   target_link_libraries(test_plugin_${name} PRIVATE hydroarc_controllers)
+  set_target_properties(test_plugin_${name} PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  target_link_options(test_plugin_${name} PRIVATE -Wl,--exclude-libs,ALL)
 endforeach()
-# The example's source built in the tree too, for the Python tests.
-add_library(test_plugin_smc MODULE ${PROJECT_SOURCE_DIR}/examples/sliding_mode/sliding_mode.cpp)
-target_link_libraries(test_plugin_smc PRIVATE hydroarc_controllers)
 foreach(bad IN ITEMS
     "duplicate_name|controller 'pid': the name is already registered"
     "other_version|built against hydroarc 0.0.9 \\(interface 0123456789abcdef\\), this is hydroarc ${PROJECT_VERSION}"

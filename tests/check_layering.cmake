@@ -1,6 +1,6 @@
 cmake_minimum_required(VERSION 3.25)
 # The design's one-way dependencies, checked on every source's includes:
-#   common <- plant, trajectories <- controllers, identification <- bench;  reports: common only.
+#   common <- plant, trajectories <- controllers, identification <- bench;  reports: its own only.
 # A library may include its own headers and those of the libraries it is allowed to know.
 # Run by CTest: cmake -DSOURCE_DIR=... -P check_layering.cmake
 set(allowed_common "common")
@@ -14,9 +14,9 @@ set(failures "")
 foreach(lib common plant trajectories controllers identification reports bench)
   file(GLOB_RECURSE sources ${SOURCE_DIR}/${lib}/*.hpp ${SOURCE_DIR}/${lib}/*.cpp)
   foreach(f IN LISTS sources)
-    file(STRINGS ${f} includes REGEX "^#include \"hydroarc/[a-z_]+/")
+    file(STRINGS ${f} includes REGEX "^[ \t]*#[ \t]*include[ \t]*[\"<]hydroarc/[a-z_]+/")
     foreach(line IN LISTS includes)
-      string(REGEX REPLACE "^#include \"hydroarc/([a-z_]+)/.*" "\\1" used "${line}")
+      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*[\"<]hydroarc/([a-z_]+)/.*" "\\1" used "${line}")
       if(NOT used IN_LIST allowed_${lib})
         file(RELATIVE_PATH rel ${SOURCE_DIR} ${f})
         string(APPEND failures "\n  ${rel}: ${lib} includes hydroarc/${used}/ (allowed: ${allowed_${lib}})")

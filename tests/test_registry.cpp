@@ -85,7 +85,11 @@ TEST_F(Registered, ItRunsInTheStudyAndItsGainMatters) {
   StudyConfig c;
   const auto names = ControllerNameList();
   ASSERT_EQ(names.back(), "p_only");
+  const auto study = RunStudy(c, names, false, 2);
+  ASSERT_EQ(study.size(), 4 * names.size());
+  EXPECT_EQ(study[names.size() * 2 - 1].controller, "p_only");  // set 2's last run
   const RunResult a = RunClosedLoop(c, 2, "p_only", false);
+  EXPECT_EQ(a.metrics.max_rad, study[names.size() * 2 - 1].metrics.max_rad);
   c.controllers.Get<GainParams>("p_only").gain_V_rad = 10;
   const RunResult b = RunClosedLoop(c, 2, "p_only", false);
   EXPECT_FALSE(a.divergence.diverged);
@@ -137,6 +141,41 @@ TEST_F(Registered, BadEntriesAreRefusedAllOrNone) {
   sharer.tuning.clear();
   EXPECT_EQ(Refusal({Entry("owner", "t6"), sharer}), "");
   EXPECT_EQ(Registry().size(), before + 2);
+  ControllerEntry label = Entry("labelled", "t7");
+  label.label = "P, only";  // would split the report's CSV headers
+  EXPECT_NE(Refusal({label}).find("its label may not hold"), std::string::npos);
+}
+
+TEST_F(Registered, AnEntryOutlivesLaterRegistrations) {
+  const ControllerEntry* arc = FindController("arc");
+  const std::string* name = &arc->name;
+  for (int i = 0; i < 50; ++i) RegisterController(Entry("many" + std::to_string(i), "many" + std::to_string(i)));
+  EXPECT_EQ(FindController("arc"), arc);  // appended, never moved
+  EXPECT_EQ(*name, "arc");
+}
+
+TEST_F(Registered, AConfigMadeBeforeARegistrationIsRefusedNotCrashed) {
+  const StudyConfig before;  // holds no table of what follows
+  RegisterController(Entry("late", "late_table"));
+  try {
+    RunStudy(before, ControllerNameList(), false, 2);
+    FAIL() << "expected a refusal";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("controller 'late' reads [controllers.late_table], which this config lacks"),
+              std::string::npos) << e.what();
+  }
+  // A worker that throws (here: a factory without its table) reaches the caller too.
+  EXPECT_THROW(ParallelFor(8, 2, [&](std::size_t i) { if (i == 5) RunClosedLoop(before, 1, "late", false); }),
+               std::logic_error);
+}
+
+TEST(NullFactory, IsRefusedWhenBuilt) {
+  RegisterController({.name = "null_factory", .make = [](const ControllerContext&) -> std::unique_ptr<Controller> {
+                        return nullptr;
+                      }});
+  const StudyConfig c;
+  const ActuatorModel m = ActuatorModel::FromModel(c.model);
+  EXPECT_THROW(MakeController(*FindController("null_factory"), c.controllers, m, 10, 1e-3), std::logic_error);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -97,11 +98,20 @@ class PythonController final : public Controller {
   }
 
  private:
-  py::object Call(const py::object& f, const ControlInput& in) {
-    return f(py::cast(&in, py::return_value_policy::reference));
-  }
+  // A copy: the loop's input lives for one sample, and a controller may keep what it was given.
+  py::object Call(const py::object& f, const ControlInput& in) { return f(py::cast(in, py::return_value_policy::copy)); }
   py::object obj_, reset_, step_;
   std::exception_ptr error_;
+};
+
+// Runs in flight with the GIL released: a plug-in may not be registered meanwhile (the
+// registry is read without a lock).
+std::atomic<int> g_runs_in_flight{0};
+struct InFlight {
+  InFlight() { ++g_runs_in_flight; }
+  ~InFlight() { --g_runs_in_flight; }
+  InFlight(const InFlight&) = delete;
+  InFlight& operator=(const InFlight&) = delete;
 };
 
 template <class F> auto Checked(F&& f) {  // hydroarc's errors as Python's ValueError
@@ -198,6 +208,7 @@ PYBIND11_MODULE(hydroarc, m) {
   }, "the registered controllers (built-in and loaded plug-ins)");
 
   m.def("load_plugin", [](const std::string& path) {
+    if (g_runs_in_flight > 0) throw py::value_error("load_plugin: runs are in flight in other threads; load plug-ins first");
     try {
       return LoadPlugin(path);
     } catch (const std::runtime_error& e) {
@@ -212,9 +223,12 @@ PYBIND11_MODULE(hydroarc, m) {
           std::vector<double> u(static_cast<std::size_t>(v.shape(0)));
           for (py::ssize_t i = 0; i < v.shape(0); ++i) u[static_cast<std::size_t>(i)] = v(i);
           OpenLoopResult r;
+          const PlantParams plant = c.plant;  // the Python object may change while the GIL is released
+          const Posture pose = ParsePosture(posture);
           {
+            InFlight in_flight;
             py::gil_scoped_release release;
-            r = RunOpenLoop(c.plant, ParsePosture(posture), u, q0);
+            r = RunOpenLoop(plant, pose, u, q0);
           }
           py::dict d;
           d["t_s"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.t; });
@@ -239,10 +253,12 @@ PYBIND11_MODULE(hydroarc, m) {
           if (set < 1 || set > kNumSets) throw py::value_error("set must be 1, 2, 3 or 4");
           if (py::isinstance<py::str>(controller)) {
             const std::string n = controller.cast<std::string>();
+            const StudyConfig copy = c;  // the Python object may change while the GIL is released
             RunResult r;
             {
+              InFlight in_flight;
               py::gil_scoped_release release;
-              r = Checked([&] { return RunClosedLoop(c, set, n, trace); });
+              r = Checked([&] { return RunClosedLoop(copy, set, n, trace); });
             }
             return RunDict(r);
           }
@@ -258,9 +274,11 @@ PYBIND11_MODULE(hydroarc, m) {
   m.def("study",
         [](const StudyConfig& c, std::optional<std::vector<std::string>> names, unsigned threads) {
           std::vector<RunResult> runs;
+          const StudyConfig copy = c;
           {
+            InFlight in_flight;
             py::gil_scoped_release release;
-            runs = Checked([&] { return RunStudy(c, names ? *names : ControllerNameList(), false, threads); });
+            runs = Checked([&] { return RunStudy(copy, names ? *names : ControllerNameList(), false, threads); });
           }
           py::list l;
           for (const auto& r : runs) l.append(MetricsDict(r));
@@ -274,6 +292,7 @@ PYBIND11_MODULE(hydroarc, m) {
            unsigned threads) {
           const StudyConfig b = base ? *base : StudyConfig{};
           {
+            InFlight in_flight;
             py::gil_scoped_release release;
             Checked([&] {
               const SweepSpec spec = MakeSweepSpec(b, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)",

@@ -149,7 +149,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
 
   // Plug-ins for every subcommand that makes controllers (the sweep's own option is in sweep_cli.hpp).
   std::vector<std::string> plugins;
-  for (CLI::App* sub : {config, run, study, tune, reproduce}) AddPluginOption(sub, plugins);
+  for (CLI::App* sub : {config, simulate, run, merge, study, identify, tune, reproduce}) AddPluginOption(sub, plugins);
 
   // CLI11 answers a mistyped subcommand with "A subcommand is required": name it, and the known ones.
   std::vector<std::string> known;

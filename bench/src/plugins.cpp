@@ -18,7 +18,14 @@ class CollectingRegistrar final : public PluginRegistrar {
   std::vector<ControllerEntry> entries;
 };
 
+std::vector<std::string>& Loaded() {
+  static std::vector<std::string> paths;
+  return paths;
+}
+
 }  // namespace
+
+const std::vector<std::string>& LoadedPlugins() { return Loaded(); }
 
 std::vector<std::string> LoadPlugin(const std::string& path) {
   auto refuse = [&](const std::string& why) {
@@ -51,15 +58,18 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
     register_fn(registrar);
   } catch (const std::exception& e) {
     throw refuse(fmt::format("its registration threw: {}", e.what()));
+  } catch (...) {
+    throw refuse("its registration threw something that is not a std::exception");
   }
   if (registrar.entries.empty()) throw refuse("registers no controller");
   std::vector<std::string> names;
   for (const ControllerEntry& e : registrar.entries) names.push_back(e.name);
   try {
     RegisterControllers(std::move(registrar.entries));  // all or none
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {  // a refused entry, or a make_table that threw
     throw refuse(e.what());
   }
+  Loaded().push_back(path);
   return names;
 }
 

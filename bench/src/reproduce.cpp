@@ -4,6 +4,7 @@
 #include <cmath>
 #include <ctime>
 #include <iostream>
+#include <span>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -12,6 +13,7 @@
 #include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/outputs.hpp"
+#include "hydroarc/bench/plugins.hpp"
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/study_config.hpp"
 #include "hydroarc/plant/hydraulic_joint.hpp"
@@ -113,6 +115,30 @@ Table PlantTable(const PlantParams& p) {
   return t;
 }
 
+// The rows of a table the paper does not have (a plug-in's): every value as the config holds it.
+class GainRows {
+ public:
+  GainRows(Table& t, std::string who, std::string prefix = {}) : t_(t), who_(std::move(who)), prefix_(std::move(prefix)) {}
+  template <class T> void section(std::string_view key, T& sub) {
+    GainRows inner(t_, who_, prefix_ + std::string(key) + ".");
+    sub.visit(inner);
+  }
+  void operator()(std::string_view key, double& v, const ParamMeta& m) { Row(key, fmt::format("{:.4g}", v), m); }
+  void operator()(std::string_view key, int& v, const ParamMeta& m) { Row(key, fmt::format("{}", v), m); }
+  void operator()(std::string_view key, bool& v, const ParamMeta& m) { Row(key, v ? "true" : "false", m); }
+  void operator()(std::string_view key, std::string& v, const ParamMeta& m) { Row(key, v, m); }
+  void operator()(std::string_view key, std::span<double> v, const ParamMeta& m) {
+    Row(key, fmt::format("[{:.4g}]", fmt::join(v, ", ")), m);
+  }
+
+ private:
+  void Row(std::string_view key, const std::string& value, const ParamMeta& m) {
+    t_.rows.push_back({who_, prefix_ + std::string(key), "-", value, std::string(m.unit)});
+  }
+  Table& t_;
+  std::string who_, prefix_;
+};
+
 Table GainsTable(const StudyConfig& used, const StudyConfig& paper) {
   const ArcParams &a = used.controllers.Get<ArcParams>("arc"), &pa = paper.controllers.Get<ArcParams>("arc");
   const PidParams &d = used.controllers.Get<PidParams>("pid"), &pd = paper.controllers.Get<PidParams>("pid");
@@ -139,6 +165,15 @@ Table GainsTable(const StudyConfig& used, const StudyConfig& paper) {
       {"FF-PID", "Td2", g(pf.td_s), g(f.td_s), "s"},
   };
   t.rows.push_back({"PID (paper-gains study)", "Kp1 rescaled", "0.013", g(pd.kp_V_rad) + " (same bandwidth as the paper's FF-PID)", "V/rad"});
+  // Every other registered controller's table (a plug-in's), with its own defaults.
+  StudyConfig rest = used;
+  for (const auto& e : Registry()) {
+    if (!e.make_table || e.table == "arc" || e.table == "pid" || e.table == "ffpid") continue;
+    if (ControllerTable* table = rest.controllers.Find(e.table)) {
+      GainRows rows(t, ControllerLabel(e) + " (not in the paper)");
+      table->visit(rows);
+    }
+  }
   return t;
 }
 
@@ -301,8 +336,16 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
     reports::StudyEntry entry;
   };
   const std::vector<std::string> bounds = {"1", "θ"}, all_bounds = {"1", "2", "θ"};
+  // The paper's four were tuned by `hydroarc tune` (their defaults); a plug-in brings its own.
+  std::string own_defaults;
+  for (const auto& e : Registry())
+    if (e.name != "arc" && e.name != "drc" && e.name != "pid" && e.name != "ffpid")
+      own_defaults += (own_defaults.empty() ? "" : ", ") + ControllerLabel(e);
+  if (!own_defaults.empty())
+    own_defaults = fmt::format(" ({} from a plug-in, with its own defaults: `hydroarc tune --controller` tunes it the same way)",
+                               own_defaults);
   const std::vector<Planned> plan = {
-      {&cfg, {fmt::format("Default study: {} profile, every family tuned by the same procedure", profile),
+      {&cfg, {fmt::format("Default study: {} profile, every family tuned by the same procedure{}", profile, own_defaults),
               fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds}},
       {&paper, {fmt::format("{} profile, the paper's gains", profile), fmt::format("{}, paper's gains", profile),
                 out / "study_paper_gains", "paper", false, bounds}},
@@ -362,7 +405,9 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   in.differences = Differences(cfg);
   if (sweep_plants > 0) {
     in.sweep_dir = out / "sweep";
-    in.sweep_replay = fmt::format("build/bin/hydroarc run --sweep {}", (out / "sweep").string());
+    std::string plugins;
+    for (const auto& p : LoadedPlugins()) plugins += " --plugin " + p;
+    in.sweep_replay = fmt::format("build/bin/hydroarc run --sweep {}{}", (out / "sweep").string(), plugins);
   }
   const reports::ReportResult rep = reports::WriteReport(in, out);
   fmt::print("      [{:.1f} s]\n", elapsed());

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -89,11 +91,19 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& nam
   return r;
 }
 
+void CheckControllersOf(const StudyConfig& c, const std::vector<std::string>& controllers) {
+  for (const auto& name : controllers) {
+    const ControllerEntry* e = FindController(name);
+    if (!e) throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", name, ControllerNames()));
+    if (!e->table.empty() && !c.controllers.Find(e->table))
+      throw std::invalid_argument(fmt::format("controller '{}' reads [controllers.{}], which this config lacks (it was "
+                                              "made before the controller's plug-in was loaded)", name, e->table));
+  }
+}
+
 std::vector<RunResult> RunStudy(const StudyConfig& c, const std::vector<std::string>& controllers,
                                 bool keep_traces, unsigned threads) {
-  for (const auto& name : controllers)
-    if (!FindController(name))
-      throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", name, ControllerNames()));
+  CheckControllersOf(c, controllers);
   const std::size_t jobs = kNumSets * controllers.size();
   std::vector<RunResult> results(jobs);
   ParallelFor(jobs, threads, [&](std::size_t j) {
@@ -105,8 +115,21 @@ std::vector<RunResult> RunStudy(const StudyConfig& c, const std::vector<std::str
 
 void ParallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& job) {
   std::atomic<std::size_t> next{0};
+  // An exception must not leave a worker thread (std::terminate): the lowest-indexed one is
+  // kept, no further job starts, and it is thrown again once every worker has stopped.
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  std::size_t failed_at = n;
   auto worker = [&] {
-    for (std::size_t j; (j = next.fetch_add(1)) < n;) job(j);
+    for (std::size_t j; (j = next.fetch_add(1)) < n;) {
+      try {
+        job(j);
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (j < failed_at) failed_at = j, failure = std::current_exception();
+        next.store(n);
+      }
+    }
   };
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(n, 1)));
@@ -114,6 +137,7 @@ void ParallelFor(std::size_t n, unsigned threads, const std::function<void(std::
   for (unsigned i = 1; i < threads; ++i) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 OpenLoopResult RunOpenLoop(const PlantParams& p, Posture posture, const std::vector<double>& volts, double q0) {

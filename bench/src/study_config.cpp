@@ -39,6 +39,18 @@ void ApplyProfileOf(const toml::table& t, const std::string& file, StudyConfig& 
 }  // namespace
 
 void ApplyConfigToml(const toml::table& t, const std::string& file, StudyConfig& c) {
+  // A table of a controller that is not registered: say so (the reader would only say "unknown key").
+  if (const toml::table* tables = t["controllers"].as_table())
+    for (auto&& [name, node] : *tables) {
+      (void)node;
+      if (!c.controllers.Find(name.str())) {
+        std::string known;
+        for (const auto& e : Registry())
+          if (e.make_table) known += (known.empty() ? "" : ", ") + e.table;
+        throw ConfigError(fmt::format("{}: key 'controllers.{}': no registered controller reads this table (tables: "
+                                      "{}); a plug-in's table needs its --plugin", file, name.str(), known));
+      }
+    }
   StudyConfig copy = c;
   ApplyProfileOf(t, file, copy);
   ApplyToml(t, file, copy);

@@ -154,6 +154,7 @@ SweepSpec MakeSweepSpec(const StudyConfig& base, const std::string& ranges_toml,
   s.seed = seed;
   s.plants = plants;
   s.controllers = ControllerNameList();
+  CheckControllersOf(base, s.controllers);
   s.digest = Digest(s);
   return s;
 }
@@ -177,6 +178,11 @@ SweepSpec ReadSweepSpec(const fs::path& dir) {
   if (!controllers) throw ConfigError(fmt::format("{}: key 'controllers': missing", spec_path.string()));
   s.built = t["built"].value_or(std::string());
   for (const auto& c : *controllers) s.controllers.push_back(c.value_or(std::string()));
+  for (const std::string& c : s.controllers)  // before base.toml, which holds their tables
+    if (!FindController(c))
+      throw ConfigError(fmt::format("{}: key 'controllers': '{}' is not a registered controller (known: {}); a sweep "
+                                    "run with a plug-in needs its --plugin here too",
+                                    spec_path.string(), c, ControllerNames()));
   s.seed = static_cast<std::uint64_t>(*seed);
   s.plants = static_cast<std::size_t>(*plants);
   s.base_toml = ReadTextFile(dir / "base.toml");
@@ -188,10 +194,6 @@ SweepSpec ReadSweepSpec(const fs::path& dir) {
     throw ConfigError(fmt::format("{}: key 'digest': {} does not match base.toml, ranges.toml and the keys ({}): the "
                                   "directory was edited",
                                   spec_path.string(), *digest, s.digest));
-  for (const std::string& c : s.controllers)
-    if (!FindController(c))
-      throw ConfigError(fmt::format("{}: key 'controllers': '{}' is not a registered controller (known: {})",
-                                    spec_path.string(), c, ControllerNames()));
   return s;
 }
 

@@ -54,12 +54,6 @@ std::deque<ControllerEntry>& MutableRegistry() {
   return entries;
 }
 
-const ControllerEntry* TableOwner(const std::deque<ControllerEntry>& registry, std::string_view table) {
-  for (const auto& e : registry)
-    if (e.make_table && e.table == table) return &e;
-  return nullptr;
-}
-
 // Is `key` a real number of the table? (The tuning sets it.)
 class RealKeyFinder final : public ParamVisitor {
  public:
@@ -87,23 +81,33 @@ bool ValidName(std::string_view n) {
 const std::deque<ControllerEntry>& Registry() { return MutableRegistry(); }
 
 void RegisterControllers(std::vector<ControllerEntry> batch) {
-  std::deque<ControllerEntry> next = Registry();  // checked and built aside: all or none
-  for (ControllerEntry& e : batch) {
+  // Checked against the registry and the batch's earlier entries, then appended: all or none,
+  // and no existing entry moves.
+  std::vector<const ControllerEntry*> view;
+  for (const auto& k : Registry()) view.push_back(&k);
+  for (const ControllerEntry& e : batch) {
     auto refuse = [&](const std::string& why) {
       throw std::invalid_argument("controller '" + e.name + "': " + why);
     };
     std::string known;
-    for (const auto& k : next) known += (known.empty() ? "" : ", ") + k.name;
+    for (const auto* k : view) known += (known.empty() ? "" : ", ") + k->name;
     if (!ValidName(e.name)) refuse("a name is 1-32 characters of a-z, 0-9 and _, starting with a letter");
-    for (const auto& k : next)
-      if (k.name == e.name) refuse("the name is already registered (known: " + known + ")");
+    for (const auto* k : view)
+      if (k->name == e.name) refuse("the name is already registered (known: " + known + ")");
+    if (e.label.find_first_of("\n\r\",'") != std::string::npos)
+      refuse("its label may not hold a newline, '\"', ',' or '\'' (it heads CSV columns and figure keys)");
+    if (e.description.find_first_of("\n\r\"") != std::string::npos)
+      refuse("its description may not hold a newline or '\"'");
     if (!e.make) refuse("no factory (make)");
     if (!e.table.empty() && !ValidName(e.table)) refuse("table '" + e.table + "' is not a valid key");
-    const ControllerEntry* owner = e.table.empty() ? nullptr : TableOwner(next, e.table);
+    const ControllerEntry* owner = nullptr;
+    for (const auto* k : view)
+      if (k->make_table && !e.table.empty() && k->table == e.table) owner = k;
     if (e.make_table && e.table.empty()) refuse("make_table given without a table name");
     if (e.make_table && owner) refuse("table [controllers." + e.table + "] already belongs to '" + owner->name + "'");
     if (!e.make_table && !e.table.empty() && !owner)
       refuse("it reads [controllers." + e.table + "], which no registered controller owns (give make_table)");
+    if (e.make_table && !e.make_table()) refuse("make_table returned no table");
     if (!e.tuning.empty()) {
       if (!e.make_table) refuse("only the owner of a table can declare its tuning grid");
       const auto table = e.make_table();
@@ -114,9 +118,9 @@ void RegisterControllers(std::vector<ControllerEntry> batch) {
         if (axis.values.empty()) refuse("tuning key '" + axis.key + "' has no values");
       }
     }
-    next.push_back(std::move(e));
+    view.push_back(&e);
   }
-  MutableRegistry() = std::move(next);
+  for (ControllerEntry& e : batch) MutableRegistry().push_back(std::move(e));
 }
 
 void RegisterController(ControllerEntry e) {
@@ -152,7 +156,9 @@ std::unique_ptr<Controller> MakeController(const ControllerEntry& e, const Contr
       throw std::logic_error("controller '" + e.name + "': no [controllers." + e.table +
                              "] in this config (was it registered after the config was made?)");
   }
-  return e.make({table, model, command_limit_V, period_s});
+  auto controller = e.make({table, model, command_limit_V, period_s});
+  if (!controller) throw std::logic_error("controller '" + e.name + "': its factory returned no controller");
+  return controller;
 }
 
 std::string ControllerLabel(const ControllerEntry& e) { return e.label.empty() ? e.name : e.label; }

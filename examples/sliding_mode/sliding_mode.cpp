@@ -22,10 +22,10 @@ using namespace hydroarc;
 
 struct SlidingModeParams {
   double lambda_1_s = 20.0;
-  double integral_1_s2 = 1600.0;
+  double integral_1_s2 = 6400.0;
   double kf_m2_rad = 0.0012;
   double switching_m2_s = 5e-5;
-  double boundary_rad_s = 0.2;
+  double boundary_rad_s = 1.0;
   double velocity_filter_wn_rad_s = 300.0;
   double velocity_filter_xi = 0.707;
 
@@ -88,7 +88,7 @@ void RegisterSlidingMode(PluginRegistrar& r) {
          .tuning = {{"lambda_1_s", {10, 20, 40, 80, 160}},
                     {"integral_1_s2", {0, 100, 400, 1600, 6400}},
                     {"switching_m2_s", {5e-6, 1.5e-5, 5e-5, 1.5e-4}},
-                    {"boundary_rad_s", {0.01, 0.05, 0.2}}}});
+                    {"boundary_rad_s", {0.01, 0.05, 0.2, 0.5, 1.0}}}});
 }
 
 }  // namespace

@@ -1,2 +1,2 @@
 // A shared library without hydroarc's entry points: the program must refuse it.
-extern "C" int some_function() { return 42; }
+extern "C" __attribute__((visibility("default"))) int some_function() { return 42; }

@@ -51,6 +51,23 @@ def test_a_python_pid_gives_the_cpp_pids_metrics():
             assert py[key] == cpp[key], key  # the same law in the same loop: the same numbers, bit for bit
 
 
+def test_a_controller_may_keep_its_inputs():
+    """Each input is the controller's own copy: one kept from a sample still holds that sample."""
+    class Keeper:
+        def reset(self, first):
+            self.first, self.kept = first, []
+
+        def step(self, inp):
+            self.kept.append(inp)
+            return -70.0 * (inp.q - inp.qd)
+
+    k = Keeper()
+    hydroarc.run(hydroarc.Config(), 1, k)
+    assert k.first.t == 0.0
+    times = [i.t for i in k.kept]
+    assert times[0] == 0.0 and all(b > a for a, b in zip(times, times[1:]))
+
+
 def test_the_controller_matters():
     """The test above would pass if the loop ignored the controller: a weaker Python PID must differ."""
     config = hydroarc.Config()

@@ -13,4 +13,7 @@ namespace hydroarc {
 /// loaded for the life of the process (its code is the controllers').
 std::vector<std::string> LoadPlugin(const std::string& path);
 
+/// The paths of the plug-ins loaded so far, in order (a replay command must name them too).
+const std::vector<std::string>& LoadedPlugins();
+
 }  // namespace hydroarc

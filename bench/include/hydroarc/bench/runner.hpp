@@ -53,6 +53,10 @@ RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& c
 RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& name, Controller& controller,
                         bool keep_trace);
 
+/// Throws std::invalid_argument, naming it, for a controller that is not registered or whose
+/// table the config lacks (a config made before a plug-in was loaded).
+void CheckControllersOf(const StudyConfig& config, const std::vector<std::string>& controllers);
+
 /// Every registered controller of `controllers` on every set, over `threads` workers
 /// (0: all cores). Results in the order set-major, controller-minor; deterministic.
 std::vector<RunResult> RunStudy(const StudyConfig& config, const std::vector<std::string>& controllers,
@@ -70,7 +74,8 @@ struct OpenLoopResult {
 };
 
 /// Calls job(i) for i in [0, n) on `threads` workers (0: all cores). Each i runs exactly once;
-/// results written by index are deterministic whatever the scheduling.
+/// results written by index are deterministic whatever the scheduling. If a job throws, no
+/// further job starts and the exception of the lowest index that threw is rethrown here.
 void ParallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& job);
 
 /// Drive the plant with a voltage sequence given at the sample times (ZOH between them).

@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 #include <typeinfo>
+#include <concepts>
 #include <utility>
 #include <vector>
 
@@ -27,8 +28,10 @@ class ControllerTable : public ParamGroup {
   virtual std::unique_ptr<ControllerTable> Clone() const = 0;
   /// "key: reason" when the values are inconsistent (P's CheckConsistency(P), if it has one); "" else.
   virtual std::string Check() const = 0;
-  /// typeid(P).name(): compared as text, so that a table made in a plug-in is recognised.
-  virtual std::string_view TypeName() const = 0;
+  /// typeid(P). (std::type_info compares a type with external linkage by name across shared
+  /// libraries, and one in an anonymous namespace only with itself, so two plug-ins' private
+  /// `Params` structs are not mistaken for each other.)
+  virtual const std::type_info& Type() const = 0;
 };
 
 template <class P> class TableOf final : public ControllerTable {
@@ -42,14 +45,13 @@ template <class P> class TableOf final : public ControllerTable {
     else
       return {};
   }
-  std::string_view TypeName() const override { return typeid(P).name(); }
+  const std::type_info& Type() const override { return typeid(P); }
 };
 
 /// The value of a table of type P; throws std::logic_error if it holds another type.
 template <class P> const P& TableValue(const ControllerTable& t) {
-  if (t.TypeName() != typeid(P).name())
-    throw std::logic_error(std::string("controller table holds ") + std::string(t.TypeName()) + ", not " +
-                           typeid(P).name());
+  if (t.Type() != typeid(P))
+    throw std::logic_error(std::string("controller table holds ") + t.Type().name() + ", not " + typeid(P).name());
   return static_cast<const TableOf<P>&>(t).value;
 }
 template <class P> P& TableValue(ControllerTable& t) {
@@ -124,17 +126,19 @@ struct ControllerEntry {
 
 template <class P> std::unique_ptr<ControllerTable> DefaultTable() { return std::make_unique<TableOf<P>>(); }
 
-/// Every registered controller, in order of registration (the built-in four first). A
-/// registration replaces the whole list: do not keep references across one.
+/// Every registered controller, in order of registration (the built-in four first). Entries
+/// are only ever appended: a pointer or reference to one stays valid.
 const std::deque<ControllerEntry>& Registry();
 
-/// Adds `e`. Throws std::invalid_argument, naming it, when its name is malformed or taken, its table
-/// is taken by another owner, it reads a table nobody owns, it has no factory, or a tuning key is unknown.
+/// Adds `e`. Throws std::invalid_argument, naming it, when its name is malformed or taken, its label
+/// or description holds a character the CSVs and figures cannot carry (newline, '"', ',' or '\'' in
+/// a label), its table is taken by another owner, it reads a table nobody owns, it has no factory,
+/// or a tuning key is unknown.
 void RegisterController(ControllerEntry e);
 
 /// Adds every entry of `batch` in order (a later one may read an earlier one's table), or,
-/// if one is refused, none; throws like RegisterController. Call before any run starts:
-/// registering while runs read the registry is a data race.
+/// if one is refused, none; throws like RegisterController. Register before runs start:
+/// appending while another thread looks a name up is a data race.
 void RegisterControllers(std::vector<ControllerEntry> batch);
 
 /// nullptr if the name is not registered.
@@ -147,7 +151,7 @@ std::vector<std::string> ControllerNameList();
 std::string ControllerNames();
 
 /// Builds `e`'s controller from its table in `params`; throws std::logic_error when `params` lacks
-/// the table (a config made before the controller was registered).
+/// the table (a config made before the controller was registered) or the factory returns none.
 std::unique_ptr<Controller> MakeController(const ControllerEntry& e, const ControllerParams& params,
                                            const ActuatorModel& model, double command_limit_V, double period_s);
 
