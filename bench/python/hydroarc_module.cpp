@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "hydroarc/bench/config_io.hpp"
+#include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/plugins.hpp"
 #include "hydroarc/bench/runner.hpp"
@@ -289,14 +290,15 @@ PYBIND11_MODULE(hydroarc, m) {
 
   m.def("sweep",
         [](std::size_t plants, std::uint64_t seed, const std::string& out, std::optional<StudyConfig> base,
-           unsigned threads) {
+           std::optional<std::string> ranges, unsigned threads) {
           const StudyConfig b = base ? *base : StudyConfig{};
           {
             InFlight in_flight;
             py::gil_scoped_release release;
             Checked([&] {
-              const SweepSpec spec = MakeSweepSpec(b, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)",
-                                                   seed, plants);
+              const SweepSpec spec =
+                  ranges ? MakeSweepSpec(b, ReadTextFile(*ranges), *ranges, seed, plants)
+                         : MakeSweepSpec(b, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)", seed, plants);
               return RunSweep(spec, {threads, {}, false}, out);
             });
           }
@@ -326,8 +328,10 @@ PYBIND11_MODULE(hydroarc, m) {
           res["dir"] = out;
           return res;
         },
-        py::arg("plants"), py::arg("seed") = 1, py::arg("out"), py::arg("base") = py::none(), py::arg("threads") = 0,
-        "`hydroarc sweep` on the shipped ranges into OUT; returns every run's metrics as numpy arrays");
+        py::arg("plants"), py::arg("seed") = 1, py::arg("out"), py::arg("base") = py::none(),
+        py::arg("ranges") = py::none(), py::arg("threads") = 0,
+        "`hydroarc sweep` into OUT (the shipped ranges unless `ranges` names a file); every run's metrics as numpy "
+        "arrays");
 
   m.attr("__version__") = HYDROARC_VERSION;
 }

@@ -138,6 +138,11 @@ def test_sweep_metrics_as_arrays(tmp_path):
     n = 2 * 4 * len(hydroarc.controllers())
     assert r["mu_rad"].shape == (n,) and len(r["controller"]) == n
     assert os.path.exists(tmp_path / "sweep" / "summary.csv")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[plant.valve.natural_frequency_hz]\ndistribution = \"uniform\"\nmin = 50.0\nmax = 100.0\nsource = \"typo\"\n")
+    with pytest.raises(ValueError, match="no such parameter"):
+        hydroarc.sweep(plants=2, out=str(tmp_path / "never"), ranges=str(bad))
+    assert not os.path.exists(tmp_path / "never" / "runs.csv")
 
 
 def test_plugins_load_into_the_module():
