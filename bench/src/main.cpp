@@ -250,8 +250,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
       return 0;
     }
     if (run->parsed()) {
-      if (!FindController(controller))
-        throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", controller, ControllerNames()));
+      CheckControllersOf(cfg, {controller});
       seed();
       const RunResult r = RunClosedLoop(cfg, set, controller, !out.empty());
       PrintMetricsHeader();
@@ -260,6 +259,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
       return r.divergence.diverged ? 3 : 0;
     }
     if (tune->parsed()) {
+      TunableController(tune_controller);  // before the identification's seconds
       seed();
       const TuningResult t = TuneController(cfg, tune_controller, threads);
       std::string head;

@@ -26,7 +26,7 @@ void SetGains(StudyConfig& c, const TuningResult& r, const std::vector<double>& 
 
 }  // namespace
 
-TuningResult TuneController(const StudyConfig& config, const std::string& controller, unsigned threads) {
+const ControllerEntry& TunableController(const std::string& controller) {
   const ControllerEntry* entry = FindController(controller);
   if (!entry) throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", controller, ControllerNames()));
   std::vector<std::string> tunable;
@@ -36,6 +36,11 @@ TuningResult TuneController(const StudyConfig& config, const std::string& contro
     throw std::invalid_argument(fmt::format("controller '{}' declares no tuning grid (tunable: {}{})", controller,
                                             fmt::join(tunable, ", "),
                                             entry->table.empty() ? "" : "; it reads [controllers." + entry->table + "]"));
+  return *entry;
+}
+
+TuningResult TuneController(const StudyConfig& config, const std::string& controller, unsigned threads) {
+  const ControllerEntry* entry = &TunableController(controller);
   TuningResult r;
   r.controller = controller;
   r.table = entry->table;

@@ -35,6 +35,10 @@ struct TuningResult {
   TuningCandidate best;
 };
 
+/// The registry entry of a controller that declares a grid; throws std::invalid_argument, naming
+/// the tunable ones, otherwise.
+const ControllerEntry& TunableController(const std::string& controller);
+
 /// Every candidate of the controller's grid; throws std::invalid_argument for an unknown
 /// controller or one that declares no grid.
 TuningResult TuneController(const StudyConfig& config, const std::string& controller, unsigned threads = 0);
