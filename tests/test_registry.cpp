@@ -10,13 +10,24 @@
 namespace hydroarc {
 namespace {
 
-// A proportional law in volts, the smallest controller with a table.
+// A proportional law in volts, the smallest controller with a table; an array and a nested
+// table test those kinds through the erased interface.
+struct Nested {
+  double wn_rad_s = 300;
+  bool on = true;
+  template <class V> void visit(V& v) {
+    v("wn_rad_s", wn_rad_s, {"rad/s", "a nested value", "test", 1, 1e5});
+    v("on", on, {"-", "a nested switch", "test"});
+  }
+};
 struct GainParams {
   double gain_V_rad = 50.0;
   std::array<double, 2> spare{1.0, 2.0};
+  Nested filter;
   template <class V> void visit(V& v) {
     v("gain_V_rad", gain_V_rad, {"V/rad", "proportional gain", "test", 0, 1e4});
     v("spare", spare, {"-", "an array, to test arrays through the interface", "test", 0, 10});
+    v.section("filter", filter);
   }
 };
 std::string CheckConsistency(const GainParams& p) {
@@ -59,6 +70,10 @@ TEST_F(Registered, ItsTableIsReadWrittenAndCheckedLikeABuiltIn) {
   ApplyConfigToml(toml::parse("[controllers.p_only]\ngain_V_rad = 20\nspare = [3, 4]\n"), "t.toml", c);
   EXPECT_EQ(c.controllers.Get<GainParams>("p_only").gain_V_rad, 20.0);
   EXPECT_EQ(c.controllers.Get<GainParams>("p_only").spare[1], 4.0);
+  ApplyConfigToml(toml::parse("[controllers.p_only.filter]\nwn_rad_s = 100\non = false\n"), "t.toml", c);
+  EXPECT_EQ(c.controllers.Get<GainParams>("p_only").filter.wn_rad_s, 100.0);
+  EXPECT_FALSE(c.controllers.Get<GainParams>("p_only").filter.on);
+  EXPECT_NE(ToToml(c).find("[controllers.p_only.filter]\nwn_rad_s = 100.0"), std::string::npos);
   auto error = [](const std::string& text) {
     StudyConfig d;
     try {
@@ -73,6 +88,10 @@ TEST_F(Registered, ItsTableIsReadWrittenAndCheckedLikeABuiltIn) {
   EXPECT_EQ(error("[controllers.p_only]\nspare = [1]\n"), "t.toml: key 'controllers.p_only.spare': expected an array of 2 numbers");
   EXPECT_EQ(error("[controllers.p_only]\nspare = [5, 4]\n"), "t.toml: key 'controllers.p_only.spare[0]': must not exceed spare[1]");
   EXPECT_EQ(error("[controllers.p_only]\ngain = 1\n"), "t.toml: key 'controllers.p_only.gain': unknown key");
+  EXPECT_EQ(error("[controllers.p_only.filter]\nwn_rad_s = 0.5\n").rfind("t.toml: key 'controllers.p_only.filter.wn_rad_s': 0.5 rad/s", 0), 0u);
+  EXPECT_EQ(error("[controllers.p_only.filter]\nzz = 1\n"), "t.toml: key 'controllers.p_only.filter.zz': unknown key");
+  EXPECT_NE(error("[controllers.nosuch]\nk = 1\n").find("key 'controllers.nosuch': no registered controller reads this table"),
+            std::string::npos);
   // A copy is deep: changing it leaves the original.
   StudyConfig copy = c;
   copy.controllers.Get<GainParams>("p_only").gain_V_rad = 7;

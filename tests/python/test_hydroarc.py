@@ -109,6 +109,17 @@ def test_config_load_print_get_set(tmp_path):
         config.get("plant.nosuch")
 
 
+def test_identification_seeds_arc():
+    config = hydroarc.Config()
+    before = hydroarc.run(config, 4, "arc")
+    d = config.identify()
+    assert d["refused"] == ""
+    assert 0.6 < d["J_kg_m2"] < 1.1 and d["Df_N_m_s_rad"] > 0 and d["f_N_m"] > 0
+    assert len(d["theta0"]) == 7
+    after = hydroarc.run(config, 4, "arc")
+    assert after["max_rad"] != before["max_rad"]  # the seed is the config's from now on
+
+
 def test_open_loop_into_numpy():
     config = hydroarc.Config()
     volts = np.full(500, 1.0)
