@@ -87,7 +87,7 @@ class PythonController final : public Controller {
     log = {};
     if (error_) return std::numeric_limits<double>::quiet_NaN();
     try {
-      log.u_V = Call(step_, in).cast<double>();
+      log.u_V = Volts(Call(step_, in), in.t);
     } catch (...) {  // a Python exception, or a step that returned no number
       error_ = std::current_exception();
       log.u_V = std::numeric_limits<double>::quiet_NaN();
@@ -99,6 +99,13 @@ class PythonController final : public Controller {
   }
 
  private:
+  static double Volts(const py::object& r, double t) {
+    if (!py::isinstance<py::bool_>(r) && (py::isinstance<py::float_>(r) || py::isinstance<py::int_>(r) ||
+                                         py::hasattr(r, "__float__")))
+      return r.cast<double>();
+    throw py::type_error(fmt::format("controller step() at t = {} s returned {}, not a number of volts", t,
+                                     std::string(py::str(r.get_type().attr("__name__")))));
+  }
   // A copy: the loop's input lives for one sample, and a controller may keep what it was given.
   py::object Call(const py::object& f, const ControlInput& in) { return f(py::cast(in, py::return_value_policy::copy)); }
   py::object obj_, reset_, step_;
@@ -130,9 +137,17 @@ template <class F> auto Checked(F&& f) {  // hydroarc's errors as Python's Value
 double* RealField(StudyConfig& c, const std::string& key) {
   FieldFinder finder(key);
   c.visit(finder);
-  if (!finder.number())
-    throw py::key_error(finder.kind().empty() ? "no key '" + key + "' in the config"
+  if (!finder.number()) {
+    std::string hint;
+    if (key.rfind("controllers.", 0) == 0) {
+      const std::string table = key.substr(12, key.find('.', 12) - 12);
+      if (!c.controllers.Find(table))
+        hint = " (no registered controller reads [controllers." + table +
+               "]: a plug-in's table exists in a Config made after its load_plugin)";
+    }
+    throw py::key_error(finder.kind().empty() ? "no key '" + key + "' in the config" + hint
                                               : "key '" + key + "' is " + finder.kind() + ", not a real number");
+  }
   return finder.number();
 }
 
@@ -180,16 +195,21 @@ PYBIND11_MODULE(hydroarc, m) {
            },
            "the excitation run and the fit on this plant, seeding ARC's θ̂(0) as the study does");
 
-  py::class_<ControlInput>(m, "ControlInput", "what a controller gets at each sample (SI units)")
-      .def_property_readonly("t", [](const ControlInput& i) { return i.t; }, "s")
-      .def_property_readonly("q", [](const ControlInput& i) { return i.y.q_rad; }, "measured angle, rad")
-      .def_property_readonly("p1", [](const ControlInput& i) { return i.y.p1_Pa; }, "measured head-side pressure, Pa")
-      .def_property_readonly("p2", [](const ControlInput& i) { return i.y.p2_Pa; }, "measured rod-side pressure, Pa")
-      .def_property_readonly("ps", [](const ControlInput& i) { return i.y.ps_Pa; }, "measured supply pressure, Pa")
-      .def_property_readonly("qd", [](const ControlInput& i) { return i.ref.q; }, "reference angle, rad")
-      .def_property_readonly("qd_dot", [](const ControlInput& i) { return i.ref.qd; }, "rad/s")
-      .def_property_readonly("qd_ddot", [](const ControlInput& i) { return i.ref.qdd; }, "rad/s^2")
-      .def_property_readonly("qd_dddot", [](const ControlInput& i) { return i.ref.qddd; }, "rad/s^3");
+  // The same names as in C++ (controller.hpp): inp.t, inp.y.q_rad, ..., inp.ref.q, inp.ref.qd, ...
+  py::class_<Measurement>(m, "Measurement", "the sensors' readings")
+      .def_readonly("q_rad", &Measurement::q_rad, "measured joint angle, rad")
+      .def_readonly("p1_Pa", &Measurement::p1_Pa, "measured head-side pressure, Pa (absolute)")
+      .def_readonly("p2_Pa", &Measurement::p2_Pa, "measured rod-side pressure, Pa (absolute)")
+      .def_readonly("ps_Pa", &Measurement::ps_Pa, "measured supply pressure, Pa (absolute)");
+  py::class_<RefSample>(m, "RefSample", "the reference q_d and its three derivatives")
+      .def_readonly("q", &RefSample::q, "q_d, rad")
+      .def_readonly("qd", &RefSample::qd, "dq_d/dt, rad/s")
+      .def_readonly("qdd", &RefSample::qdd, "rad/s^2")
+      .def_readonly("qddd", &RefSample::qddd, "rad/s^3");
+  py::class_<ControlInput>(m, "ControlInput", "what a controller gets at each sample (SI units; C++'s names)")
+      .def_readonly("t", &ControlInput::t, "s")
+      .def_readonly("y", &ControlInput::y, "the measurement (y.q_rad, y.p1_Pa, y.p2_Pa, y.ps_Pa)")
+      .def_readonly("ref", &ControlInput::ref, "the reference (ref.q, ref.qd, ref.qdd, ref.qddd)");
 
   py::class_<VelocityFilter>(m, "VelocityFilter", "the controllers' online differentiator (exact first-order hold)")
       .def(py::init<double, double, double>(), py::arg("wn_rad_s"), py::arg("xi"), py::arg("period_s"))

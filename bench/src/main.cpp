@@ -127,7 +127,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   identify->add_option("--out", identified_out, "write θ̂(0) as a TOML overlay for --identified");
   identify->add_option("--config", config_path, "TOML config")->check(CLI::ExistingFile);
 
-  auto* tune = app.add_subcommand("tune", "grid-search three gains of a controller family over Sets 1-4");
+  auto* tune = app.add_subcommand("tune", "grid-search the gains a controller's registry entry declares, over Sets 1-4");
   std::string tune_controller;
   tune->add_option("--controller", tune_controller, "a controller that declares a grid (built in: arc, shared by drc; pid; ffpid)")
       ->required();

@@ -2,6 +2,8 @@
 
 #include <dlfcn.h>
 
+#include <filesystem>
+#include <map>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -23,6 +25,12 @@ std::vector<std::string>& Loaded() {
   return paths;
 }
 
+// What each loaded file registered, by its canonical path: a second load of it is a no-op.
+std::map<std::string, std::vector<std::string>>& NamesByFile() {
+  static std::map<std::string, std::vector<std::string>> names;
+  return names;
+}
+
 }  // namespace
 
 const std::vector<std::string>& LoadedPlugins() { return Loaded(); }
@@ -33,6 +41,9 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
   };
   // A path without a slash would be searched for on the library path: load what was named.
   const std::string name = path.find('/') == std::string::npos ? "./" + path : path;
+  std::error_code ec;
+  const std::string canonical = std::filesystem::weakly_canonical(name, ec).string();
+  if (const auto it = NamesByFile().find(canonical); !ec && it != NamesByFile().end()) return it->second;
   void* handle = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* e = dlerror();
@@ -70,6 +81,7 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
     throw refuse(e.what());
   }
   Loaded().push_back(path);
+  if (!ec) NamesByFile()[canonical] = names;
   return names;
 }
 

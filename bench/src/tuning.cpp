@@ -65,7 +65,8 @@ TuningResult TuneController(const StudyConfig& config, const std::string& contro
       StudyConfig doubled = nominal;  // the same gains on a rig whose valve flows twice as much
       doubled.plant.valve.rated_flow_m3_s *= kValveGainMargin;
       for (const StudyConfig* c : {&nominal, &doubled}) {
-        double cost = 0;
+        // A plant not run because the candidate diverged before costs +inf too (not 0).
+        double cost = cand.diverged ? std::numeric_limits<double>::infinity() : 0.0;
         for (int set = 1; set <= kNumSets && !cand.diverged; ++set) {
           const RunResult run = RunClosedLoop(*c, set, controller, false);
           cand.diverged = cand.diverged || run.divergence.diverged;

@@ -26,12 +26,12 @@ class PythonPid:
 
     def reset(self, first):
         self.integral = 0.0
-        self.filter.reset(first.q)
+        self.filter.reset(first.y.q_rad)
 
     def step(self, inp):
-        qdot = self.filter.update(inp.q)
-        z1 = inp.q - inp.qd
-        u = -(self.kp * (z1 + self.integral / self.ti + self.td * (qdot - inp.qd_dot)))
+        qdot = self.filter.update(inp.y.q_rad)
+        z1 = inp.y.q_rad - inp.ref.q
+        u = -(self.kp * (z1 + self.integral / self.ti + self.td * (qdot - inp.ref.qd)))
         saturated, pushes_out = abs(u) >= self.limit, (z1 > 0) == (u < 0)
         if not (saturated and pushes_out):
             self.integral += z1 * self.period
@@ -59,7 +59,7 @@ def test_a_controller_may_keep_its_inputs():
 
         def step(self, inp):
             self.kept.append(inp)
-            return -70.0 * (inp.q - inp.qd)
+            return -70.0 * (inp.y.q_rad - inp.ref.q)
 
     k = Keeper()
     hydroarc.run(hydroarc.Config(), 1, k)
@@ -91,6 +91,28 @@ def test_a_python_exception_reaches_the_caller():
     with pytest.raises(TypeError, match="needs a method reset"):
         hydroarc.run(hydroarc.Config(), 1, object())
 
+    class Wrong:
+        def __init__(self, value):
+            self.value = value
+
+        def reset(self, first):
+            pass
+
+        def step(self, inp):
+            return self.value
+
+    for value, name in (("1.0", "str"), (None, "NoneType"), (True, "bool")):
+        with pytest.raises(TypeError, match=f"step\\(\\) at t = 0 s returned {name}, not a number of volts"):
+            hydroarc.run(hydroarc.Config(), 1, Wrong(value))
+    class NumpyVolts:  # numpy's numbers are numbers
+        def reset(self, first):
+            pass
+
+        def step(self, inp):
+            return np.float64(-70.0 * (inp.y.q_rad - inp.ref.q))
+
+    assert not hydroarc.run(hydroarc.Config(), 1, NumpyVolts())["diverged"]
+
 
 def test_config_load_print_get_set(tmp_path):
     config = hydroarc.Config()
@@ -107,6 +129,8 @@ def test_config_load_print_get_set(tmp_path):
     assert config.get("plant.valve.natural_frequency_Hz") != -1.0  # all or nothing
     with pytest.raises(KeyError):
         config.get("plant.nosuch")
+    with pytest.raises(ValueError, match="nosuch.toml: cannot open the file"):
+        hydroarc.Config.load(str(tmp_path / "nosuch.toml"))
 
 
 def test_identification_seeds_arc():
@@ -161,7 +185,10 @@ def test_plugins_load_into_the_module():
         hydroarc.load_plugin("/nonexistent/no_such.so")
     with pytest.raises(ValueError, match="controller 'pid': the name is already registered"):
         hydroarc.load_plugin(os.environ["HYDROARC_PLUGIN_DUPLICATE"])
+    with pytest.raises(KeyError, match="a plug-in's table exists in a Config made after its load_plugin"):
+        hydroarc.Config().set("controllers.smc.lambda_1_s", 30.0)
     assert hydroarc.load_plugin(os.environ["HYDROARC_PLUGIN_SMC"]) == ["smc"]
+    assert hydroarc.load_plugin(os.environ["HYDROARC_PLUGIN_SMC"]) == ["smc"]  # a second load: nothing new
     config = hydroarc.Config()  # made after the load: it has the plug-in's table
     assert "[controllers.smc]" in str(config)
     r = hydroarc.run(config, 2, "smc")

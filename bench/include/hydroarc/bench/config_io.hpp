@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <span>
 #include <sstream>
@@ -284,6 +285,8 @@ template <class P> void ApplyToml(const toml::table& table, const std::string& f
 }
 
 inline toml::table ParseTomlFile(const std::string& path) {
+  if (std::FILE* f = std::fopen(path.c_str(), "rb")) std::fclose(f);
+  else throw ConfigError(fmt::format("{}: cannot open the file", path));
   try {
     return toml::parse_file(path);
   } catch (const toml::parse_error& e) {

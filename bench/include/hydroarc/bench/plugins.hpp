@@ -10,7 +10,8 @@ namespace hydroarc {
 /// controllers: all of them or, if any is refused, none. Returns their names. Throws
 /// std::runtime_error naming the path and the reason (cannot be loaded, not a hydroarc plug-in,
 /// built against another version, a name already taken, an invalid entry). The library stays
-/// loaded for the life of the process (its code is the controllers').
+/// loaded for the life of the process (its code is the controllers'). Loading the same file
+/// again returns the names of its first load and registers nothing.
 std::vector<std::string> LoadPlugin(const std::string& path);
 
 /// The paths of the plug-ins loaded so far, in order (a replay command must name them too).

@@ -23,7 +23,7 @@ struct TuningCandidate {
   std::vector<double> gains;    ///< one per axis of the grid, in the units of its key
   double cost = 0;              ///< rad, max(cost_nominal, cost_margin)
   double cost_nominal = 0;      ///< rad, Σ_sets (μ + σ + M) on the nominal plant
-  double cost_margin = 0;       ///< rad, the same with kValveGainMargin x valve flow
+  double cost_margin = 0;       ///< rad, the same with kValveGainMargin x valve flow (+inf if not run)
   bool diverged = false;
 };
 
