@@ -342,8 +342,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
     if (e.name != "arc" && e.name != "drc" && e.name != "pid" && e.name != "ffpid")
       own_defaults += (own_defaults.empty() ? "" : ", ") + ControllerLabel(e);
   if (!own_defaults.empty())
-    own_defaults = fmt::format(" ({} from a plug-in, with its own defaults: `hydroarc tune --controller` tunes it the same way)",
-                               own_defaults);
+    own_defaults = fmt::format("; {} (plug-in) with its own defaults", own_defaults);
   const std::vector<Planned> plan = {
       {&cfg, {fmt::format("Default study: {} profile, every family tuned by the same procedure{}", profile, own_defaults),
               fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds}},
