@@ -19,6 +19,7 @@
 #include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/outputs.hpp"
+#include "hydroarc/bench/plugins.hpp"
 #include "hydroarc/reports/sweep.hpp"
 #include "configs_toml.hpp"
 
@@ -36,13 +37,21 @@ std::string Quoted(std::string text) {
 }
 
 std::string SpecToml(const SweepSpec& s) {
+  std::vector<std::string> plugins;
+  for (const std::string& p : LoadedPlugins()) {
+    std::string q;
+    for (char c : p) q += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
+    plugins.push_back('"' + q + '"');
+  }
   return fmt::format(
       "# hydroarc sweep. Replay a run: hydroarc run --sweep DIR --plant K --set S --controller C\n"
       "# base.toml is the config every plant starts from, ranges.toml what is drawn.\n"
       "seed = {}\nplants = {}\ncontrollers = [\"{}\"]\ndigest = \"{}\"\n"
       "# The build that ran it: a merge takes parts of one build only (another may differ in the last bits).\n"
-      "built = \"{}\"\n",
-      s.seed, s.plants, fmt::join(s.controllers, "\", \""), s.digest, BuildId());
+      "built = \"{}\"\n"
+      "# The plug-ins it loaded: a replay or a merge needs the same --plugin.\n"
+      "plugins = [{}]\n",
+      s.seed, s.plants, fmt::join(s.controllers, "\", \""), s.digest, BuildId(), fmt::join(plugins, ", "));
 }
 
 std::string Digest(const SweepSpec& s) {
@@ -178,11 +187,15 @@ SweepSpec ReadSweepSpec(const fs::path& dir) {
   if (!controllers) throw ConfigError(fmt::format("{}: key 'controllers': missing", spec_path.string()));
   s.built = t["built"].value_or(std::string());
   for (const auto& c : *controllers) s.controllers.push_back(c.value_or(std::string()));
+  std::string plugins;
+  if (const toml::array* p = t["plugins"].as_array())
+    for (const auto& e : *p) plugins += " --plugin " + e.value_or(std::string());
   for (const std::string& c : s.controllers)  // before base.toml, which holds their tables
     if (!FindController(c))
       throw ConfigError(fmt::format("{}: key 'controllers': '{}' is not a registered controller (known: {}); a sweep "
-                                    "run with a plug-in needs its --plugin here too",
-                                    spec_path.string(), c, ControllerNames()));
+                                    "run with a plug-in needs its --plugin here too{}",
+                                    spec_path.string(), c, ControllerNames(),
+                                    plugins.empty() ? "" : " (it was run with" + plugins + ")"));
   s.seed = static_cast<std::uint64_t>(*seed);
   s.plants = static_cast<std::size_t>(*plants);
   s.base_toml = ReadTextFile(dir / "base.toml");
