@@ -168,6 +168,34 @@ TEST(Sweep, AnInvalidDrawIsReportedWithItsValuesAndLeftOutOfTheStatistics) {
   fs::remove_all(root);
 }
 
+TEST(Sweep, AWorstPlantThatDivergedSaysWhy) {
+  const fs::path root = fs::temp_directory_path() / "hydroarc_test_sweep_diverged";
+  fs::remove_all(root);
+  StudyConfig base;
+  base.identification.duration_s = 12;
+  base.trajectories.sine.periods = 2;
+  base.controllers.Get<PidParams>("pid").kp_V_rad = 5000;  // far beyond the hydraulic mode: PID diverges
+  const std::string ranges =
+      "[plant.valve.natural_frequency_Hz]\ndistribution = \"uniform\"\nmin = 60.0\nmax = 100.0\nsource = \"test\"\n";
+  RunSweep(MakeSweepSpec(base, ranges, "r.toml", 3, 2), {2, {}, false}, root);
+  const reports::SweepData d = reports::ReadSweep(root);
+  ASSERT_FALSE(d.reasons.empty());
+  for (const auto& [k, why] : d.reasons) {
+    EXPECT_FALSE(d.runs[k].ok);
+    EXPECT_FALSE(why.empty());
+  }
+  const reports::SweepSummary s = reports::Summarise(d);
+  bool pid_seen = false;
+  for (const reports::WorstPlant& w : s.worst) {
+    if (w.controller != "pid") continue;
+    pid_seen = true;
+    EXPECT_EQ(w.status.rfind("diverged: ", 0), 0u) << w.status;
+    EXPECT_GT(w.status.size(), 12u) << w.status;  // the reason itself, not only the word
+  }
+  EXPECT_TRUE(pid_seen);
+  fs::remove_all(root);
+}
+
 TEST(SweepStatistics, QuantilesWilsonAndSpearman) {
   std::vector<double> v{5, 1, 4, 2, 3};
   EXPECT_DOUBLE_EQ(reports::Quantile(v, 0.5), 3.0);

@@ -128,12 +128,13 @@ SweepData ReadSweep(const std::filesystem::path& dir) {
     d.drawn.push_back(std::move(values));
     d.identification.push_back(r[id_col]);
   });
-  std::size_t c_plant = 0, c_set = 0, c_ctrl = 0, c_mu = 0, c_max = 0, c_sigma = 0, c_rms = 0, c_mean = 0, c_status = 0;
+  std::size_t c_plant = 0, c_set = 0, c_ctrl = 0, c_mu = 0, c_max = 0, c_sigma = 0, c_rms = 0, c_mean = 0, c_status = 0,
+              c_reason = 0;
   auto runs_header = [&](const std::vector<std::string>& h) {
     c_plant = Column(h, "plant", runs_path), c_set = Column(h, "set", runs_path), c_ctrl = Column(h, "controller", runs_path);
     c_mu = Column(h, "mu_rad", runs_path), c_max = Column(h, "max_rad", runs_path), c_sigma = Column(h, "sigma_rad", runs_path);
     c_rms = Column(h, "rms_rad", runs_path), c_mean = Column(h, "mean_e_rad", runs_path);
-    c_status = Column(h, "status", runs_path);
+    c_status = Column(h, "status", runs_path), c_reason = Column(h, "reason", runs_path);
   };
   ForEachRow(runs_path, runs_header, [&](const std::vector<std::string>& r, std::size_t n) {
     SweepRun run;
@@ -150,6 +151,7 @@ SweepData ReadSweep(const std::filesystem::path& dir) {
     run.rms = Number(r[c_rms], runs_path, n);
     run.mean_e = Number(r[c_mean], runs_path, n);
     run.ok = r[c_status] == "ok";
+    if (!run.ok) d.reasons[d.runs.size()] = r[c_reason];
     d.runs.push_back(run);
   });
   return d;
@@ -217,12 +219,13 @@ SweepSummary Summarise(const SweepData& d) {
   for (std::uint32_t ci = 0; ci < d.controllers.size(); ++ci) {
     std::vector<double> worst_M(d.plants.size(), 0.0);
     std::vector<int> worst_set(d.plants.size(), 1);
-    std::vector<bool> ok(d.plants.size(), true);
-    for (const SweepRun& r : d.runs) {
+    std::vector<std::size_t> worst_run(d.plants.size(), d.runs.size());
+    for (std::size_t k = 0; k < d.runs.size(); ++k) {
+      const SweepRun& r = d.runs[k];
       if (r.controller != ci) continue;
       const std::size_t i = index.at(r.plant);
       const double m = r.ok ? r.max : kInf;
-      if (m > worst_M[i]) worst_M[i] = m, worst_set[i] = r.set, ok[i] = r.ok;
+      if (m > worst_M[i] || worst_run[i] == d.runs.size()) worst_M[i] = m, worst_set[i] = r.set, worst_run[i] = k;
     }
     std::vector<double> y;
     for (std::size_t i : valid) y.push_back(worst_M[i]);
@@ -235,7 +238,9 @@ SweepSummary Summarise(const SweepData& d) {
       std::size_t w = valid.front();
       for (std::size_t i : valid)
         if (worst_M[i] > worst_M[w]) w = i;
-      s.worst.push_back({d.controllers[ci], d.plants[w], worst_set[w], worst_M[w], ok[w] ? "ok" : "diverged"});
+      const auto why = d.reasons.find(worst_run[w]);
+      s.worst.push_back({d.controllers[ci], d.plants[w], worst_set[w], worst_M[w],
+                         why == d.reasons.end() ? "ok" : "diverged: " + why->second});
     }
   }
   std::stable_sort(s.sensitivities.begin(), s.sensitivities.end(), [&](const Sensitivity& a, const Sensitivity& b) {

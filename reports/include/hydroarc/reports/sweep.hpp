@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,7 @@ struct SweepData {
   std::vector<std::vector<double>> drawn;    ///< drawn[i][j]: plant i's value of parameter j
   std::vector<std::string> identification;   ///< per plant: "ok", "refused" or "invalid" (a draw its checks refused: not run)
   std::vector<SweepRun> runs;                ///< plant-major, then set, then controller
+  std::map<std::size_t, std::string> reasons;  ///< index into runs -> why it diverged (diverged runs only)
   std::vector<std::string> controllers;      ///< in first-appearance order
   ControllerLabels labels;                   ///< from DIR/controllers.csv
   bool Valid(std::size_t i) const { return identification[i] != "invalid"; }
@@ -62,7 +64,7 @@ struct WorstPlant {
   std::uint64_t plant = 0;
   int set = 0;
   double max = 0;
-  std::string status;
+  std::string status;  ///< "ok", or "diverged: " and runs.csv's reason
 };
 struct SweepSummary {
   std::size_t plants = 0;
