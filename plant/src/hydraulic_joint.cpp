@@ -124,11 +124,11 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, c
 }
 
 double HydraulicJoint::StiffnessBound(const JointState& x, double u) const {
-  const StiffRates r = StiffnessParts(x, u);
+  const StiffnessSplit r = StiffnessParts(x, u);
   return std::max(r.estimated, r.damping);
 }
 
-HydraulicJoint::StiffRates HydraulicJoint::StiffnessParts(const JointState& x, double u) const {
+HydraulicJoint::StiffnessSplit HydraulicJoint::StiffnessParts(const JointState& x, double u) const {
   constexpr double kPressureMargin_Pa = 20e5;
   const double opening = valve_.OpeningBound(x[kXv], u);
   const double ps = supply_.enabled() ? x[kPs] : ps_set_;
@@ -140,7 +140,7 @@ HydraulicJoint::StiffRates HydraulicJoint::StiffnessParts(const JointState& x, d
   const double lambda2 = beta_over_min_V2_ * (k * (supply_2 + slope(x[kP2] - pt_)) + leak);
   const Friction::StiffRates f =
       friction_.StiffnessBound(x[kQdot], x[kZ], x[kAge], inv_inertia_, params_.sampling.period_s);
-  StiffRates r;
+  StiffnessSplit r;
   r.estimated = std::max({lambda1, lambda2, f.relaxation});
   if (supply_.enabled())
     r.estimated = std::max(r.estimated, supply_.StiffnessBound(ps, k * (supply_1 + supply_2), oil_));

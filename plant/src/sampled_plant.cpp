@@ -35,7 +35,7 @@ int SampledPlant::SubSteps(double length, const JointState& x, double u) const {
   // the limit: λh = 2 at the default 1.5, where RK4's R(−2) = 1/3 still decays without a sign
   // change; never beyond 2.5 (R(−2.5) = 0.65; RK4 is unstable past 2.785). The other rates are
   // estimates and keep the limit's margin.
-  const HydraulicJoint::StiffRates r = joint_.StiffnessParts(x, u);
+  const HydraulicJoint::StiffnessSplit r = joint_.StiffnessParts(x, u);
   double h = accuracy_step_;
   if (r.estimated > 0) h = std::min(h, stiff_step_limit_ / r.estimated);
   if (r.damping > 0) h = std::min(h, std::min(kDampingStepFactor * stiff_step_limit_, kDampingStepMax) / r.damping);

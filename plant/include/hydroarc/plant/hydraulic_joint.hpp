@@ -66,10 +66,10 @@ class HydraulicJoint {
   /// The same in two parts: `estimated`, the orifices', the supply's and the relaxations'
   /// (bounds with margins of their own); `damping`, friction's damping of the speed, a
   /// rigorous bound of a real, decaying rate, which the step may take closer to RK4's limit.
-  struct StiffRates {
-    double estimated = 0, damping = 0;
+  struct StiffnessSplit {
+    double estimated = 0, damping = 0;  ///< 1/s
   };
-  StiffRates StiffnessParts(const JointState& x, double u) const;
+  StiffnessSplit StiffnessParts(const JointState& x, double u) const;
 
   /// The bristles' relaxation rate a = -∂ż/∂z (1/s) at the state x (speed and contact age);
   /// linear in z, integrated exactly by the sampled plant.
