@@ -10,7 +10,8 @@ add_library(hydroarc_plant
   src/profiles.cpp
   src/posture.cpp
   src/sampled_plant.cpp
-  src/sensors.cpp)
+  src/sensors.cpp
+  src/ziggurat.cpp)
 target_include_directories(hydroarc_plant PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 hydroarc_library(hydroarc_plant plant)
 target_link_libraries(hydroarc_plant PUBLIC hydroarc_common Eigen3::Eigen PRIVATE fmt::fmt)

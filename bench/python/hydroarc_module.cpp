@@ -15,7 +15,6 @@
 #include <sstream>
 
 #include "hydroarc/bench/config_io.hpp"
-#include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/plugins.hpp"
 #include "hydroarc/bench/runner.hpp"
@@ -316,9 +315,7 @@ PYBIND11_MODULE(hydroarc, m) {
             InFlight in_flight;
             py::gil_scoped_release release;
             Checked([&] {
-              const SweepSpec spec =
-                  ranges ? MakeSweepSpec(b, ReadTextFile(*ranges), *ranges, seed, plants)
-                         : MakeSweepSpec(b, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)", seed, plants);
+              const SweepSpec spec = MakeSweepSpecFromFile(b, ranges.value_or(""), seed, plants);
               return RunSweep(spec, {threads, {}, false}, out);
             });
           }

@@ -8,6 +8,12 @@
 
 namespace hydroarc {
 
+std::string CsvField(std::string text) {
+  for (char& c : text)
+    if (c == '"' || c == '\n' || c == '\r') c = '\'';
+  return "\"" + text + "\"";
+}
+
 std::string ReadTextFile(const std::filesystem::path& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot be read", path.string()));

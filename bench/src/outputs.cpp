@@ -40,17 +40,10 @@ void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunRes
 }
 
 void WriteStudyCsv(const std::filesystem::path& dir, const std::vector<RunResult>& runs, unsigned threads) {
-  std::vector<std::string> errors(runs.size());
-  ParallelFor(runs.size(), threads, [&](std::size_t i) {
-    if (runs[i].trace.empty()) return;
-    try {
+  ParallelFor(runs.size(), threads, [&](std::size_t i) {  // rethrows the first failed write
+    if (!runs[i].trace.empty())
       WriteTraceCsv(dir / fmt::format("trace_set{}_{}.csv", runs[i].set, runs[i].controller), runs[i]);
-    } catch (const std::exception& e) {  // a worker must not throw
-      errors[i] = e.what();
-    }
   });
-  for (const std::string& e : errors)
-    if (!e.empty()) throw std::runtime_error(e);
   std::vector<std::string> names;
   for (const RunResult& r : runs)
     if (std::find(names.begin(), names.end(), r.controller) == names.end()) names.push_back(r.controller);
@@ -59,16 +52,10 @@ void WriteStudyCsv(const std::filesystem::path& dir, const std::vector<RunResult
 }
 
 std::string ControllersCsv(const std::vector<std::string>& names) {
-  auto quoted = [](const std::string& s) {  // the report's CSV reader takes no escaped quotes
-    std::string q;
-    for (char c : s) q += c == '"' ? '\'' : c;
-    return '"' + q + '"';
-  };
   std::string csv = "name,label,description\n";
   for (const std::string& n : names) {
-    const ControllerEntry* e = FindController(n);
-    if (!e) throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", n, ControllerNames()));
-    csv += fmt::format("{},{},{}\n", n, quoted(ControllerLabel(*e)), quoted(e->description));
+    const ControllerEntry& e = ControllerNamed(n);
+    csv += fmt::format("{},{},{}\n", n, CsvField(ControllerLabel(e)), CsvField(e.description));
   }
   return csv;
 }

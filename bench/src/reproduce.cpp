@@ -168,7 +168,7 @@ Table GainsTable(const StudyConfig& used, const StudyConfig& paper) {
   // Every other registered controller's table (a plug-in's), with its own defaults.
   StudyConfig rest = used;
   for (const auto& e : Registry()) {
-    if (!e.make_table || e.table == "arc" || e.table == "pid" || e.table == "ffpid") continue;
+    if (!e.make_table || IsBuiltInController(e.name)) continue;
     if (ControllerTable* table = rest.controllers.Find(e.table)) {
       GainRows rows(t, ControllerLabel(e) + " (not in the paper)");
       table->visit(rows);
@@ -339,7 +339,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   // The paper's four were tuned by `hydroarc tune` (their defaults); a plug-in brings its own.
   std::string own_defaults;
   for (const auto& e : Registry())
-    if (e.name != "arc" && e.name != "drc" && e.name != "pid" && e.name != "ffpid")
+    if (!IsBuiltInController(e.name))
       own_defaults += (own_defaults.empty() ? "" : ", ") + ControllerLabel(e);
   if (!own_defaults.empty())
     own_defaults = fmt::format("; {} (plug-in) with its own defaults", own_defaults);
@@ -369,7 +369,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   // the default study, no retuning.
   if (sweep_plants > 0) {
     fmt::print("[6/7] {} plants drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n", sweep_plants);
-    const SweepSpec spec = MakeSweepSpec(as_given, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml", 1, sweep_plants);
+    const SweepSpec spec = MakeSweepSpecFromFile(as_given, "", 1, sweep_plants);
     RunSweep(spec, {threads, {}, false}, out / "sweep");
     fmt::print("      [{:.1f} s]\n", elapsed());
   }

@@ -37,12 +37,10 @@ std::string CheckHealth(const SampledPlant& plant, const JointState& x, double u
 }
 
 RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& controller, bool keep_trace) {
-  const ControllerEntry* entry = FindController(controller);
-  if (!entry)
-    throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", controller, ControllerNames()));
+  const ControllerEntry& entry = ControllerNamed(controller);
   // The controller's own nominal model, from the [model] table: never from the plant it runs on.
   const ActuatorModel model = ActuatorModel::FromModel(c.model);
-  const auto ctrl = MakeController(*entry, c.controllers, model, c.model.command_limit_V, c.plant.sampling.period_s);
+  const auto ctrl = MakeController(entry, c.controllers, model, c.model.command_limit_V, c.plant.sampling.period_s);
   return RunClosedLoop(c, set_id, controller, *ctrl, keep_trace);
 }
 
@@ -52,7 +50,6 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& nam
   const SampledPlant plant(c.plant, set.posture);
   const auto trajectory = MakeTrajectory(c, set_id);
   Sensors sensors(c.plant.sensors, static_cast<unsigned>(set_id));
-  Controller* const ctrl = &controller;
 
   const double T = plant.period();
   const long n = std::lround(trajectory->duration() / T) + 1;
@@ -70,8 +67,8 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& nam
     const double t = static_cast<double>(k) * T;
     s.t = t;  // k T exactly, rather than a sum of periods
     ControlInput in{t, sensors.Sample(s.x), trajectory->Evaluate(t)};
-    if (k == 0) ctrl->Reset(in);
-    const double u = ctrl->Step(in, log);
+    if (k == 0) controller.Reset(in);
+    const double u = controller.Step(in, log);
     const double e = in.y.q_rad - in.ref.q;
     errors.push_back(e);
     if (keep_trace)
@@ -93,8 +90,7 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& nam
 
 void CheckControllersOf(const StudyConfig& c, const std::vector<std::string>& controllers) {
   for (const auto& name : controllers) {
-    const ControllerEntry* e = FindController(name);
-    if (!e) throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", name, ControllerNames()));
+    const ControllerEntry* e = &ControllerNamed(name);
     if (!e->table.empty() && !c.controllers.Find(e->table))
       throw std::invalid_argument(fmt::format("controller '{}' reads [controllers.{}], which this config lacks (it was "
                                               "made before the controller's plug-in was loaded)", name, e->table));

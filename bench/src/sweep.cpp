@@ -29,20 +29,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A field of our own CSV: quoted, with no quote or line break inside.
-std::string Quoted(std::string text) {
-  for (char& c : text)
-    if (c == '"' || c == '\n' || c == '\r') c = '\'';
-  return "\"" + text + "\"";
-}
 
 std::string SpecToml(const SweepSpec& s) {
-  std::vector<std::string> plugins;
-  for (const std::string& p : LoadedPlugins()) {
-    std::string q;
-    for (char c : p) q += c == '"' || c == '\\' ? std::string("\\") + c : std::string(1, c);
-    plugins.push_back('"' + q + '"');
-  }
+  toml::array plugins;
+  for (const std::string& p : LoadedPlugins()) plugins.push_back(p);
+  std::ostringstream plugins_toml;
+  plugins_toml << plugins;
   return fmt::format(
       "# hydroarc sweep. Replay a run: hydroarc run --sweep DIR --plant K --set S --controller C\n"
       "# base.toml is the config every plant starts from, ranges.toml what is drawn.\n"
@@ -50,8 +42,8 @@ std::string SpecToml(const SweepSpec& s) {
       "# The build that ran it: a merge takes parts of one build only (another may differ in the last bits).\n"
       "built = \"{}\"\n"
       "# The plug-ins it loaded: a replay or a merge needs the same --plugin.\n"
-      "plugins = [{}]\n",
-      s.seed, s.plants, fmt::join(s.controllers, "\", \""), s.digest, BuildId(), fmt::join(plugins, ", "));
+      "plugins = {}\n",
+      s.seed, s.plants, fmt::join(s.controllers, "\", \""), s.digest, BuildId(), plugins_toml.str());
 }
 
 std::string Digest(const SweepSpec& s) {
@@ -96,21 +88,21 @@ PlantRows RunPlant(const SweepSpec& spec, std::size_t k) {
   } catch (const ConfigError& e) {  // an inconsistent draw: reported with its values, not run
     out.plants = fmt::format("{},{}", k, noise_seed);
     for (double v : drawn) out.plants += fmt::format(",{}", v);
-    out.plants += fmt::format(",invalid,nan,nan,nan,nan,{}\n", Quoted(e.what()));
+    out.plants += fmt::format(",invalid,nan,nan,nan,nan,{}\n", CsvField(e.what()));
     return out;
   }
   out.plants = fmt::format("{},{}", k, noise_seed);
   for (double v : drawn) out.plants += fmt::format(",{}", v);
   const bool ok = identification == "ok";
   out.plants += fmt::format(",{},{},{},{},{},{}\n", ok ? "ok" : "refused", est[0], est[1], est[2], est[3],
-                            Quoted(ok ? "" : identification));
+                            CsvField(ok ? "" : identification));
   for (int set = 1; set <= kNumSets; ++set)
     for (const std::string& name : spec.controllers) {
       const RunResult r = RunClosedLoop(c, set, name, false);
       const Metrics& m = r.metrics;
       out.runs += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", k, set, name, m.mu_rad, m.max_rad, m.sigma_rad, m.rms_rad,
                               m.mean_e_rad, r.divergence.diverged ? "diverged" : "ok",
-                              Quoted(r.divergence.diverged ? fmt::format("at {:.3f} s: {}", r.divergence.time_s,
+                              CsvField(r.divergence.diverged ? fmt::format("at {:.3f} s: {}", r.divergence.time_s,
                                                                          r.divergence.reason)
                                                            : ""));
     }
@@ -166,6 +158,13 @@ SweepSpec MakeSweepSpec(const StudyConfig& base, const std::string& ranges_toml,
   CheckControllersOf(base, s.controllers);
   s.digest = Digest(s);
   return s;
+}
+
+SweepSpec MakeSweepSpecFromFile(const StudyConfig& base, const std::string& ranges_path, std::uint64_t seed,
+                                std::size_t plants) {
+  return ranges_path.empty()
+             ? MakeSweepSpec(base, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)", seed, plants)
+             : MakeSweepSpec(base, ReadTextFile(ranges_path), ranges_path, seed, plants);
 }
 
 SweepSpec ReadSweepSpec(const fs::path& dir) {

@@ -9,7 +9,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/plugins.hpp"
 #include "hydroarc/bench/sweep.hpp"
 
@@ -53,11 +52,7 @@ inline void AddSweepOptions(CLI::App* app, SweepArgs& a, bool with_shard) {
 /// Every input checked (plug-ins, config, ranges, seed, plants) before anything is written.
 inline SweepSpec SweepSpecOf(const SweepArgs& a) {
   LoadPlugins(a.plugins);  // first: a config may set a plug-in's table
-  const StudyConfig base = LoadStudyConfig(a.config);
-  const auto seed = static_cast<std::uint64_t>(a.seed);
-  return a.ranges.empty()
-             ? MakeSweepSpec(base, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)", seed, a.plants)
-             : MakeSweepSpec(base, ReadTextFile(a.ranges), a.ranges, seed, a.plants);
+  return MakeSweepSpecFromFile(LoadStudyConfig(a.config), a.ranges, static_cast<std::uint64_t>(a.seed), a.plants);
 }
 
 }  // namespace hydroarc

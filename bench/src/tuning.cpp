@@ -27,8 +27,7 @@ void SetGains(StudyConfig& c, const TuningResult& r, const std::vector<double>& 
 }  // namespace
 
 const ControllerEntry& TunableController(const std::string& controller) {
-  const ControllerEntry* entry = FindController(controller);
-  if (!entry) throw std::invalid_argument(fmt::format("unknown controller '{}' (known: {})", controller, ControllerNames()));
+  const ControllerEntry* entry = &ControllerNamed(controller);
   std::vector<std::string> tunable;
   for (const auto& e : Registry())
     if (!e.tuning.empty()) tunable.push_back(e.name);

@@ -135,6 +135,16 @@ const ControllerEntry* FindController(std::string_view name) {
   return nullptr;
 }
 
+const ControllerEntry& ControllerNamed(std::string_view name) {
+  if (const ControllerEntry* e = FindController(name)) return *e;
+  throw std::invalid_argument("unknown controller '" + std::string(name) + "' (known: " + ControllerNames() + ")");
+}
+
+bool IsBuiltInController(std::string_view name) {
+  static const std::deque<ControllerEntry> built_in = BuiltIns();
+  return std::any_of(built_in.begin(), built_in.end(), [&](const ControllerEntry& e) { return e.name == name; });
+}
+
 std::vector<std::string> ControllerNameList() {
   std::vector<std::string> names;
   for (const auto& e : Registry()) names.push_back(e.name);

@@ -16,6 +16,10 @@ namespace hydroarc {
 /// Throws std::runtime_error (naming the path) if the file cannot be written.
 void WriteFileAtomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
 
+/// A text field of our own CSVs: in double quotes, with no quote or line break inside (each
+/// becomes '); the reports' reader takes no escapes.
+std::string CsvField(std::string text);
+
 /// The whole text of a file; throws std::runtime_error naming it if it cannot be read.
 std::string ReadTextFile(const std::filesystem::path& path);
 

@@ -37,6 +37,10 @@ SweepSpec MakeSweepSpec(const StudyConfig& base, const std::string& ranges_toml,
                         std::uint64_t seed, std::size_t plants);
 /// The shipped ranges (bench/configs/sweep_ranges.toml, embedded in the program).
 const char* DefaultSweepRanges();
+
+/// MakeSweepSpec with the ranges of the file `ranges_path`, or the shipped ranges when it is empty.
+SweepSpec MakeSweepSpecFromFile(const StudyConfig& base, const std::string& ranges_path, std::uint64_t seed,
+                                std::size_t plants);
 /// Reads DIR/sweep.toml, base.toml and ranges.toml; throws ConfigError naming the file.
 SweepSpec ReadSweepSpec(const std::filesystem::path& dir);
 

@@ -144,6 +144,13 @@ void RegisterControllers(std::vector<ControllerEntry> batch);
 /// nullptr if the name is not registered.
 const ControllerEntry* FindController(std::string_view name);
 
+/// The entry of `name`; throws std::invalid_argument "unknown controller 'NAME' (known: ...)".
+const ControllerEntry& ControllerNamed(std::string_view name);
+
+/// One of the four registered by hydroarc itself (the paper's ARC, DRC, PID and FF-PID), not a
+/// plug-in's or a user's.
+bool IsBuiltInController(std::string_view name);
+
 /// The registered names, in registry order.
 std::vector<std::string> ControllerNameList();
 
