@@ -57,8 +57,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
 
 # hydroarc/version.hpp: the version and a digest of every public header, the compiler and the
-# instruction set, so that a plug-in built against other headers is refused (bench/src/plugins.cpp). configure_file rewrites it
-# only when it changes.
+# instruction set, so that a plug-in built against other headers is refused
+# (bench/src/plugins.cpp). configure_file rewrites it only when it changes.
 set(hydroarc_public_headers "")
 foreach(lib common plant trajectories controllers identification reports bench)
   file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${lib}/include/*.hpp)

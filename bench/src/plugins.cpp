@@ -3,7 +3,6 @@
 #include <dlfcn.h>
 
 #include <filesystem>
-#include <map>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -20,20 +19,24 @@ class CollectingRegistrar final : public PluginRegistrar {
   std::vector<ControllerEntry> entries;
 };
 
-std::vector<std::string>& Loaded() {
-  static std::vector<std::string> paths;
-  return paths;
-}
-
-// What each loaded file registered, by its canonical path: a second load of it is a no-op.
-std::map<std::string, std::vector<std::string>>& NamesByFile() {
-  static std::map<std::string, std::vector<std::string>> names;
-  return names;
+// Every file loaded, in order: as named, its canonical path (a second load of the same file is
+// a no-op) and what it registered.
+struct LoadedFile {
+  std::string path, canonical;
+  std::vector<std::string> names;
+};
+std::vector<LoadedFile>& Loaded() {
+  static std::vector<LoadedFile> files;
+  return files;
 }
 
 }  // namespace
 
-const std::vector<std::string>& LoadedPlugins() { return Loaded(); }
+std::vector<std::string> LoadedPlugins() {
+  std::vector<std::string> paths;
+  for (const LoadedFile& f : Loaded()) paths.push_back(f.path);
+  return paths;
+}
 
 std::vector<std::string> LoadPlugin(const std::string& path) {
   auto refuse = [&](const std::string& why) {
@@ -43,7 +46,8 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
   const std::string name = path.find('/') == std::string::npos ? "./" + path : path;
   std::error_code ec;
   const std::string canonical = std::filesystem::weakly_canonical(name, ec).string();
-  if (const auto it = NamesByFile().find(canonical); !ec && it != NamesByFile().end()) return it->second;
+  for (const LoadedFile& f : Loaded())
+    if (!ec && f.canonical == canonical) return f.names;
   void* handle = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* e = dlerror();
@@ -80,8 +84,7 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
   } catch (const std::exception& e) {  // a refused entry, or a make_table that threw
     throw refuse(e.what());
   }
-  Loaded().push_back(path);
-  if (!ec) NamesByFile()[canonical] = names;
+  Loaded().push_back({path, ec ? std::string() : canonical, names});
   return names;
 }
 

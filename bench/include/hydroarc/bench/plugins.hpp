@@ -15,6 +15,6 @@ namespace hydroarc {
 std::vector<std::string> LoadPlugin(const std::string& path);
 
 /// The paths of the plug-ins loaded so far, in order (a replay command must name them too).
-const std::vector<std::string>& LoadedPlugins();
+std::vector<std::string> LoadedPlugins();
 
 }  // namespace hydroarc
