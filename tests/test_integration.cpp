@@ -1,12 +1,17 @@
 // The integration scheme: step-size convergence on a 10 s open-loop trace, and determinism.
 #include <cmath>
+#include <algorithm>
 #include <iostream>
+#include <map>
+#include <string>
 
 #include <gtest/gtest.h>
 
 #include "test_util.hpp"
 
+#include "hydroarc/bench/outputs.hpp"
 #include "hydroarc/bench/runner.hpp"
+#include "hydroarc/bench/study_config.hpp"
 
 namespace hydroarc {
 namespace {
@@ -207,6 +212,29 @@ TEST(Determinism, SameConfigAndSeedSameNumbersBitForBit) {
     ASSERT_EQ(a.trace[k].u_V, b.trace[k].u_V);
   }
   EXPECT_EQ(a.metrics.mu_rad, b.metrics.mu_rad);
+}
+
+TEST(OpenLoopTrace, CarriesTheSupplyPressureStateTheLinksAndTheSpool) {
+  // On the rig the supply is a state: a demand beyond the pump's 5 L/min draws ps down along
+  // the accumulator's gas law, and the trace must show that, not the set pressure. The
+  // flexible links swing apart from the joint; the spool moves at a finite rate.
+  const PlantParams rig = StudyConfig{}.plant;
+  const OpenLoopResult r = RunOpenLoop(rig, Posture::B, std::vector<double>(300, 8.0), 0.0);
+  ASSERT_FALSE(r.divergence.diverged) << r.divergence.reason;
+  std::map<std::string, std::vector<double>> col;
+  for (const OpenLoopColumn& c : OpenLoopColumns())
+    for (const OpenLoopRow& row : r.rows) col[c.name].push_back(c.get(row));
+  for (const char* name : {"ps_Pa", "q_link_rad", "q_link_dot_rad_s", "xv", "xv_dot_1_s", "ps_meas_Pa"})
+    ASSERT_EQ(col[name].size(), r.rows.size()) << name;
+  const double ps_min = *std::min_element(col["ps_Pa"].begin(), col["ps_Pa"].end());
+  EXPECT_LT(ps_min, 0.9 * rig.fluid.supply_pressure_Pa);
+  double link_apart = 0, spool_rate = 0;
+  for (std::size_t k = 0; k < r.rows.size(); ++k) {
+    link_apart = std::max(link_apart, std::abs(col["q_link_rad"][k] - col["q_rad"][k]));
+    spool_rate = std::max(spool_rate, std::abs(col["xv_dot_1_s"][k]));
+  }
+  EXPECT_GT(link_apart, 1e-5);
+  EXPECT_GT(spool_rate, 1.0);
 }
 
 }  // namespace

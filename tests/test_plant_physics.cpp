@@ -1,6 +1,7 @@
 // Physics of the emulated joint: each test states the law it checks.
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -308,13 +309,15 @@ TEST(Friction, StandstillHoldsATorqueBelowBreakaway) {
   EXPECT_GT(free.q, 0.1);  // without dry friction it slides, ~300 pre-sliding lengths
 }
 
-TEST(Cavitation, PressuresStayNonNegativeWhenAChamberIsPulled) {
+TEST(Cavitation, APulledChamberHoldsACavityAndRefillsWhenTheValveTurns) {
   // An external torque far above what the supply can hold pulls the piston out while the
   // valve connects the head side to tank: the head chamber is stretched faster than the
-  // return line can refill it and must cavitate, not go below vacuum.
+  // return line can refill it and must cavitate, not go below vacuum. When the valve turns
+  // to connect it to the supply, it must refill and hold pressure again.
   PlantParams p = Quiet();
   p.disturbance.bias_Nm = 1000.0;
   const SampledPlant plant(p, Posture::B);
+  const double floor = plant.joint().oil().EmptyChamberPressure();
   SampledState s;
   s.x = plant.joint().RestState(-0.5, 1e6);
   double p_min = 1e9;
@@ -322,8 +325,75 @@ TEST(Cavitation, PressuresStayNonNegativeWhenAChamberIsPulled) {
     plant.Step(s, -10.0);
     p_min = std::min({p_min, s.x[kP1], s.x[kP2]});
   }
-  EXPECT_GE(p_min, 0.0);
-  EXPECT_LT(p_min, 2e5);  // it did cavitate: the test exercises the limit
+  EXPECT_GT(p_min, floor);  // the exact solution never reaches the floor; nor may the step
+  EXPECT_LT(p_min, p.fluid.gas_law_pressure_Pa);  // it did cavitate: the gas branch is exercised
+  // The pull drew the piston out by ~0.5 rad (about 34 cm^3 of head-side volume) at ~5 rad/s,
+  // far faster than the tank line refills: a cavity of tens of cm^3. With the load gone and
+  // the supply connected it refills at the valve's full flow (~330 cm^3/s) before the
+  // pressure can rise: still below 1 bar after 50 ms, held again after 150 ms. (A floor that
+  // forgot the lost volume would rise at once.)
+  p.disturbance.bias_Nm = 0.0;
+  const SampledPlant released(p, Posture::B);
+  for (int k = 0; k < 50; ++k) released.Step(s, 10.0);
+  EXPECT_LT(s.x[kP1], 1e5);
+  for (int k = 0; k < 100; ++k) released.Step(s, 10.0);
+  EXPECT_GT(s.x[kP1], 10e5);
+}
+
+TEST(Oil, TheBoyleBranchMeetsTheKneeLawAndTheEmptyChamberHoldsOnlyGas) {
+  // β is continuous at p_g; below it β ∝ p² (a fixed amount of gas, V_g ∝ 1/p), so the gas
+  // fraction V_g / V = p / β(p) grows as 1/p and is 1 at the empty-chamber pressure.
+  FluidParams f;
+  const Oil oil(f);
+  const double pg = f.gas_law_pressure_Pa;
+  EXPECT_NEAR(oil.BulkModulus(pg * (1 - 1e-12)), oil.BulkModulus(pg), 1e-9 * oil.BulkModulus(pg));
+  EXPECT_NEAR(oil.BulkModulus(0.5 * pg), 0.25 * oil.BulkModulus(pg), 1e-12 * oil.BulkModulus(pg));
+  const double p_empty = oil.EmptyChamberPressure();
+  EXPECT_NEAR(p_empty / oil.BulkModulus(p_empty), 1.0, 1e-12);
+  EXPECT_GT(oil.BulkModulus(p_empty), 0.0);  // a chamber at the floor still refills
+}
+
+// The burst that froze both chambers at the default step before the Boyle branch (at 0.099 s,
+// q = 0.2077 rad, both at exactly 0 Pa for the rest of the run): Posture B, the ideal plant,
+// +8 V for 80 ms, 0 V for 20 ms, -8 V for 80 ms, then 0 V, repeated each second with the
+// sign alternating so the piston stays inside its stroke.
+std::vector<double> Bursts() {
+  std::vector<double> u(10000);
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    const std::size_t m = k % 1000;
+    const double sign = (k / 1000) % 2 == 0 ? 1.0 : -1.0;
+    u[k] = sign * (m < 80 ? 8.0 : m < 100 ? 0.0 : m < 180 ? -8.0 : 0.0);
+  }
+  return u;
+}
+
+std::vector<JointState> RunBursts(int substeps) {
+  PlantParams p = Quiet();
+  p.sampling.substeps = substeps;
+  const SampledPlant plant(p, Posture::B);
+  SampledState s;
+  s.x = plant.joint().RestState(0.0);
+  std::vector<JointState> x;
+  for (double u : Bursts()) {
+    plant.Step(s, u);
+    x.push_back(s.x);
+  }
+  return x;
+}
+
+TEST(Cavitation, BurstsThatCavitateBothChambersAgreeAtTheDefaultStepAndTwentySubSteps) {
+  const std::vector<JointState> coarse = RunBursts(1), fine = RunBursts(20);
+  double dq = 0, p_min = 1e9;
+  for (std::size_t k = 0; k < coarse.size(); ++k) {
+    ASSERT_TRUE(coarse[k].allFinite()) << "k = " << k;
+    dq = std::max(dq, std::abs(coarse[k][kQ] - fine[k][kQ]));
+    p_min = std::min({p_min, coarse[k][kP1], coarse[k][kP2]});
+  }
+  EXPECT_LT(p_min, 1e4);  // both bursts pull a chamber into the gas branch
+  // The joint moves after the spool's reversal at 0.1 s (it stayed at 0.2077 rad before).
+  EXPECT_GT(std::abs(coarse[149][kQ] - coarse[99][kQ]), 1e-2);
+  // Measured 2.8e-5 rad (20 against 40 sub-steps: 4.7e-7).
+  EXPECT_LT(dq, 1e-4);
 }
 
 TEST(EndStop, HoldsTheCylinderNearEitherEndOfItsStroke) {

@@ -188,6 +188,33 @@ template <class F> double Root(F f, double a, double b) {
 // below to be > 15% away.
 // Fails with flexibility.enabled = false: the twist is identically zero and q rings at the
 // hydraulic mode instead.
+TEST(FlexibleArm, TheStructuralDamperGivesTheModesTheDampingRatiosTheReadmeStates) {
+  // c = 2 ζ √(k J1 J2 / (J1 + J2)) is ζ of the links' free-free mode (the two inertias on the
+  // spring alone). With the joint side held by the rest stiffness kg, the two modes share it:
+  // the eigenvalues of the linear two-mass system with this damper alone give the first mode
+  // 2.2% (A) and 1.5% (B) of critical, the second 0.5% and 0.7% (plant/README.md).
+  const PlantParams rig;  // the defaults are the rig
+  struct Expect { Posture posture; double first, second; };
+  for (const Expect& x : {Expect{Posture::A, 0.022, 0.0048}, Expect{Posture::B, 0.0153, 0.0073}}) {
+    const HydraulicJoint j(rig, x.posture);
+    const PostureLoad& l = j.load();
+    const double kg = j.RestStiffness(0.0), k = l.torsion_Nm_rad, c = l.torsion_damping_Nms_rad;
+    const double J1 = l.turret_inertia_kgm2, J2 = l.link_inertia_kgm2;
+    Eigen::Matrix4d a = Eigen::Matrix4d::Zero();  // x = [q1, q2, q̇1, q̇2]
+    a(0, 2) = a(1, 3) = 1;
+    a(2, 0) = -(kg + k) / J1, a(2, 1) = k / J1, a(2, 2) = -c / J1, a(2, 3) = c / J1;
+    a(3, 0) = k / J2, a(3, 1) = -k / J2, a(3, 2) = c / J2, a(3, 3) = -c / J2;
+    std::vector<std::complex<double>> modes;
+    for (const std::complex<double>& e : Eigen::EigenSolver<Eigen::Matrix4d>(a).eigenvalues())
+      if (e.imag() > 0) modes.push_back(e);
+    ASSERT_EQ(modes.size(), 2u);
+    std::sort(modes.begin(), modes.end(), [](auto u, auto v) { return std::abs(u) < std::abs(v); });
+    EXPECT_NEAR(-modes[0].real() / std::abs(modes[0]), x.first, 5e-4);
+    EXPECT_NEAR(-modes[1].real() / std::abs(modes[1]), x.second, 5e-4);
+    EXPECT_NEAR(std::abs(modes[0]) / (2 * std::numbers::pi), j.ModesAtRest(0.0).first_Hz, 0.01);
+  }
+}
+
 TEST(FlexibleArm, ATorquePulseRingsAtTheFirstModeInBothPostures) {
   for (Posture posture : {Posture::A, Posture::B}) {
     SCOPED_TRACE(std::string("posture ") + PostureName(posture));

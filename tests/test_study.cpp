@@ -109,8 +109,11 @@ TEST(IdentifiedSeed, HoldsArcUnderAConstantLoadAsWellAsThePapersSeed) {
 
 TEST(Divergence, IsAReportedResultNotACrash) {
   StudyConfig c;
-  c.plant = IdealPlant();  // (on the rig the spool's slew limit bounds this loop to a limit cycle)
-  c.controllers.Get<PidParams>("pid").kp_V_rad = 5000;  // far beyond the hydraulic mode: the loop goes unstable
+  c.plant = IdealPlant();
+  // A load far beyond what the supply can hold (ps A1 x' ~ 690 N m) crushes the rod side.
+  // (A PID at Kp = 5000 V/rad once "diverged" here, but only because a cavitated chamber
+  // froze at 0 Pa; with the cavity refilling it is a bang-bang limit cycle, M = 3e-2 rad.)
+  c.plant.disturbance.bias_Nm = 2000;
   const RunResult r = RunClosedLoop(c, 4, "pid", false);
   EXPECT_TRUE(r.divergence.diverged);
   EXPECT_FALSE(r.divergence.reason.empty());

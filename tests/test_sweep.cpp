@@ -174,7 +174,7 @@ TEST(Sweep, AWorstPlantThatDivergedSaysWhy) {
   StudyConfig base;
   base.identification.duration_s = 12;
   base.trajectories.sine.periods = 2;
-  base.controllers.Get<PidParams>("pid").kp_V_rad = 5000;  // far beyond the hydraulic mode: PID diverges
+  base.plant.disturbance.bias_Nm = 2000;  // far beyond what the supply holds: every run diverges
   const std::string ranges =
       "[plant.valve.natural_frequency_Hz]\ndistribution = \"uniform\"\nmin = 60.0\nmax = 100.0\nsource = \"test\"\n";
   RunSweep(MakeSweepSpec(base, ranges, "r.toml", 3, 2), {2, {}, false}, root);

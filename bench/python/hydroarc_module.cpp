@@ -16,6 +16,7 @@
 
 #include "hydroarc/bench/config_io.hpp"
 #include "hydroarc/bench/identify.hpp"
+#include "hydroarc/bench/outputs.hpp"
 #include "hydroarc/bench/plugins.hpp"
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/study_config.hpp"
@@ -251,16 +252,7 @@ PYBIND11_MODULE(hydroarc, m) {
             r = RunOpenLoop(plant, pose, u, q0);
           }
           py::dict d;
-          d["t_s"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.t; });
-          d["u_V"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.u_V; });
-          d["q_rad"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.x[kQ]; });
-          d["qdot_rad_s"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.x[kQdot]; });
-          d["p1_Pa"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.x[kP1]; });
-          d["p2_Pa"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.x[kP2]; });
-          d["xv"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.x[kXv]; });
-          d["q_meas_rad"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.y.q_rad; });
-          d["p1_meas_Pa"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.y.p1_Pa; });
-          d["p2_meas_Pa"] = Column<OpenLoopRow>(r.rows, [](const OpenLoopRow& x) { return x.y.p2_Pa; });
+          for (const OpenLoopColumn& c : OpenLoopColumns()) d[c.name] = Column<OpenLoopRow>(r.rows, c.get);
           d["diverged"] = r.divergence.diverged;
           d["reason"] = r.divergence.reason;
           return d;

@@ -226,7 +226,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
     if (simulate->parsed()) {
       const auto volts = ReadVoltageCsv(input, cfg.plant.sampling.period_s);
       const OpenLoopResult r = RunOpenLoop(cfg.plant, ParsePosture(posture), volts, q0);
-      WriteOpenLoopCsv(out, r, cfg.plant.fluid.supply_pressure_Pa);
+      WriteOpenLoopCsv(out, r);
       fmt::print("wrote {} samples to {}\n", r.rows.size(), out);
       if (r.divergence.diverged) {
         fmt::print(stderr, "hydroarc: simulation stopped at {:.3f} s: {}\n", r.divergence.time_s, r.divergence.reason);

@@ -60,14 +60,41 @@ std::string ControllersCsv(const std::vector<std::string>& names) {
   return csv;
 }
 
-void WriteOpenLoopCsv(const std::filesystem::path& path, const OpenLoopResult& r, double ps_Pa) {
-  WriteFileAtomically(path, [&](std::ostream& os) {
-    os << "t_s,u_V,q_rad,qdot_rad_s,p1_Pa,p2_Pa,ps_Pa,xv,q_meas_rad,p1_meas_Pa,p2_meas_Pa,ps_meas_Pa\n";
-    for (const OpenLoopRow& row : r.rows)
-      fmt::print(os, "{:.4f},{:.6g},{:.9g},{:.7g},{:.7g},{:.7g},{:.7g},{:.6g},{:.9g},{:.7g},{:.7g},{:.7g}\n", row.t,
-                 row.u_V, row.x[kQ], row.x[kQdot], row.x[kP1], row.x[kP2], ps_Pa, row.x[kXv], row.y.q_rad, row.y.p1_Pa,
-                 row.y.p2_Pa, row.y.ps_Pa);
-  });
+std::span<const OpenLoopColumn> OpenLoopColumns() {
+  using R = OpenLoopRow;
+  static constexpr OpenLoopColumn kColumns[] = {
+      {"t_s", "{:.4f}", [](const R& r) { return r.t; }},
+      {"u_V", "{:.6g}", [](const R& r) { return r.u_V; }},
+      {"q_rad", "{:.9g}", [](const R& r) { return r.x[kQ]; }},
+      {"qdot_rad_s", "{:.7g}", [](const R& r) { return r.x[kQdot]; }},
+      {"q_link_rad", "{:.9g}", [](const R& r) { return r.x[kQLink]; }},
+      {"q_link_dot_rad_s", "{:.7g}", [](const R& r) { return r.x[kQLinkDot]; }},
+      {"p1_Pa", "{:.7g}", [](const R& r) { return r.x[kP1]; }},
+      {"p2_Pa", "{:.7g}", [](const R& r) { return r.x[kP2]; }},
+      {"ps_Pa", "{:.7g}", [](const R& r) { return r.x[kPs]; }},  // the state (constant without the supply)
+      {"xv", "{:.6g}", [](const R& r) { return r.x[kXv]; }},
+      {"xv_dot_1_s", "{:.6g}", [](const R& r) { return r.x[kXvDot]; }},
+      {"q_meas_rad", "{:.9g}", [](const R& r) { return r.y.q_rad; }},
+      {"p1_meas_Pa", "{:.7g}", [](const R& r) { return r.y.p1_Pa; }},
+      {"p2_meas_Pa", "{:.7g}", [](const R& r) { return r.y.p2_Pa; }},
+      {"ps_meas_Pa", "{:.7g}", [](const R& r) { return r.y.ps_Pa; }},
+  };
+  return kColumns;
+}
+
+void WriteOpenLoopCsv(const std::filesystem::path& path, const OpenLoopResult& r) {
+  const std::span<const OpenLoopColumn> columns = OpenLoopColumns();
+  std::string buf;
+  for (const OpenLoopColumn& c : columns) buf += fmt::format("{}{}", buf.empty() ? "" : ",", c.name);
+  buf += '\n';
+  for (const OpenLoopRow& row : r.rows) {
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      if (i) buf += ',';
+      fmt::format_to(std::back_inserter(buf), fmt::runtime(columns[i].format), columns[i].get(row));
+    }
+    buf += '\n';
+  }
+  WriteFileAtomically(path, [&](std::ostream& os) { os << buf; });
 }
 
 }  // namespace hydroarc

@@ -13,6 +13,12 @@ namespace {
 // says that change was beyond this limit, the interval is integrated again with more steps.
 constexpr double kRedoLimit = 2.5;  // λh, at most the parameter range of stiff_step_limit
 constexpr double kDampingStepFactor = 4.0 / 3.0, kDampingStepMax = 2.5;
+// A chamber's compliance near cavitation: |Δ ln β| in a step is its λh. The bound is for
+// accuracy, not stability: a cavity's refill (ṗ ∝ p² in the gas branch) turns a relative
+// error of p into a shift of the instant it closes, and the joint's swing after it. Redo an
+// interval whose worst step is beyond kCavitationRedo with the steps that bring it to
+// kCavitationTarget (measured: plant/README.md, Cavitation).
+constexpr double kCavitationRedo = 0.5, kCavitationTarget = 0.25;
 }  // namespace
 
 SampledPlant::SampledPlant(const PlantParams& params, Posture posture)
@@ -135,56 +141,80 @@ JointState SampledPlant::Interpolate(const JointState& x0, double h, const Stage
 }
 
 namespace {
-// Cavitation: β(p) -> 0 as p -> 0 keeps the exact solution non-negative; a finite step (or
-// the interpolant) can still undershoot by a hair, which is cut here rather than carried on.
-void ClampPressures(JointState& x) {
-  x[kP1] = std::max(x[kP1], 0.0);
-  x[kP2] = std::max(x[kP2], 0.0);
+// A finite step (or the interpolant) that undershoots is cut at the pressure where the gas
+// fills the chamber (the exact solution stays above it: see Oil), the supply at 0 Pa.
+void ClampPressures(JointState& x, double chamber_floor) {
+  x[kP1] = std::max(x[kP1], chamber_floor);
+  x[kP2] = std::max(x[kP2], chamber_floor);
   x[kPs] = std::max(x[kPs], 0.0);
 }
 }  // namespace
 
-double SampledPlant::Integrate(double t, double length, int n, double u, JointState& x, double sample_at,
-                               JointState* sample) const {
-  const double h = length / n;
+double SampledPlant::CavitationRate(double p_start, double p_end) const {
+  // A chamber's self-coupling through its compliance is ∂ṗ/∂p ⊃ β'(p) Q_net / V = d(ln β)/dt,
+  // so |Δ ln β| over a step is its λh. Above WatchedBelow it is small for any pressure change
+  // a step can make, and not computed.
+  const Oil& oil = joint_.oil();
+  if (std::min(p_start, p_end) >= oil.WatchedBelow()) return 0.0;
+  const double b0 = oil.BulkModulus(p_start), b1 = oil.BulkModulus(p_end);
+  if (!(b0 > 0) || !(b1 > 0) || p_end <= oil.EmptyChamberPressure()) return kUnresolved;
+  return std::abs(std::log(b1 / b0));
+}
+
+SampledPlant::Pass SampledPlant::Integrate(double t, double length, int n, double u, JointState& x,
+                                           double sample_at, JointState* sample) const {
+  const double h = length / n, floor = joint_.oil().EmptyChamberPressure();
   Stages k;
-  double first_relaxation = 0;
+  Pass pass;
   for (int i = 0; i < n; ++i) {
     const double start = i * h, end = i + 1 == n ? length : (i + 1) * h;
     const JointState x0 = x;
     Rk4(t + start, h, u, x, k);
-    if (i == 0) first_relaxation = k.bristle_relaxation;
-    ClampPressures(x);
+    if (i == 0) pass.first_relaxation = k.bristle_relaxation;
+    pass.cavitation = std::max({pass.cavitation, CavitationRate(x0[kP1], x[kP1]), CavitationRate(x0[kP2], x[kP2])});
+    ClampPressures(x, floor);
     if (sample && sample_at > start && sample_at <= end) {
       if (sample_at == end) {
         *sample = x;
       } else {
         *sample = Interpolate(x0, h, k, (sample_at - start) / h);
-        ClampPressures(*sample);
+        ClampPressures(*sample, floor);
       }
       sample = nullptr;
     }
   }
-  return first_relaxation;
+  return pass;
 }
 
 int SampledPlant::IntegrateChecked(double t, double length, double u, JointState& x, double sample_at,
                                     JointState* sample) const {
   const JointState x0 = x;
-  const int n = SubSteps(length, x0, u);
-  const double a_start = Integrate(t, length, n, u, x, sample_at, sample);
-  // Each of n steps sees about 1/n of the interval's change of a, over length/n: λh ≈
-  // |Δa| length / n². Beyond the limit, redo with enough steps to bring it to stiff_step_limit.
-  const double change = std::abs(joint_.BristleRelaxation(x) - a_start) * length;
+  int n = SubSteps(length, x0, u);
   const int n_max = std::max(1, static_cast<int>(std::ceil(max_substeps_ * length / period_ - 1e-9)));
-  if (n < n_max && change > kRedoLimit * n * n) {
-    const int n_needed = static_cast<int>(std::ceil(std::sqrt(change / stiff_step_limit_)));
+  Pass pass = Integrate(t, length, n, u, x, sample_at, sample);
+  int steps = n;
+  // Each of n steps sees about 1/n of the interval's change of a, over length/n: λh ≈
+  // |Δa| length / n². Beyond the limit, redo once with enough steps to bring it to
+  // stiff_step_limit. A chamber's |Δ ln β| in a step is its λh itself: beyond the limit, redo
+  // with the steps that bring it to stiff_step_limit, again until it holds (a step that left
+  // the pressure unresolved, four times as many).
+  const double change = std::abs(joint_.BristleRelaxation(x) - pass.first_relaxation) * length;
+  int wanted = 0;
+  if (change > kRedoLimit * n * n)
+    wanted = std::max(n + 1, static_cast<int>(std::ceil(std::sqrt(change / stiff_step_limit_))));
+  for (;;) {
+    if (pass.cavitation > kCavitationRedo) {
+      const double by_rate = pass.cavitation == kUnresolved ? 4.0 * n : std::ceil(n * pass.cavitation / kCavitationTarget);
+      wanted = std::max({wanted, n + 1, static_cast<int>(std::min(by_rate, static_cast<double>(n_max)))});
+    }
+    if (wanted == 0 || n >= n_max) break;
+    n = std::min(wanted, n_max);
+    wanted = 0;
     x = x0;
-    const int redo = std::min(std::max(n + 1, n_needed), n_max);
-    Integrate(t, length, redo, u, x, sample_at, sample);
-    return n + redo;
+    pass = Integrate(t, length, n, u, x, sample_at, sample);
+    steps += n;
   }
-  return n;
+  return steps;
 }
 
 void SampledPlant::Step(SampledState& s, double u_volts) const {

@@ -155,6 +155,15 @@ def test_open_loop_into_numpy():
     assert down["q_rad"][-1] < down["q_rad"][0]
 
 
+def test_open_loop_has_the_states_of_the_csv():
+    config = hydroarc.Config()  # the rig: ps is a state, the links are flexible
+    r = hydroarc.simulate(config, np.full(300, 8.0), posture="B")
+    for name in ("ps_Pa", "q_link_rad", "q_link_dot_rad_s", "xv", "xv_dot_1_s", "ps_meas_Pa"):
+        assert r[name].shape == (300,), name
+    assert r["ps_Pa"].min() < 0.9 * r["ps_Pa"][0]  # a demand beyond the pump draws ps down
+    assert np.max(np.abs(r["q_link_rad"] - r["q_rad"])) > 1e-5
+
+
 def test_study_and_traces():
     config = hydroarc.Config()
     runs = hydroarc.study(config, ["arc", "pid"], threads=2)

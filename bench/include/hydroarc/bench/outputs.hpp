@@ -2,6 +2,7 @@
 // The CSV files a run or a study writes (the inputs of reports/).
 
 #include <filesystem>
+#include <span>
 #include <vector>
 
 #include "hydroarc/bench/runner.hpp"
@@ -21,7 +22,18 @@ std::string ControllersCsv(const std::vector<std::string>& names);
 /// `threads` workers, 0: all cores), metrics.csv and controllers.csv, in `dir`.
 void WriteStudyCsv(const std::filesystem::path& dir, const std::vector<RunResult>& runs, unsigned threads = 0);
 
-/// t_s,u_V,q_rad,qdot_rad_s,p1_Pa,p2_Pa,ps_Pa,xv and the measured q_meas_rad,p1_meas_Pa,...
-void WriteOpenLoopCsv(const std::filesystem::path& path, const OpenLoopResult& r, double ps_Pa);
+/// One column of an open-loop trace: its name (with its unit), the printf-style precision
+/// it is written with, and the value it takes from a row. The one list of what `hydroarc
+/// simulate` writes and Python's simulate() returns.
+struct OpenLoopColumn {
+  const char* name;
+  const char* format;  ///< fmt spec, e.g. "{:.7g}"
+  double (*get)(const OpenLoopRow&);
+};
+std::span<const OpenLoopColumn> OpenLoopColumns();
+
+/// The plant's states (q, q̇, the links' angle and rate, p1, p2, ps, the spool and its rate)
+/// and the sensors' readings, one row per sample: the columns of OpenLoopColumns().
+void WriteOpenLoopCsv(const std::filesystem::path& path, const OpenLoopResult& r);
 
 }  // namespace hydroarc

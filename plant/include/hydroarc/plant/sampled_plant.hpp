@@ -75,13 +75,24 @@ class SampledPlant {
   int SubSteps(double length, const JointState& x, double u) const;
 
  private:
+  /// What one pass over an interval saw: the bristles' relaxation rate (1/s) at the start,
+  /// as the first step took it, and the largest λh of a chamber's compliance in a step
+  /// (kUnresolved where a step left a pressure at the floor).
+  struct Pass {
+    double first_relaxation = 0;
+    double cavitation = 0;
+  };
+  static constexpr double kUnresolved = 1e300;
+  /// λh of a chamber's compliance over a step that took its pressure from p_start to p_end
+  /// (Pa): |Δ ln β|; 0 where both are far above cavitation.
+  double CavitationRate(double p_start, double p_end) const;
   /// Integrate `length` seconds from t with u held, in n equal RK4 steps. If 0 < sample_at
-  /// ≤ length, `sample` receives the state sample_at seconds in. Returns the bristles'
-  /// relaxation rate (1/s) at the start, as the first step took it.
-  double Integrate(double t, double length, int n, double u, JointState& x, double sample_at,
+  /// ≤ length, `sample` receives the state sample_at seconds in.
+  Pass Integrate(double t, double length, int n, double u, JointState& x, double sample_at,
                  JointState* sample) const;
-  /// The same with n chosen by SubSteps, checked against the end state's bound. Returns the
-  /// steps taken.
+  /// The same with n chosen by SubSteps, redone with more steps where the pass shows a
+  /// stiffness beyond the bound (the bristles' change of rate, a chamber's cavitation).
+  /// Returns the steps taken.
   int IntegrateChecked(double t, double length, double u, JointState& x, double sample_at,
                         JointState* sample) const;
 

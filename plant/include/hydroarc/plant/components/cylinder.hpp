@@ -71,13 +71,18 @@ struct LineParams {
   }
 };
 
-/// Oil and the supply's set point. The effective bulk modulus falls smoothly to zero towards
-/// zero absolute pressure, beta(p) = beta0 (1 - exp(-p / p_knee)): released air makes the oil
+/// Oil and the supply's set point. The effective bulk modulus falls smoothly towards zero
+/// absolute pressure, beta(p) = beta0 (1 - exp(-p / p_knee)): released air makes the oil
 /// soft, so a chamber cannot be pumped below vacuum (cavitation is modelled, not integrated
-/// through).
+/// through). Below p_g the released air is all that is compliant and it follows Boyle's law:
+/// a fixed amount of gas, its volume V_g ∝ 1/p, so beta(p) = beta(p_g) (p / p_g)^2. A pulled
+/// chamber then holds a gas cavity of the volume it lost (at a pressure that falls as 1/lost
+/// volume, never to zero) and refills when the flow turns; the knee law alone kept the
+/// cavity in ln p, and a step that reached 0 Pa froze the chamber there (beta(0) = 0).
 struct FluidParams {
   double bulk_modulus_Pa = 1.4e9;
   double cavitation_knee_Pa = 2e5;
+  double gas_law_pressure_Pa = 1e4;
   double supply_pressure_Pa = 10.0e6;
   double tank_pressure_Pa = 0.3e6;
 
@@ -86,6 +91,8 @@ struct FluidParams {
       "chosen: mineral oil 1.6-1.8 GPa softened by hoses; the controller assumes 1.5 GPa (paper)", 1e8, 3e9});
     v("cavitation_knee_Pa", cavitation_knee_Pa, {"Pa", "pressure scale of the air-release softening",
       "chosen: beta within 1% of beta0 above 1 MPa", 1e3, 5e6});
+    v("gas_law_pressure_Pa", gas_law_pressure_Pa, {"Pa", "below it the released air alone is compliant, beta = beta(p_g) (p/p_g)^2 (Boyle, isothermal): a cavity that refills",
+      "chosen: 0.1 bar abs, far below any pressure of the studies (>= 25 bar), the gas-dominated limit of the oil-air law 1/B_e = alpha/(n p) + (1 - alpha)/B with alpha ~ 1/p (Rabie, Fluid Power Engineering, 2009, eq. 2.57)", 1, 1e5});
     v("supply_pressure_Pa", supply_pressure_Pa, {"Pa", "supply pressure ps (absolute): constant, or with [plant.supply] the pressure the power unit settles at with no demand",
       "chosen: 100 bar, a small power unit", 1e6, 4e7});
     v("tank_pressure_Pa", tank_pressure_Pa, {"Pa", "return pressure pr (absolute)",
@@ -96,14 +103,32 @@ struct FluidParams {
 /// The oil's effective bulk modulus, Pa, at absolute pressure p (Pa).
 class Oil {
  public:
-  explicit Oil(const FluidParams& f) : beta0_(f.bulk_modulus_Pa), inv_knee_(1.0 / f.cavitation_knee_Pa) {}
-  double BulkModulus(double p) const { return Saturated(p) ? beta0_ : beta0_ * (1.0 - std::exp(-std::max(p, 0.0) * inv_knee_)); }
+  explicit Oil(const FluidParams& f)
+      : beta0_(f.bulk_modulus_Pa),
+        inv_knee_(1.0 / f.cavitation_knee_Pa),
+        p_gas_(f.gas_law_pressure_Pa),
+        beta_gas_(KneeLaw(f.gas_law_pressure_Pa)),
+        watched_below_(8.0 * f.cavitation_knee_Pa) {}
+  double BulkModulus(double p) const {
+    if (Saturated(p)) return beta0_;
+    if (p >= p_gas_) return KneeLaw(p);
+    const double r = std::max(p, 0.0) / p_gas_;
+    return beta_gas_ * r * r;
+  }
   /// Past 38 knees exp(-x) < 2^-54 and 1 - exp(-x) rounds to 1: β(p) is β0 to the last bit.
   bool Saturated(double p) const { return std::max(p, 0.0) * inv_knee_ > 38.0; }
   double beta0() const { return beta0_; }
+  /// The lowest pressure a chamber can hold, Pa: there the gas of the Boyle branch fills it
+  /// whole (V_g / V = p / β(p) = 1 at p = p_g² / β(p_g)). A step that undershoots is cut here.
+  double EmptyChamberPressure() const { return p_gas_ * p_gas_ / beta_gas_; }
+  /// Below this pressure (8 knees, Pa) the step control watches the change of ln β within a
+  /// step; above it |Δ ln β| ≤ |Δp| β'/β < |Δp| / (p_knee (e^8 − 1)) = |Δp| / 6e8 Pa at the
+  /// default knee, below 0.2 for any change a step can make.
+  double WatchedBelow() const { return watched_below_; }
 
  private:
-  double beta0_, inv_knee_;
+  double KneeLaw(double p) const { return beta0_ * (1.0 - std::exp(-p * inv_knee_)); }
+  double beta0_, inv_knee_, p_gas_, beta_gas_, watched_below_;
 };
 
 /// End-stop contact force on the piston, N, at travel x (m) and rate ẋ (m/s); zero inside

@@ -117,8 +117,8 @@ struct PostureLoad {
   double tilting_moment_Nm = 0;  ///< g S, carried by the swing bearing
   double coulomb_Nm = 0;         ///< Coulomb friction torque F_c (seals + loaded bearing)
   double reach_m = 0;            ///< R: horizontal radius of the tool
-  double torsion_Nm_rad = 0;     ///< k: the links on the foot, 1 / (1/k_foot + R/(3 EI))
-  double torsion_damping_Nms_rad = 0;  ///< c = 2 ζ √(k J1 J2 / J)
+  double torsion_Nm_rad = 0;     ///< k = 1 / (1/k_foot + ∫|tip − p(s)|² ds / (EI R²)): foot and links in series (plant/README.md)
+  double torsion_damping_Nms_rad = 0;  ///< c = 2 ζ √(k J1 J2 / (J1 + J2)): ζ of the free-free mode, not of the grounded first mode
 };
 
 PostureLoad ComputePostureLoad(const LinkParams& links, const PostureParams& posture,
