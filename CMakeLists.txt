@@ -55,6 +55,7 @@ find_package(GTest REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Pagmo REQUIRED)   # CMA-ES for the population tuning (libpagmo-dev)
 
 # hydroarc/version.hpp: the version and a digest of every public header, the compiler and the
 # instruction set, so that a plug-in built against other headers is refused
@@ -120,6 +121,7 @@ find_dependency(Ceres)
 find_dependency(fmt)
 find_dependency(tomlplusplus)
 find_dependency(Threads)
+find_dependency(Pagmo)
 include(${CMAKE_CURRENT_LIST_DIR}/hydroarcTargets.cmake)
 check_required_components(hydroarc)
 ]=] @ONLY)

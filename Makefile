@@ -5,7 +5,8 @@ BUILD      ?= build
 JOBS       ?= $(shell nproc)
 DEB_PKGS   := cmake g++ make libeigen3-dev libceres-dev libfmt-dev libgtest-dev \
               libbenchmark-dev libcli11-dev libtomlplusplus-dev gnuplot-nox \
-              libopenmpi-dev openmpi-bin pybind11-dev python3-dev python3-numpy python3-pytest
+              libopenmpi-dev openmpi-bin pybind11-dev python3-dev python3-numpy python3-pytest \
+              libpagmo-dev
 SUDO       := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps configure build test reproduce bench sanitize clean

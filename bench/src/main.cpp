@@ -16,6 +16,7 @@
 #include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/outputs.hpp"
+#include "hydroarc/bench/population_tuning.hpp"
 #include "hydroarc/bench/reproduce.hpp"
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/study_config.hpp"
@@ -136,6 +137,27 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   tune->add_option("--identified", identified, "θ̂(0) overlay (default: identify first, as the study does)")
       ->check(CLI::ExistingFile);
   tune->add_flag("--no-identify", no_identify, "use the config's θ̂(0) as it is");
+  PopulationTuningSpec population;
+  std::string tune_out;
+  bool tune_quiet = false;
+  auto* tune_population =
+      tune->add_option("--population", population.population,
+                       "tune over N training plants drawn from the ranges (plants 0..N-1 of --seed, as hydroarc sweep "
+                       "draws them) with a robust objective; without it, the grid on the nominal plant")
+          ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
+  tune->add_option("--seed", population.seed, "the training plants' seed")->needs(tune_population);
+  tune->add_option("--method", population.method, "cmaes (pagmo2's CMA-ES) or grid (every point of the grid)")
+      ->check(CLI::IsMember({"cmaes", "grid"}))
+      ->needs(tune_population);
+  tune->add_option("--budget", population.budget,
+                   fmt::format("objective evaluations for cmaes, in whole generations (default {})", kDefaultBudget))
+      ->needs(tune_population);
+  tune->add_option("--ranges", population.ranges_path, "the ranges file (default: the shipped sweep_ranges.toml)")
+      ->check(CLI::ExistingFile)
+      ->needs(tune_population);
+  tune->add_option("--out", tune_out, "write gains.toml, search.csv, plants.csv and convergence.png/.svg here")
+      ->needs(tune_population);
+  tune->add_flag("--quiet", tune_quiet, "no progress lines")->needs(tune_population);
 
   auto* reproduce = app.add_subcommand("reproduce", "the whole study: identify, both studies, report, claims");
   std::string reproduce_out = "results";
@@ -257,6 +279,26 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
       PrintMetricsRow(r);
       if (!out.empty()) WriteTraceCsv(out, r);
       return r.divergence.diverged ? 3 : 0;
+    }
+    if (tune->parsed() && tune_population->count() > 0) {
+      population.controller = tune_controller;
+      CheckPopulationTuning(cfg, population);  // before any second is spent
+      seed();
+      const PopulationTuningResult t = TuneOverPopulation(cfg, population, threads, !tune_quiet);
+      std::string best;
+      for (std::size_t i = 0; i < t.keys.size(); ++i)
+        best += fmt::format("{}{} = {:.5g}", i ? ", " : "", t.keys[i], t.best.gains[i]);
+      fmt::print("best {} ([controllers.{}]) of {} evaluations over {} training plants: {}\n"
+                 "robust cost {:.5g} rad (CVaR 0.9 {:.5g}, median plant {:.5g}, {} failing), nominal plant {:.5g} rad\n",
+                 t.spec.controller, t.table, t.log.size(), t.plants.size(), best, t.best.robust_cost, t.best.tail_cost,
+                 t.best.median_cost, t.best.failures, t.best.nominal_cost);
+      if (!tune_out.empty()) {
+        std::string command = "hydroarc";
+        for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+        WritePopulationTuning(t, tune_out, command);
+        fmt::print("wrote {}/gains.toml, search.csv, plants.csv, convergence.png\n", tune_out);
+      }
+      return 0;
     }
     if (tune->parsed()) {
       TunableController(tune_controller);  // before the identification's seconds

@@ -12,18 +12,28 @@
 
 namespace hydroarc {
 
-namespace {
-
-// Sets the candidate's gains by their keys, through the same finder as the config's overrides.
-void SetGains(StudyConfig& c, const TuningResult& r, const std::vector<double>& gains) {
-  for (std::size_t i = 0; i < r.keys.size(); ++i) {
-    FieldFinder finder("controllers." + r.table + "." + r.keys[i]);
+void SetTuningGains(StudyConfig& c, const std::string& table, const std::vector<std::string>& keys,
+                    const std::vector<double>& gains) {
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    FieldFinder finder("controllers." + table + "." + keys[i]);
     c.visit(finder);
-    if (!finder.number()) throw std::logic_error("tuning key " + r.keys[i] + " is not a real number");
+    if (!finder.number()) throw std::logic_error("tuning key " + keys[i] + " is not a real number");
     *finder.number() = gains[i];
   }
 }
 
+double TuningGain(const StudyConfig& config, const std::string& table, const std::string& key) {
+  StudyConfig c = config;  // FieldFinder visits a mutable config
+  FieldFinder finder("controllers." + table + "." + key);
+  c.visit(finder);
+  if (!finder.number()) throw std::logic_error("tuning key " + key + " is not a real number");
+  return *finder.number();
+}
+
+namespace {
+void SetGains(StudyConfig& c, const TuningResult& r, const std::vector<double>& gains) {
+  SetTuningGains(c, r.table, r.keys, gains);
+}
 }  // namespace
 
 const ControllerEntry& TunableController(const std::string& controller) {
@@ -38,24 +48,30 @@ const ControllerEntry& TunableController(const std::string& controller) {
   return *entry;
 }
 
+std::vector<std::vector<double>> GridPoints(const ControllerEntry& entry) {
+  // An odometer over the axes, first axis outermost.
+  std::vector<std::vector<double>> points;
+  std::vector<std::size_t> at(entry.tuning.size(), 0);
+  for (bool more = !at.empty(); more;) {
+    std::vector<double> gains;
+    for (std::size_t i = 0; i < at.size(); ++i) gains.push_back(entry.tuning[i].values[at[i]]);
+    points.push_back(std::move(gains));
+    more = false;
+    for (std::size_t i = at.size(); i-- > 0;) {
+      if (++at[i] < entry.tuning[i].values.size()) { more = true; break; }
+      at[i] = 0;
+    }
+  }
+  return points;
+}
+
 TuningResult TuneController(const StudyConfig& config, const std::string& controller, unsigned threads) {
   const ControllerEntry* entry = &TunableController(controller);
   TuningResult r;
   r.controller = controller;
   r.table = entry->table;
   for (const auto& axis : entry->tuning) r.keys.push_back(axis.key);
-  // The grid's points, first axis outermost (an odometer over the axes).
-  std::vector<std::size_t> at(entry->tuning.size(), 0);
-  for (bool more = true; more;) {
-    TuningCandidate cand;
-    for (std::size_t i = 0; i < at.size(); ++i) cand.gains.push_back(entry->tuning[i].values[at[i]]);
-    r.candidates.push_back(std::move(cand));
-    more = false;
-    for (std::size_t i = at.size(); i-- > 0;) {
-      if (++at[i] < entry->tuning[i].values.size()) { more = true; break; }
-      at[i] = 0;
-    }
-  }
+  for (std::vector<double>& gains : GridPoints(*entry)) r.candidates.push_back({std::move(gains)});
 
   ParallelFor(r.candidates.size(), threads, [&](std::size_t j) {
       TuningCandidate& cand = r.candidates[j];

@@ -39,9 +39,18 @@ struct TuningResult {
 /// the tunable ones, otherwise.
 const ControllerEntry& TunableController(const std::string& controller);
 
+/// The points of the entry's grid, first axis outermost.
+std::vector<std::vector<double>> GridPoints(const ControllerEntry& entry);
+
 /// Every candidate of the controller's grid; throws std::invalid_argument for an unknown
 /// controller or one that declares no grid.
 TuningResult TuneController(const StudyConfig& config, const std::string& controller, unsigned threads = 0);
+
+/// Sets [controllers.TABLE].KEY = gain for each key, through the config's own field finder.
+void SetTuningGains(StudyConfig& config, const std::string& table, const std::vector<std::string>& keys,
+                    const std::vector<double>& gains);
+/// The config's value of [controllers.TABLE].KEY.
+double TuningGain(const StudyConfig& config, const std::string& table, const std::string& key);
 
 /// Writes the best gains of `r` into `config`.
 void ApplyTuning(const TuningResult& r, StudyConfig& config);

@@ -1,0 +1,95 @@
+#pragma once
+// `hydroarc tune --population N`: one family's gains tuned over N training plants drawn from a
+// ranges file, with one robust objective and one optimiser for every family.
+//
+// - The training plants are the sweep's: plant k of seed S is `hydroarc sweep --seed S`'s
+//   plant k, identified once (its θ̂(0) seed cached) and with its own sensor-noise seed, so
+//   every candidate meets the same plants and the same noise (common random numbers): two
+//   candidates differ only by their gains.
+// - Per-plant cost: Σ over Sets 1-4 of (μ + σ + M), rad (today's one-plant cost); a plant on
+//   which a run diverges costs kDivergedCost. The plant *fails* if a run diverges or its M
+//   exceeds the paper's 5e-3 rad in any set.
+// - Robust cost: CVaR 0.9 of the per-plant costs (the mean of the worst ⌈N/10⌉ plants) plus
+//   kFailurePenalty × (failing plants / N). The CVaR looks at the tail the paper's bound is
+//   about, not at the median plant; the penalty keeps counting failures beyond the tail.
+//   (controllers/README.md, "Tuning over a population", says why.)
+// - Optimiser: pagmo2's CMA-ES (Hansen 2006), seeded, over the unit cube of the registry's
+//   tuning axes, each axis mapped to [min, max] of its grid (logarithmically where min > 0,
+//   linearly where the grid holds 0); started from the config's gains. Or the grid itself.
+//   The budget counts objective evaluations (one = every training plant on Sets 1-4).
+// - Each candidate's plants run in parallel (threads); the result does not depend on them.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "hydroarc/bench/study_config.hpp"
+
+namespace hydroarc {
+
+inline constexpr double kPaperBound_rad = 5e-3;
+inline constexpr double kDivergedCost_rad = 1.0;     ///< a per-plant cost beyond any run's Σ(μ + σ + M)
+inline constexpr double kFailurePenalty_rad = 0.2;   ///< robust cost per unit failure rate
+inline constexpr double kTailFraction = 0.1;         ///< CVaR 0.9: the worst 10% of the plants
+
+struct PopulationTuningSpec {
+  std::string controller;
+  std::size_t population = 32;  ///< N training plants, plants 0..N-1 of `seed`
+  std::uint64_t seed = 101;     ///< the training plants' seed
+  std::string method = "cmaes"; ///< "cmaes" or "grid"
+  std::size_t budget = 0;       ///< objective evaluations for cmaes (0: kDefaultBudget); grid: its size
+  std::string ranges_path;      ///< the ranges file (empty: the shipped bench/configs/sweep_ranges.toml)
+};
+
+inline constexpr std::size_t kDefaultBudget = 84;  ///< 12 CMA-ES generations of 7
+
+/// One evaluation of the robust objective.
+struct PopulationEvaluation {
+  std::size_t index = 0;            ///< 1, 2, ... in the order the optimiser asked
+  std::vector<double> gains;        ///< one per tuning axis, in its key's unit
+  double robust_cost = 0;           ///< rad: CVaR 0.9 + penalty
+  double tail_cost = 0;             ///< rad: CVaR 0.9 alone
+  double median_cost = 0;           ///< rad: the median plant's cost
+  double nominal_cost = 0;          ///< rad: Σ_sets (μ + σ + M) on the config's own plant
+  std::size_t failures = 0;         ///< training plants that failed
+  std::size_t worst_plant = 0;      ///< the training plant of the largest cost
+  double worst_cost = 0;            ///< rad
+  std::vector<double> plant_costs;  ///< rad, per training plant (in plant order)
+};
+
+struct PopulationTuningResult {
+  PopulationTuningSpec spec;
+  std::string table;                       ///< [controllers.TABLE] of the gains
+  std::vector<std::string> keys;           ///< the tuning axes
+  std::vector<double> lower, upper;        ///< each axis's bounds
+  std::vector<std::size_t> plants;         ///< the training plants run (invalid draws left out)
+  std::vector<PopulationEvaluation> log;   ///< every evaluation, in order
+  PopulationEvaluation best;               ///< the lowest robust cost (first of equals)
+};
+
+/// Checks the spec without running anything: the controller declares tuning axes, N ≥ 1, the
+/// method is known, the budget reaches the optimiser's minimum, the ranges file is one the
+/// sweep accepts. Throws std::invalid_argument or ConfigError naming the option or the file.
+void CheckPopulationTuning(const StudyConfig& base, const PopulationTuningSpec& spec);
+
+/// The CMA-ES population size for d axes (4 + ⌊3 ln d⌋, Hansen's default) and the least budget
+/// (two generations' worth: the initial one and one update).
+std::size_t CmaesPopulation(std::size_t axes);
+std::size_t MinimumBudget(std::size_t axes);
+
+/// Tunes. `base` is the nominal config (its θ̂(0) as seeded); its gains start the search.
+/// A progress line per evaluation on stderr unless `progress` is false.
+PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const PopulationTuningSpec& spec,
+                                          unsigned threads = 0, bool progress = true);
+
+/// DIR/gains.toml (the best gains as a --config accepts them, the command, seed, N and budget
+/// in its header), DIR/search.csv (every evaluation), DIR/plants.csv (the best's per-plant
+/// costs) and DIR/convergence.png/.svg. Files appear whole.
+void WritePopulationTuning(const PopulationTuningResult& r, const std::filesystem::path& dir,
+                           const std::string& command);
+
+/// The TOML text of the best gains (what gains.toml holds).
+std::string PopulationTuningToml(const PopulationTuningResult& r, const std::string& command);
+
+}  // namespace hydroarc

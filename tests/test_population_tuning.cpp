@@ -1,0 +1,130 @@
+// Tuning over a population of plants: the mechanism on a small case (4 training plants, two
+// CMA-ES generations): deterministic whatever the threads, the objective as documented, the
+// outputs a --config accepts, bad input refused before anything runs.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "hydroarc/bench/config_io.hpp"
+#include "hydroarc/bench/population_tuning.hpp"
+#include "hydroarc/bench/tuning.hpp"
+
+namespace hydroarc {
+namespace {
+
+namespace fs = std::filesystem;
+
+StudyConfig Short() {  // the test's plants run short references (the mechanism, not the numbers)
+  StudyConfig c;
+  c.identification.duration_s = 12;
+  c.trajectories.sine.periods = 1;
+  return c;
+}
+
+PopulationTuningSpec Small(const std::string& controller) {
+  PopulationTuningSpec s;
+  s.controller = controller;
+  s.population = 4;
+  s.seed = 5;
+  s.budget = MinimumBudget(3);
+  return s;
+}
+
+TEST(PopulationTuning, IsTheSameWhateverTheThreadsAndFollowsItsObjective) {
+  const StudyConfig base = Short();
+  const PopulationTuningResult one = TuneOverPopulation(base, Small("pid"), 1, false);
+  const PopulationTuningResult two = TuneOverPopulation(base, Small("pid"), 2, false);
+  ASSERT_EQ(one.log.size(), MinimumBudget(3));
+  ASSERT_EQ(one.log.size(), two.log.size());
+  for (std::size_t i = 0; i < one.log.size(); ++i) {
+    EXPECT_EQ(one.log[i].gains, two.log[i].gains) << "evaluation " << i + 1;
+    EXPECT_EQ(one.log[i].plant_costs, two.log[i].plant_costs) << "evaluation " << i + 1;
+  }
+  EXPECT_EQ(one.best.gains, two.best.gains);
+
+  // The search starts at the config's own gains, exactly, and stays inside the axes' bounds.
+  for (std::size_t i = 0; i < one.keys.size(); ++i)
+    EXPECT_EQ(one.log.front().gains[i], TuningGain(base, one.table, one.keys[i])) << one.keys[i];
+  for (const PopulationEvaluation& e : one.log)
+    for (std::size_t i = 0; i < e.gains.size(); ++i) {
+      EXPECT_GE(e.gains[i], one.lower[i]);
+      EXPECT_LE(e.gains[i], one.upper[i]);
+    }
+  // Robust cost = CVaR 0.9 (with 4 plants: the worst one) + the penalty per failing plant.
+  for (const PopulationEvaluation& e : one.log) {
+    ASSERT_EQ(e.plant_costs.size(), one.plants.size());
+    const double worst = *std::max_element(e.plant_costs.begin(), e.plant_costs.end());
+    EXPECT_DOUBLE_EQ(e.tail_cost, worst);
+    EXPECT_DOUBLE_EQ(e.robust_cost,
+                     worst + kFailurePenalty_rad * static_cast<double>(e.failures) / static_cast<double>(one.plants.size()));
+  }
+  // The best is the lowest robust cost of the log.
+  for (const PopulationEvaluation& e : one.log) EXPECT_LE(one.best.robust_cost, e.robust_cost);
+}
+
+TEST(PopulationTuning, WritesGainsAConfigAcceptsTheLogAndTheFigure) {
+  const fs::path dir = fs::temp_directory_path() / "hydroarc_test_population_tuning";
+  fs::remove_all(dir);
+  const PopulationTuningResult r = TuneOverPopulation(Short(), Small("ffpid"), 0, false);
+  WritePopulationTuning(r, dir, "hydroarc tune --controller ffpid --population 4");
+  for (const char* f : {"gains.toml", "search.csv", "plants.csv", "convergence.png", "convergence.svg"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  StudyConfig c;
+  ApplyOverlay(c, (dir / "gains.toml").string());
+  for (std::size_t i = 0; i < r.keys.size(); ++i) EXPECT_EQ(TuningGain(c, r.table, r.keys[i]), r.best.gains[i]);
+  std::ifstream search(dir / "search.csv");
+  std::string line;
+  std::size_t rows = 0;
+  std::getline(search, line);
+  EXPECT_EQ(line.rfind("evaluation,kp_m2_s_rad,ti_s,td_s,robust_cost_rad", 0), 0u) << line;
+  while (std::getline(search, line)) ++rows;
+  EXPECT_EQ(rows, r.log.size());
+  // Rerun, rewrite: the same bytes.
+  std::stringstream first;
+  first << std::ifstream(dir / "gains.toml").rdbuf();
+  const PopulationTuningResult again = TuneOverPopulation(Short(), Small("ffpid"), 1, false);
+  EXPECT_EQ(PopulationTuningToml(again, "hydroarc tune --controller ffpid --population 4"), first.str());
+  fs::remove_all(dir);
+}
+
+TEST(PopulationTuning, RefusesBadInputBeforeRunningAnything) {
+  const StudyConfig base = Short();
+  PopulationTuningSpec s = Small("arc");
+  s.population = 0;
+  EXPECT_THROW(CheckPopulationTuning(base, s), std::invalid_argument);
+  s = Small("arc");
+  s.budget = MinimumBudget(3) - 1;
+  EXPECT_THROW(CheckPopulationTuning(base, s), std::invalid_argument);
+  s = Small("arc");
+  s.method = "annealing";
+  EXPECT_THROW(CheckPopulationTuning(base, s), std::invalid_argument);
+  s = Small("drc");  // it reads ARC's table and declares no axes of its own
+  EXPECT_THROW(CheckPopulationTuning(base, s), std::invalid_argument);
+  s = Small("arc");
+  const fs::path ranges = fs::temp_directory_path() / "hydroarc_test_bad_ranges.toml";
+  std::ofstream(ranges) << "[plant.valve.natural_frequency_Hz]\ndistribution = \"uniform\"\nmin = 100.0\nmax = 60.0\n"
+                           "source = \"test\"\n";
+  s.ranges_path = ranges.string();
+  EXPECT_THROW(CheckPopulationTuning(base, s), ConfigError);
+  fs::remove(ranges);
+}
+
+TEST(PopulationTuning, EveryBuiltInFamilyHasTheSameBudgetAndPlants) {
+  // The fairness of the comparison: one procedure for every family. The budget counts whole
+  // CMA-ES generations of λ, and λ depends on the number of axes only: a family with another
+  // number of axes would get another budget, which this test refuses.
+  std::size_t budget = 0;
+  for (const char* name : {"arc", "pid", "ffpid"}) {
+    const std::size_t axes = TunableController(name).tuning.size();
+    const std::size_t b = kDefaultBudget / CmaesPopulation(axes) * CmaesPopulation(axes);
+    if (budget == 0) budget = b;
+    EXPECT_EQ(b, budget) << name;
+  }
+}
+
+}  // namespace
+}  // namespace hydroarc
