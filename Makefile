@@ -9,7 +9,7 @@ DEB_PKGS   := cmake g++ make libeigen3-dev libceres-dev libfmt-dev libgtest-dev 
               libpagmo-dev
 SUDO       := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build test reproduce bench sanitize clean
+.PHONY: all deps configure build test reproduce bench sanitize tune clean
 
 all: build
 
@@ -38,6 +38,25 @@ reproduce: build
 bench: build
 	@mkdir -p results
 	$(BUILD)/bin/hydroarc_benchmarks --benchmark_out=results/bench.json --benchmark_out_format=json
+
+# The shipped population-tuned gains: every family by one procedure (the same training plants,
+# objective, optimiser and budget), assembled into bench/configs/population_tuned.toml.
+# Deterministic: a rerun writes the same bytes. About 5 min per family on 2 cores.
+TUNE_PLANTS ?= 32
+TUNE_SEED   ?= 101
+TUNE_BUDGET ?= 84
+TUNE_FAMILIES := arc pid ffpid
+tune: build
+	@for c in $(TUNE_FAMILIES); do \
+	  $(BUILD)/bin/hydroarc tune --controller $$c --population $(TUNE_PLANTS) --seed $(TUNE_SEED) \
+	    --budget $(TUNE_BUDGET) --out results/tune/$$c || exit 1; \
+	done
+	@{ echo "# Population-tuned gains of every family, written by 'make tune' (do not edit by hand):"; \
+	   echo "# hydroarc tune --controller NAME --population $(TUNE_PLANTS) --seed $(TUNE_SEED) --budget $(TUNE_BUDGET)"; \
+	   echo "# for NAME in $(TUNE_FAMILIES); each section keeps its own run's header."; \
+	   for c in $(TUNE_FAMILIES); do echo; cat results/tune/$$c/gains.toml; done; } > bench/configs/population_tuned.toml.partial
+	@mv bench/configs/population_tuned.toml.partial bench/configs/population_tuned.toml
+	@echo "wrote bench/configs/population_tuned.toml"
 
 # The unit tests under AddressSanitizer and UBSan, in a build tree of their own.
 sanitize: deps

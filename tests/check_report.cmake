@@ -1,6 +1,7 @@
 # Checks what `hydroarc reproduce` wrote: the report, every figure it links, and the data, and
 # what the report CONTAINS. Structure, not values (the plant changes; the numbers with it):
-#   - the four studies' metrics.csv (study, study_paper_gains, study_ideal, study_ideal_first):
+#   - the five studies' metrics.csv (study, study_nominal_tuned, study_paper_gains, study_ideal,
+#     study_ideal_first):
 #     the header reports/src/study_data.cpp reads, one row per (set, controller), finite
 #     mu/max/sigma/rms/mean_e;
 #   - REPORT.md §3: for each study (a "### " heading, in that order), the μ, M and σ tables have
@@ -16,8 +17,8 @@ if(NOT DEFINED DIR)
 endif()
 
 # ---- files exist, and every linked figure is non-trivial ------------------------------------
-set(study_dirs study study_paper_gains study_ideal study_ideal_first)
-foreach(f REPORT.md study/metrics.csv study_paper_gains/metrics.csv study_ideal/metrics.csv study_ideal_first/metrics.csv
+set(study_dirs study study_nominal_tuned study_paper_gains study_ideal study_ideal_first)
+foreach(f REPORT.md study/metrics.csv study_nominal_tuned/metrics.csv study_paper_gains/metrics.csv study_ideal/metrics.csv study_ideal_first/metrics.csv
           identification/record.csv identification/identified.toml)
   if(NOT EXISTS ${DIR}/${f})
     message(FATAL_ERROR "missing ${DIR}/${f}")
@@ -564,6 +565,14 @@ else()
       fail("REPORT.md §7: no sensitivity / worst-plant row for ${c}")
     endif()
   endforeach()
+  foreach(c IN LISTS sweep_ctrls)  # the paper's bound as a guarantee: failing plants and the 99% bound
+    if(NOT report MATCHES "\n\\| ${c} \\| [0-9]+ of [0-9]+ \\| [0-9.]+% \\| [0-9.]+% \\| (none|[0-9, ]+) \\|")
+      fail("REPORT.md §7: no Clopper-Pearson row for ${c}")
+    endif()
+  endforeach()
+  if(NOT report MATCHES "\\*\\*Held-out plants\\.\\*\\* These plants are drawn with seed [0-9]+; the gains of every family were tuned on plants 0-[0-9]+ of seed [0-9]+")
+    fail("REPORT.md §7: no statement of the held-out seed against the tuning's")
+  endif()
   foreach(id 1 3 4a 4b 4c)
     if(NOT report MATCHES "\n\\| ${id} \\| [^\n]+ \\| [0-9]+ of ${sweep_n} \\| [0-9]+% \\[[0-9]+%, [0-9]+%\\] \\|")
       fail("REPORT.md §7: no pass-rate row for claim ${id}")

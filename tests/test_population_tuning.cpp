@@ -126,5 +126,29 @@ TEST(PopulationTuning, EveryBuiltInFamilyHasTheSameBudgetAndPlants) {
   }
 }
 
+TEST(PopulationTuning, TheShippedGainsOfEveryFamilyCameFromTheSamePlantsObjectiveAndBudget) {
+  // bench/configs/population_tuned.toml is written by `make tune`: each family's section keeps
+  // its run's header. A family tuned on other plants, by another method or with another budget
+  // fails here.
+  std::ifstream in(std::string(HYDROARC_SOURCE_DIR) + "/bench/configs/population_tuned.toml");
+  ASSERT_TRUE(in) << "bench/configs/population_tuned.toml missing (make tune writes it)";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string t = text.str();
+  const std::string plants = "# training plants: " + std::to_string(kTuningPlants) + " of seed " + std::to_string(kTuningSeed);
+  const std::string method = "# method: cmaes, budget: " + std::to_string(kDefaultBudget) + " evaluations";
+  for (const char* family : {"arc", "pid", "ffpid"}) {
+    const std::size_t head = t.find(std::string("# ") + family + " gains tuned over a population");
+    ASSERT_NE(head, std::string::npos) << family;
+    const std::size_t table = t.find(std::string("[controllers.") + family + "]", head);
+    ASSERT_NE(table, std::string::npos) << family;
+    const std::string header = t.substr(head, table - head);
+    EXPECT_NE(header.find(plants), std::string::npos) << family << ": " << header;
+    EXPECT_NE(header.find(method), std::string::npos) << family << ": " << header;
+  }
+  StudyConfig c;  // and a --config accepts it
+  ApplyOverlay(c, std::string(HYDROARC_SOURCE_DIR) + "/bench/configs/population_tuned.toml");
+}
+
 }  // namespace
 }  // namespace hydroarc

@@ -196,6 +196,15 @@ TEST(Sweep, AWorstPlantThatDivergedSaysWhy) {
   fs::remove_all(root);
 }
 
+TEST(SweepStatistics, ClopperPearsonBoundsTheFailureRate) {
+  // One-sided 99%: 0 of n gives 1 - 0.01^(1/n) exactly; 5 of 500 as scipy's beta.ppf(0.99, 6, 495).
+  EXPECT_NEAR(reports::ClopperPearsonUpper(0, 90), 1 - std::pow(0.01, 1.0 / 90), 1e-9);
+  EXPECT_NEAR(reports::ClopperPearsonUpper(0, 500), 0.0091681, 1e-6);
+  EXPECT_NEAR(reports::ClopperPearsonUpper(5, 500), 0.0260050, 1e-6);
+  EXPECT_EQ(reports::ClopperPearsonUpper(3, 3), 1.0);
+  EXPECT_LT(reports::ClopperPearsonUpper(1, 100), reports::ClopperPearsonUpper(2, 100));
+}
+
 TEST(SweepStatistics, QuantilesWilsonAndSpearman) {
   std::vector<double> v{5, 1, 4, 2, 3};
   EXPECT_DOUBLE_EQ(reports::Quantile(v, 0.5), 3.0);

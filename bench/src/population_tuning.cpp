@@ -312,8 +312,8 @@ void WritePopulationTuning(const PopulationTuningResult& r, const std::filesyste
                             "set xlabel 'evaluation (every training plant on Sets 1-4)'\n"
                             "set ylabel 'robust cost, rad (CVaR 0.9 + penalty)'\n"
                             "set title '{} over {} training plants (seed {}), {}'\n"
-                            "plot 'convergence.csv' using 1:2 skip 1 with points pt 7 ps 0.6 lc rgb '#999999' "
-                            "title 'evaluation', '' using 1:3 skip 1 with lines lw 2 lc rgb '#c0392b' "
+                            "plot 'convergence.csv' using 1:2 with points pt 7 ps 0.6 lc rgb '#999999' "
+                            "title 'evaluation', '' using 1:3 with lines lw 2 lc rgb '#c0392b' "
                             "title 'best so far'\n",
                             r.spec.controller, r.plants.size(), r.spec.seed, r.spec.method));
   WriteFileAtomically(dir / "search.csv", [&](std::ostream& os) { os << search; });

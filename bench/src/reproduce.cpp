@@ -5,6 +5,7 @@
 #include <ctime>
 #include <iostream>
 #include <span>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -14,6 +15,7 @@
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/outputs.hpp"
 #include "hydroarc/bench/plugins.hpp"
+#include "hydroarc/bench/population_tuning.hpp"
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/study_config.hpp"
 #include "hydroarc/plant/hydraulic_joint.hpp"
@@ -139,30 +141,37 @@ class GainRows {
   std::string who_, prefix_;
 };
 
-Table GainsTable(const StudyConfig& used, const StudyConfig& paper) {
+Table GainsTable(const StudyConfig& used, const StudyConfig& nominal, const StudyConfig& paper) {
   const ArcParams &a = used.controllers.Get<ArcParams>("arc"), &pa = paper.controllers.Get<ArcParams>("arc");
   const PidParams &d = used.controllers.Get<PidParams>("pid"), &pd = paper.controllers.Get<PidParams>("pid");
   const FfPidParams &f = used.controllers.Get<FfPidParams>("ffpid"), &pf = paper.controllers.Get<FfPidParams>("ffpid");
+  const ArcParams& na = nominal.controllers.Get<ArcParams>("arc");
+  const PidParams& nd = nominal.controllers.Get<PidParams>("pid");
+  const FfPidParams& nf = nominal.controllers.Get<FfPidParams>("ffpid");
   auto g = [](double v) { return fmt::format("{:.4g}", v); };
+  // A gain tuned over the population: the population's value, with the one-plant value beside it.
+  auto tuned = [&](double population, double one_plant) {
+    return population == one_plant ? g(population) : fmt::format("{} (one plant: {})", g(population), g(one_plant));
+  };
   Table t;
-  t.header = {"controller", "gain", "paper", "used (default study)", "unit"};
+  t.header = {"controller", "gain", "paper", "used (default study: tuned over the population)", "unit"};
   t.rows = {
-      {"ARC, DRC", "k1", g(pa.k1), g(a.k1), "1/s"},
-      {"ARC, DRC", "k2s1", g(pa.k2s1), g(a.k2s1), "1/s"},
-      {"ARC, DRC", "k3s1", g(pa.k3s1), g(a.k3s1), "1/s"},
+      {"ARC, DRC", "k1", g(pa.k1), tuned(a.k1, na.k1), "1/s"},
+      {"ARC, DRC", "k2s1", g(pa.k2s1), tuned(a.k2s1, na.k2s1), "1/s"},
+      {"ARC, DRC", "k3s1", g(pa.k3s1), tuned(a.k3s1, na.k3s1), "1/s"},
       {"ARC, DRC", "ω1/ω2", "1.05e7", g(a.omega1 / a.omega2), "-"},
       {"ARC", "Γ", "diag{2e-9, 2e-5, 2e-6, 4e-6, 0, 2, 2}", fmt::format("diag{{{:.3g}}}", fmt::join(a.gamma, ", ")), "-"},
       {"ARC, DRC", "θ_min", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_min, ", ")), "-"},
       {"ARC, DRC", "θ_max", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_max, ", ")), "-"},
       {"ARC, DRC", "θ̂(0)", "[1.25, 68.75, 11.25, 0, 1.5e9, 0, 0]", fmt::format("[{:.4g}] (identified)", fmt::join(a.theta0, ", ")), "-"},
       {"ARC, DRC", "ε of s(q̇) = tanh(q̇/ε)", "not stated", g(a.sign_smoothing_rad_s), "rad/s"},
-      {"PID", "Kp1", "0.013", g(d.kp_V_rad), "V/rad"},
-      {"PID", "Ti1", g(1.2), g(d.ti_s), "s"},
-      {"PID", "Td1", g(0.03), g(d.td_s), "s"},
+      {"PID", "Kp1", "0.013", tuned(d.kp_V_rad, nd.kp_V_rad), "V/rad"},
+      {"PID", "Ti1", g(1.2), tuned(d.ti_s, nd.ti_s), "s"},
+      {"PID", "Td1", g(0.03), tuned(d.td_s, nd.td_s), "s"},
       {"FF-PID", "Kf", g(pf.kf_m2_rad), g(f.kf_m2_rad), "m^2/rad"},
-      {"FF-PID", "Kp2", g(pf.kp_m2_s_rad), g(f.kp_m2_s_rad), "m^2/(s rad)"},
-      {"FF-PID", "Ti2", g(pf.ti_s), g(f.ti_s), "s"},
-      {"FF-PID", "Td2", g(pf.td_s), g(f.td_s), "s"},
+      {"FF-PID", "Kp2", g(pf.kp_m2_s_rad), tuned(f.kp_m2_s_rad, nf.kp_m2_s_rad), "m^2/(s rad)"},
+      {"FF-PID", "Ti2", g(pf.ti_s), tuned(f.ti_s, nf.ti_s), "s"},
+      {"FF-PID", "Td2", g(pf.td_s), tuned(f.td_s, nf.td_s), "s"},
   };
   t.rows.push_back({"PID (paper-gains study)", "Kp1 rescaled", "0.013", g(pd.kp_V_rad) + " (same bandwidth as the paper's FF-PID)", "V/rad"});
   // Every other registered controller's table (a plug-in's), with its own defaults.
@@ -305,7 +314,8 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   StudyConfig cfg = LoadStudyConfig(config_path);
   const std::string profile = cfg.plant.profile;
 
-  fmt::print("[1/7] identification on the emulated plant ({} profile, Posture B) ...\n", profile);
+  constexpr std::size_t steps = 8;  // the identification, five studies, the sweep, the report
+  fmt::print("[1/{}] identification on the emulated plant ({} profile, Posture B) ...\n", steps, profile);
   const Seed seed = SeedFromIdentification(cfg);
   if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
   const StudyConfig as_given = cfg;  // the config's own θ̂(0), for the seed table
@@ -320,7 +330,12 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   }
 
   // The studies of the report. The user's config applies to each; the overlays change only
-  // the profile and the gains. The default study comes first.
+  // the profile and the gains. The default study comes first: every family with its gains
+  // tuned over a population of training plants (bench/configs/population_tuned.toml, `make
+  // tune`); the config's own gains, the grid tuned on the nominal plant alone, are a study of
+  // their own, so that the overfit stays in view.
+  const StudyConfig nominal_tuned = cfg;
+  ApplyConfigToml(toml::parse(k_population_tuned_toml), "bench/configs/population_tuned.toml", cfg);
   StudyConfig paper = cfg;
   ApplyConfigToml(toml::parse(PaperGainsToml()), "bench/configs/paper_gains.toml", paper);
   StudyConfig ideal = cfg;
@@ -344,8 +359,13 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   if (!own_defaults.empty())
     own_defaults = fmt::format("; {} (plug-in) with its own defaults", own_defaults);
   const std::vector<Planned> plan = {
-      {&cfg, {fmt::format("Default study: {} profile, every family tuned by the same procedure{}", profile, own_defaults),
+      {&cfg, {fmt::format("Default study: {} profile, every family tuned over {} training plants by the same procedure "
+                          "(bench/configs/population_tuned.toml){}",
+                          profile, kTuningPlants, own_defaults),
               fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds}},
+      {&nominal_tuned, {fmt::format("{} profile, every family tuned on the nominal plant alone (the one-plant grid, "
+                                    "each family's defaults)", profile),
+                        fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false, bounds}},
       {&paper, {fmt::format("{} profile, the paper's gains", profile), fmt::format("{}, paper's gains", profile),
                 out / "study_paper_gains", "paper", false, bounds}},
       {&ideal, {"Ideal profile, every family tuned on it by the same procedure (bench/configs/ideal_profile.toml)",
@@ -354,8 +374,10 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
                 "from the paper's three-column fit (bench/configs/ideal_first_study.toml)",
                 "ideal, first study's gains", out / "study_ideal_first", "first", false, all_bounds}},
   };
+  static_assert(steps == 8);
+  if (plan.size() + 3 != steps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
   for (std::size_t k = 0; k < plan.size(); ++k) {
-    fmt::print("[{}/7] {} ...\n", k + 2, plan[k].entry.title);
+    fmt::print("[{}/{}] {} ...\n", k + 2, steps, plan[k].entry.title);
     const auto runs = RunStudy(*plan[k].config, ControllerNameList(), true, threads);
     for (const auto& r : runs)
       if (k == 0 || r.divergence.diverged)
@@ -366,15 +388,18 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   }
 
   // The population: the same pipeline on plants drawn from the shipped ranges, the gains of
-  // the default study, no retuning.
+  // the default study, no retuning, with a seed no tuning used (held-out plants).
+  StudyConfig swept = as_given;
+  ApplyConfigToml(toml::parse(k_population_tuned_toml), "bench/configs/population_tuned.toml", swept);
   if (sweep_plants > 0) {
-    fmt::print("[6/7] {} plants drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n", sweep_plants);
-    const SweepSpec spec = MakeSweepSpecFromFile(as_given, "", 1, sweep_plants);
+    fmt::print("[{}/{}] {} held-out plants (seed {}) drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n",
+               steps - 1, steps, sweep_plants, kHeldOutSeed);
+    const SweepSpec spec = MakeSweepSpecFromFile(swept, "", kHeldOutSeed, sweep_plants);
     RunSweep(spec, {threads, {}, false}, out / "sweep");
     fmt::print("      [{:.1f} s]\n", elapsed());
   }
 
-  fmt::print("[7/7] report and figures (gnuplot) ...\n");
+  fmt::print("[{}/{}] report and figures (gnuplot) ...\n", steps, steps);
   reports::ReportInputs in;
   in.commit = HYDROARC_COMMIT;
   in.date = UtcNow();
@@ -382,7 +407,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   in.seed = fmt::format("{}", cfg.plant.sensors.seed);
   in.profile = ProfileNote(cfg.plant);
   in.plant = PlantTable(cfg.plant);
-  in.gains = GainsTable(cfg, paper);
+  in.gains = GainsTable(cfg, nominal_tuned, paper);
   in.identification = seed.identified ? IdentificationTableOf(*seed.identified) : RefusedTable(seed);
   in.seeds = SeedTable(as_given, seed, threads);
   in.identification_note = !seed.identified
@@ -407,6 +432,12 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
     std::string plugins;
     for (const auto& p : LoadedPlugins()) plugins += " --plugin " + p;
     in.sweep_replay = fmt::format("build/bin/hydroarc run --sweep {}{}", (out / "sweep").string(), plugins);
+    in.sweep_note = fmt::format(
+        "**Held-out plants.** These plants are drawn with seed {}; the gains of every family were tuned on plants "
+        "0-{} of seed {} (`make tune`, bench/configs/population_tuned.toml), so no plant here chose the gains "
+        "(plant k of a seed is the same plant in `hydroarc sweep` and `hydroarc tune`). The identification that "
+        "seeds ARC and DRC runs on each plant itself, as on a fleet.",
+        kHeldOutSeed, kTuningPlants - 1, kTuningSeed);
   }
   const reports::ReportResult rep = reports::WriteReport(in, out);
   fmt::print("      [{:.1f} s]\n", elapsed());

@@ -170,6 +170,7 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
     const SweepData sweep = ReadSweep(in.sweep_dir);
     const SweepSummary summary = Summarise(sweep);
     md += fmt::format("## 7. Across {} plants\n\n", summary.plants);
+    if (!in.sweep_note.empty()) md += in.sweep_note + "\n\n";
     md += SweepSection(sweep, summary, out_dir / "figures", in.sweep_replay);
   }
 

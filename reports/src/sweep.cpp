@@ -16,6 +16,10 @@
 namespace hydroarc::reports {
 
 namespace {
+constexpr double kPaperBoundRad = 5e-3;  // the paper's claim 1
+}  // namespace
+
+namespace {
 
 constexpr int kSets = 4;
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -93,6 +97,28 @@ double Spearman(const std::vector<double>& x, const std::vector<double>& y) {
     syy += (ry[i] - mean) * (ry[i] - mean);
   }
   return sxx > 0 && syy > 0 ? sxy / std::sqrt(sxx * syy) : 0.0;
+}
+
+double ClopperPearsonUpper(std::size_t k, std::size_t n, double confidence) {
+  if (n == 0 || k >= n) return 1.0;
+  // P(X ≤ k | n, p) falls with p: bisect on it (terms by lgamma, summed in the log domain's
+  // safe range: every term is below 1).
+  auto cdf = [&](double p) {
+    double sum = 0;
+    const double N = static_cast<double>(n);
+    for (std::size_t i = 0; i <= k; ++i) {
+      const double x = static_cast<double>(i);
+      sum += std::exp(std::lgamma(N + 1) - std::lgamma(x + 1) - std::lgamma(N - x + 1) + x * std::log(p) +
+                      (N - x) * std::log1p(-p));
+    }
+    return sum;
+  };
+  double lo = 0.0, hi = 1.0;
+  for (int it = 0; it < 200 && hi - lo > 1e-15; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (cdf(mid) > 1.0 - confidence ? lo : hi) = mid;
+  }
+  return hi;
 }
 
 std::pair<double, double> Wilson(std::size_t passed, std::size_t n) {
@@ -211,6 +237,23 @@ SweepSummary Summarise(const SweepData& d) {
   }
   for (ClaimRate& c : s.claims) std::tie(c.lo, c.hi) = Wilson(c.passed, c.plants);
 
+  // The paper's bound, plant by plant: a diverged run or an M above it in any set fails it.
+  for (std::uint32_t ci = 0; ci < d.controllers.size(); ++ci) {
+    BoundRate b;
+    b.controller = d.controllers[ci];
+    std::map<std::uint64_t, bool> failed;  // plant -> failed
+    for (const SweepRun& r : d.runs) {
+      if (r.controller != ci) continue;
+      bool& f = failed[r.plant];
+      f = f || !r.ok || !(r.max <= kPaperBoundRad);
+    }
+    b.plants = failed.size();
+    for (const auto& [plant, f] : failed)
+      if (f) ++b.failing, b.worst.push_back(plant);
+    b.upper99 = ClopperPearsonUpper(b.failing, b.plants);
+    s.bound.push_back(std::move(b));
+  }
+
   // Each controller's M over the sets per plant (a diverged run counts as the largest); the
   // plants that were not run (invalid draws) take no part.
   std::vector<std::size_t> valid;
@@ -296,6 +339,22 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
                       fmt::format("{} [{}, {}]", Sci(c.mu.p50), Sci(c.mu.p05), Sci(c.mu.p95)),
                       fmt::format("{} of {}", c.diverged, c.runs)});
   md += MarkdownTable(t) + "\n";
+
+  md += fmt::format("**The paper's bound across the plants** (claim 1 as a guarantee): a plant fails for a controller if "
+                    "one of its four runs diverged or has M > {:.0e} rad. The bound is the one-sided 99% Clopper-Pearson "
+                    "upper bound of the failure rate over plants drawn like these: with 99% confidence, no more than that "
+                    "share of such rigs breaks the bound.\n\n",
+                    kPaperBoundRad);
+  Table bt;
+  bt.header = {"controller", "failing plants", "failure rate", "99% upper bound", "failing plants (replay with --plant)"};
+  for (const BoundRate& b : s.bound) {
+    std::string list;
+    for (std::size_t i = 0; i < b.worst.size(); ++i) list += fmt::format("{}{}", i ? ", " : "", b.worst[i]);
+    bt.rows.push_back({d.labels(b.controller), fmt::format("{} of {}", b.failing, b.plants),
+                       fmt::format("{:.1f}%", b.plants ? 100.0 * static_cast<double>(b.failing) / static_cast<double>(b.plants) : 0.0),
+                       fmt::format("{:.2f}%", 100 * b.upper99), list.empty() ? "none" : list});
+  }
+  md += MarkdownTable(bt) + "\n";
 
   md += "Each claim that metrics decide, per plant (claims 2, 5, 6 and θ need the traces, which a sweep does not keep):\n\n";
   Table ct;

@@ -44,6 +44,13 @@ struct PopulationTuningSpec {
 
 inline constexpr std::size_t kDefaultBudget = 84;  ///< 12 CMA-ES generations of 7
 
+/// The shipped tuning (`make tune`, bench/configs/population_tuned.toml) and the report's
+/// held-out sweep: the training seed and the held-out seed differ, so no claim of the report
+/// is judged on a plant that chose the gains.
+inline constexpr std::size_t kTuningPlants = 32;
+inline constexpr std::uint64_t kTuningSeed = 101;
+inline constexpr std::uint64_t kHeldOutSeed = 2027;
+
 /// One evaluation of the robust objective.
 struct PopulationEvaluation {
   std::size_t index = 0;            ///< 1, 2, ... in the order the optimiser asked

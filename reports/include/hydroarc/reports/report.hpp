@@ -40,6 +40,7 @@ struct ReportInputs {
   std::vector<std::string> differences;   ///< section 6, one paragraph each
   std::filesystem::path sweep_dir;        ///< a sweep's directory for section 7 (empty: no section)
   std::string sweep_replay;               ///< the command prefix that replays one of its runs
+  std::string sweep_note;                 ///< a paragraph at the top of section 7 (e.g. its seed against the tuning's)
 };
 
 struct ReportResult {

@@ -55,6 +55,14 @@ struct ClaimRate {
   std::size_t passed = 0, plants = 0;
   double lo = 0, hi = 0;  ///< 95% Wilson interval of the pass rate
 };
+/// The paper's bound over the plants, per controller: a plant fails if a run diverged or its
+/// M exceeds 5e-3 rad in any of the four sets.
+struct BoundRate {
+  std::string controller;
+  std::size_t plants = 0, failing = 0;
+  double upper99 = 0;                ///< one-sided 99% Clopper-Pearson bound of the failure rate
+  std::vector<std::uint64_t> worst;  ///< the failing plants (all of them, in plant order)
+};
 struct Sensitivity {
   std::string controller, parameter;
   double rho = 0;  ///< Spearman rank correlation of the drawn value with M (max over the sets)
@@ -71,6 +79,7 @@ struct SweepSummary {
   std::size_t invalid = 0;                  ///< drawn plants the config's checks refused (not run)
   std::vector<SweepCell> cells;             ///< controller-major, then set
   std::vector<ClaimRate> claims;            ///< the claims metrics decide (EvaluateMetricClaims)
+  std::vector<BoundRate> bound;             ///< per controller: M <= 5e-3 rad in all four sets
   std::vector<Sensitivity> sensitivities;   ///< per controller, by |ρ| descending
   std::vector<WorstPlant> worst;            ///< per controller
 };
@@ -84,6 +93,11 @@ double Quantile(std::vector<double>& v, double q);
 double Spearman(const std::vector<double>& x, const std::vector<double>& y);
 /// The 95% Wilson score interval of `passed` of `n`.
 std::pair<double, double> Wilson(std::size_t passed, std::size_t n);
+
+/// The one-sided upper confidence bound of a failure rate with k failures in n trials
+/// (Clopper & Pearson 1934): the p at which P(X ≤ k | n, p) = 1 − confidence. 0 of 90 at 99%:
+/// 5.0%; 0 of 500: 0.92%. k = n gives 1.
+double ClopperPearsonUpper(std::size_t k, std::size_t n, double confidence = 0.99);
 
 /// summary.csv, claims.csv and sensitivities.csv of a sweep directory, written atomically.
 void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir);
