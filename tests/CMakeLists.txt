@@ -63,6 +63,13 @@ set_tests_properties(cli_identification_fallback PROPERTIES PASS_REGULAR_EXPRESS
 add_test(NAME cli_identification_fallback_runs COMMAND ${cli} run --set 1 --controller arc --config ${data}/too_short_excitation.toml)
 add_test(NAME cli_simulate_bad_csv COMMAND ${cli} simulate --input ${data}/bad_volts.csv --out ${CMAKE_CURRENT_BINARY_DIR}/never.csv)
 set_tests_properties(cli_simulate_bad_csv PROPERTIES PASS_REGULAR_EXPRESSION "bad_volts.csv: line 3: expected two numbers")
+# tune --population: bad input is refused with the reason before anything runs.
+add_test(NAME cli_tune_population_zero COMMAND ${cli} tune --controller arc --population 0)
+set_tests_properties(cli_tune_population_zero PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_tune_budget_too_small COMMAND ${cli} tune --controller arc --population 4 --budget 5)
+set_tests_properties(cli_tune_budget_too_small PROPERTIES PASS_REGULAR_EXPRESSION "--budget: 5 evaluations are below CMA-ES's minimum of 14")
+add_test(NAME cli_tune_no_axes COMMAND ${cli} tune --controller drc --population 4)
+set_tests_properties(cli_tune_no_axes PROPERTIES PASS_REGULAR_EXPRESSION "controller 'drc' declares no tuning grid")
 
 # A sweep refuses bad input before it writes anything.
 foreach(bad IN ITEMS
@@ -91,6 +98,10 @@ if(TARGET hydroarc_mpi)
     -DMPI_PROGRAM=$<TARGET_FILE:hydroarc_mpi> -DCLI=$<TARGET_FILE:hydroarc> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/mpi_sweep
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi_sweep.cmake)
   set_tests_properties(mpi_sweep_equals_one_process PROPERTIES TIMEOUT 300)
+  add_test(NAME mpi_tune_equals_one_process COMMAND ${CMAKE_COMMAND} -DMPIEXEC=${MPIEXEC_EXECUTABLE}
+    -DMPI_PROGRAM=$<TARGET_FILE:hydroarc_mpi> -DCLI=$<TARGET_FILE:hydroarc> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/mpi_tune
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi_tune.cmake)
+  set_tests_properties(mpi_tune_equals_one_process PROPERTIES TIMEOUT 300)
 endif()
 
 hydroarc_test(test_study hydroarc_bench)

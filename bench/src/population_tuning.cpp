@@ -63,11 +63,8 @@ double Median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// Σ_sets (μ + σ + M) of one plant, and whether it failed.
-struct PlantCost {
-  double cost = 0;
-  bool failed = false;
-};
+}  // namespace
+
 PlantCost CostOn(const StudyConfig& c, const std::string& controller) {
   PlantCost p;
   for (int set = 1; set <= kNumSets; ++set) {
@@ -79,14 +76,47 @@ PlantCost CostOn(const StudyConfig& c, const std::string& controller) {
   return p;
 }
 
-// The robust objective over the cached training plants (and the nominal plant, logged only).
+std::vector<PlantCost> EvaluateOn(const std::vector<const StudyConfig*>& plants, const std::string& controller,
+                                  const std::string& table, const std::vector<std::string>& keys,
+                                  const std::vector<double>& gains, unsigned threads) {
+  std::vector<PlantCost> costs(plants.size());
+  ParallelFor(plants.size(), threads, [&](std::size_t k) {
+    StudyConfig c = *plants[k];
+    SetTuningGains(c, table, keys, gains);
+    costs[k] = CostOn(c, controller);
+  });
+  return costs;
+}
+
+TrainingPlants DrawTrainingPlants(const StudyConfig& base, const PopulationTuningSpec& spec, std::size_t first,
+                                  std::size_t end, unsigned threads) {
+  // Each identified once (the sweep's own pipeline): invalid draws are left out, as the sweep
+  // leaves them out of its statistics.
+  const SweepSpec sweep = MakeSweepSpecFromFile(base, spec.ranges_path, spec.seed, spec.population);
+  std::vector<std::optional<StudyConfig>> drawn(end - first);
+  ParallelFor(drawn.size(), threads, [&](std::size_t i) {
+    try {
+      drawn[i] = SweepPlant(sweep, first + i);
+    } catch (const ConfigError&) {
+      // an inconsistent draw: not a plant (the sweep reports it as invalid)
+    }
+  });
+  TrainingPlants t;
+  for (std::size_t i = 0; i < drawn.size(); ++i)
+    if (drawn[i]) t.index.push_back(first + i), t.configs.push_back(std::move(*drawn[i]));
+  return t;
+}
+
+namespace {
+
+// The robust objective over the training plants (and the nominal plant, logged only); the
+// evaluator runs a candidate's gains on all of them (here, or over MPI ranks).
 class Objective {
  public:
-  Objective(const StudyConfig& nominal, std::vector<StudyConfig> plants, std::string controller, std::string table,
-            std::vector<std::string> keys, std::vector<Axis> axes, unsigned threads, bool progress,
-            std::size_t budget)
-      : nominal_(nominal), plants_(std::move(plants)), controller_(std::move(controller)), table_(std::move(table)),
-        keys_(std::move(keys)), axes_(std::move(axes)), threads_(threads), progress_(progress), budget_(budget) {}
+  Objective(PlantEvaluator evaluator, std::size_t plants, std::string controller, std::vector<Axis> axes,
+            bool progress, std::size_t budget)
+      : evaluator_(std::move(evaluator)), plants_(plants), controller_(std::move(controller)), axes_(std::move(axes)),
+        progress_(progress), budget_(budget) {}
 
   double Evaluate(const std::vector<double>& unit, const std::vector<double>* exact_gains = nullptr) {
     PopulationEvaluation e;
@@ -94,12 +124,8 @@ class Objective {
     for (std::size_t i = 0; i < axes_.size(); ++i) e.gains.push_back(axes_[i].Gain(std::clamp(unit[i], 0.0, 1.0)));
     if (exact_gains) e.gains = *exact_gains;
     if (unit == start_unit_) e.gains = start_gains_;  // the config's own gains, not their round trip
-    std::vector<PlantCost> costs(plants_.size() + 1);
-    ParallelFor(costs.size(), threads_, [&](std::size_t k) {
-      StudyConfig c = k < plants_.size() ? plants_[k] : nominal_;
-      SetTuningGains(c, table_, keys_, e.gains);
-      costs[k] = CostOn(c, controller_);
-    });
+    std::vector<PlantCost> costs = evaluator_(e.gains);
+    if (costs.size() != plants_ + 1) throw std::logic_error("the evaluator returned another number of plants");
     e.nominal_cost = costs.back().cost;
     costs.pop_back();
     for (std::size_t k = 0; k < costs.size(); ++k) {
@@ -132,16 +158,14 @@ class Objective {
     const double left = budget_ > done ? elapsed / static_cast<double>(done) * static_cast<double>(budget_ - done) : 0;
     fmt::print(stderr, "tune {}: evaluation {} of {}, robust cost {:.4g} rad (best {:.4g}), {} of {} plants failed, "
                        "{:.0f} s left\n",
-               controller_, done, budget_, log_.back().robust_cost, best, log_.back().failures, plants_.size(), left);
+               controller_, done, budget_, log_.back().robust_cost, best, log_.back().failures, plants_, left);
   }
 
   using Clock = std::chrono::steady_clock;
-  const StudyConfig& nominal_;
-  std::vector<StudyConfig> plants_;
-  std::string controller_, table_;
-  std::vector<std::string> keys_;
+  PlantEvaluator evaluator_;
+  std::size_t plants_;
+  std::string controller_;
   std::vector<Axis> axes_;
-  unsigned threads_;
   bool progress_;
   std::size_t budget_;
   std::vector<PopulationEvaluation> log_;
@@ -196,6 +220,24 @@ void CheckPopulationTuning(const StudyConfig& base, const PopulationTuningSpec& 
 PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const PopulationTuningSpec& spec, unsigned threads,
                                           bool progress) {
   CheckPopulationTuning(base, spec);
+  if (progress) fmt::print(stderr, "tune {}: identifying {} training plants (seed {}) ...\n", spec.controller,
+                           spec.population, spec.seed);
+  const TrainingPlants plants = DrawTrainingPlants(base, spec, 0, spec.population, threads);
+  std::vector<const StudyConfig*> all;
+  for (const StudyConfig& c : plants.configs) all.push_back(&c);
+  all.push_back(&base);  // the nominal plant last
+  const ControllerEntry& entry = TunableController(spec.controller);
+  std::vector<std::string> keys;
+  for (const TuningAxis& a : entry.tuning) keys.push_back(a.key);
+  return TuneOverPopulation(base, spec, plants.index, [&](const std::vector<double>& gains) {
+    return EvaluateOn(all, spec.controller, entry.table, keys, gains, threads);
+  }, progress);
+}
+
+PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const PopulationTuningSpec& spec,
+                                          const std::vector<std::size_t>& plants, const PlantEvaluator& evaluator,
+                                          bool progress) {
+  CheckPopulationTuning(base, spec);
   const ControllerEntry& entry = TunableController(spec.controller);
   PopulationTuningResult r;
   r.spec = spec;
@@ -207,30 +249,13 @@ PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const Populat
     r.lower.push_back(axes[i].lo);
     r.upper.push_back(axes[i].hi);
   }
-
-  // The training plants, each identified once (the sweep's own pipeline): invalid draws are
-  // left out, as the sweep leaves them out of its statistics.
-  const SweepSpec sweep = MakeSweepSpecFromFile(base, spec.ranges_path, spec.seed, spec.population);
-  std::vector<std::optional<StudyConfig>> drawn(spec.population);
-  if (progress) fmt::print(stderr, "tune {}: identifying {} training plants (seed {}) ...\n", spec.controller,
-                           spec.population, spec.seed);
-  ParallelFor(drawn.size(), threads, [&](std::size_t k) {
-    try {
-      drawn[k] = SweepPlant(sweep, k);
-    } catch (const ConfigError&) {
-      // an inconsistent draw: not a plant (the sweep reports it as invalid)
-    }
-  });
-  std::vector<StudyConfig> plants;
-  for (std::size_t k = 0; k < drawn.size(); ++k)
-    if (drawn[k]) r.plants.push_back(k), plants.push_back(std::move(*drawn[k]));
+  r.plants = plants;
   if (plants.empty())
     throw std::invalid_argument(fmt::format("no valid training plant among the {} drawn with seed {}: every draw "
                                             "was inconsistent (hydroarc sweep lists why)",
                                             spec.population, spec.seed));
 
-  Objective objective(base, std::move(plants), spec.controller, r.table, r.keys, axes, threads, progress,
-                      r.spec.budget);
+  Objective objective(evaluator, plants.size(), spec.controller, axes, progress, r.spec.budget);
   if (spec.method == "grid") {
     for (const std::vector<double>& gains : GridPoints(entry)) {
       std::vector<double> unit;

@@ -21,6 +21,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,32 @@ std::size_t MinimumBudget(std::size_t axes);
 /// A progress line per evaluation on stderr unless `progress` is false.
 PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const PopulationTuningSpec& spec,
                                           unsigned threads = 0, bool progress = true);
+
+/// The pieces, for an evaluation spread elsewhere (hydroarc_mpi tune). One plant's Σ_sets
+/// (μ + σ + M) and whether it failed:
+struct PlantCost {
+  double cost = 0;  ///< rad (kDivergedCost_rad if a run diverged)
+  bool failed = false;
+};
+PlantCost CostOn(const StudyConfig& plant_with_gains, const std::string& controller);
+/// Every plant of `plants` with `gains` set, in order, on `threads` workers.
+std::vector<PlantCost> EvaluateOn(const std::vector<const StudyConfig*>& plants, const std::string& controller,
+                                  const std::string& table, const std::vector<std::string>& keys,
+                                  const std::vector<double>& gains, unsigned threads);
+/// Training plants first..end-1 of the spec's seed, identified (invalid draws left out).
+struct TrainingPlants {
+  std::vector<std::size_t> index;
+  std::vector<StudyConfig> configs;
+};
+TrainingPlants DrawTrainingPlants(const StudyConfig& base, const PopulationTuningSpec& spec, std::size_t first,
+                                  std::size_t end, unsigned threads);
+/// A candidate's gains → the costs of every training plant of `plants` in order, then of the
+/// nominal plant. The same function of the gains wherever it runs.
+using PlantEvaluator = std::function<std::vector<PlantCost>(const std::vector<double>& gains)>;
+/// The optimiser over an evaluator; `plants` names the training plants it covers.
+PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const PopulationTuningSpec& spec,
+                                          const std::vector<std::size_t>& plants, const PlantEvaluator& evaluator,
+                                          bool progress);
 
 /// DIR/gains.toml (the best gains as a --config accepts them, the command, seed, N and budget
 /// in its header), DIR/search.csv (every evaluation), DIR/plants.csv (the best's per-plant
