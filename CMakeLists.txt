@@ -56,6 +56,7 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Pagmo REQUIRED)   # CMA-ES for the population tuning (libpagmo-dev)
+find_package(NLopt REQUIRED)   # Subplex, its local alternative (libnlopt-cxx-dev)
 
 # hydroarc/version.hpp: the version and a digest of every public header, the compiler and the
 # instruction set, so that a plug-in built against other headers is refused
@@ -122,6 +123,7 @@ find_dependency(fmt)
 find_dependency(tomlplusplus)
 find_dependency(Threads)
 find_dependency(Pagmo)
+find_dependency(NLopt)
 include(${CMAKE_CURRENT_LIST_DIR}/hydroarcTargets.cmake)
 check_required_components(hydroarc)
 ]=] @ONLY)

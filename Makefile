@@ -6,7 +6,7 @@ JOBS       ?= $(shell nproc)
 DEB_PKGS   := cmake g++ make libeigen3-dev libceres-dev libfmt-dev libgtest-dev \
               libbenchmark-dev libcli11-dev libtomlplusplus-dev gnuplot-nox \
               libopenmpi-dev openmpi-bin pybind11-dev python3-dev python3-numpy python3-pytest \
-              libpagmo-dev
+              libpagmo-dev libnlopt-cxx-dev
 SUDO       := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: all deps configure build test reproduce bench sanitize tune clean

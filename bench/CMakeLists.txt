@@ -15,7 +15,7 @@ add_library(hydroarc_bench
 target_include_directories(hydroarc_bench PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 hydroarc_library(hydroarc_bench bench)
-target_link_libraries(hydroarc_bench PRIVATE hydroarc_reports Pagmo::pagmo)
+target_link_libraries(hydroarc_bench PRIVATE hydroarc_reports Pagmo::pagmo NLopt::nlopt)
 
 # The configs the report runs ship as TOML files; the program embeds them so it runs from
 # anywhere. configure_file rewrites the header only when a config changed (no relink else).

@@ -91,6 +91,17 @@ TEST(PopulationTuning, WritesGainsAConfigAcceptsTheLogAndTheFigure) {
   fs::remove_all(dir);
 }
 
+TEST(PopulationTuning, SubplexStartsAtTheConfigsGainsAndSpendsTheSameBudget) {
+  PopulationTuningSpec s = Small("pid");
+  s.method = "sbplx";
+  const StudyConfig base = Short();
+  const PopulationTuningResult r = TuneOverPopulation(base, s, 0, false);
+  EXPECT_EQ(r.log.size(), MinimumBudget(3));  // the same budget as CMA-ES's
+  for (std::size_t i = 0; i < r.keys.size(); ++i)
+    EXPECT_EQ(r.log.front().gains[i], TuningGain(base, r.table, r.keys[i])) << r.keys[i];
+  for (const PopulationEvaluation& e : r.log) EXPECT_LE(r.best.robust_cost, e.robust_cost);
+}
+
 TEST(PopulationTuning, RefusesBadInputBeforeRunningAnything) {
   const StudyConfig base = Short();
   PopulationTuningSpec s = Small("arc");

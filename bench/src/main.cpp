@@ -146,8 +146,9 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
                        "draws them) with a robust objective; without it, the grid on the nominal plant")
           ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
   tune->add_option("--seed", population.seed, "the training plants' seed")->needs(tune_population);
-  tune->add_option("--method", population.method, "cmaes (pagmo2's CMA-ES) or grid (every point of the grid)")
-      ->check(CLI::IsMember({"cmaes", "grid"}))
+  tune->add_option("--method", population.method,
+                   "cmaes (pagmo2's CMA-ES), sbplx (NLopt's local Subplex from the config's gains) or grid")
+      ->check(CLI::IsMember({"cmaes", "sbplx", "grid"}))
       ->needs(tune_population);
   tune->add_option("--budget", population.budget,
                    fmt::format("objective evaluations for cmaes, in whole generations (default {})", kDefaultBudget))

@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <nlopt.hpp>
 #include <pagmo/algorithm.hpp>
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/population.hpp>
@@ -189,6 +190,7 @@ struct UnitCubeProblem {
 // CMA-ES generations of λ (the first is the initial population).
 std::size_t EvaluationsOf(const PopulationTuningSpec& spec, const ControllerEntry& e) {
   if (spec.method == "grid") return GridPoints(e).size();
+  if (spec.method == "sbplx") return spec.budget ? spec.budget : kDefaultBudget;
   const std::size_t lambda = CmaesPopulation(e.tuning.size());
   return (spec.budget ? spec.budget : kDefaultBudget) / lambda * lambda;
 }
@@ -205,9 +207,9 @@ std::size_t MinimumBudget(std::size_t axes) { return 2 * CmaesPopulation(axes); 
 void CheckPopulationTuning(const StudyConfig& base, const PopulationTuningSpec& spec) {
   const ControllerEntry& e = TunableController(spec.controller);
   if (spec.population == 0) throw std::invalid_argument("--population: at least 1 training plant (got 0)");
-  if (spec.method != "cmaes" && spec.method != "grid")
-    throw std::invalid_argument(fmt::format("--method: '{}' is not one of cmaes, grid", spec.method));
-  if (spec.method == "cmaes" && spec.budget != 0 && spec.budget < MinimumBudget(e.tuning.size()))
+  if (spec.method != "cmaes" && spec.method != "grid" && spec.method != "sbplx")
+    throw std::invalid_argument(fmt::format("--method: '{}' is not one of cmaes, sbplx, grid", spec.method));
+  if (spec.method != "grid" && spec.budget != 0 && spec.budget < MinimumBudget(e.tuning.size()))
     throw std::invalid_argument(fmt::format(
         "--budget: {} evaluations are below CMA-ES's minimum of {} for {} axes (two generations of {})", spec.budget,
         MinimumBudget(e.tuning.size()), e.tuning.size(), CmaesPopulation(e.tuning.size())));
@@ -263,6 +265,38 @@ PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const Populat
       objective.Evaluate(unit, &gains);  // the exact grid values, not their round trip through the cube
     }
   } else {
+    std::vector<double> start_gains, start_unit;
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      start_gains.push_back(TuningGain(base, r.table, r.keys[i]));
+      start_unit.push_back(axes[i].Unit(start_gains.back()));
+    }
+    objective.SetStart(start_unit, start_gains);
+    if (spec.method == "sbplx") {
+      // NLopt's Subplex (Rowan 1990), local and deterministic, from the config's gains, for the
+      // whole budget (no tolerance stops it early).
+      nlopt::opt opt(nlopt::LN_SBPLX, static_cast<unsigned>(axes.size()));
+      opt.set_lower_bounds(std::vector<double>(axes.size(), 0.0));
+      opt.set_upper_bounds(std::vector<double>(axes.size(), 1.0));
+      opt.set_maxeval(static_cast<int>(r.spec.budget));
+      opt.set_min_objective(
+          [](unsigned n, const double* x, double*, void* data) {
+            return static_cast<Objective*>(data)->Evaluate(std::vector<double>(x, x + n));
+          },
+          &objective);
+      std::vector<double> x = start_unit;
+      double f = 0;
+      try {
+        opt.optimize(x, f);
+      } catch (const nlopt::roundoff_limited&) {
+        // the simplex collapsed: the log holds every evaluation made
+      }
+      r.log = std::move(objective.log());
+      r.spec.budget = r.log.size();
+      r.best = r.log.front();
+      for (const PopulationEvaluation& e : r.log)
+        if (e.robust_cost < r.best.robust_cost) r.best = e;
+      return r;
+    }
     // λ individuals: the config's own gains first (the start), the rest drawn uniformly from
     // the cube by the run's seed; then generations of λ until the budget is spent.
     const std::size_t lambda = CmaesPopulation(axes.size());
@@ -270,12 +304,6 @@ PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const Populat
     pagmo::population pop{problem, 0u, static_cast<unsigned>(spec.seed)};
     std::mt19937_64 rng(spec.seed ^ 0x9e3779b97f4a7c15ULL);
     std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    std::vector<double> start_gains, start_unit;
-    for (std::size_t i = 0; i < axes.size(); ++i) {
-      start_gains.push_back(TuningGain(base, r.table, r.keys[i]));
-      start_unit.push_back(axes[i].Unit(start_gains.back()));
-    }
-    objective.SetStart(start_unit, start_gains);
     for (std::size_t j = 0; j < lambda; ++j) {
       pagmo::vector_double x(axes.size());
       for (std::size_t i = 0; i < axes.size(); ++i) x[i] = j == 0 ? start_unit[i] : uniform(rng);

@@ -38,7 +38,7 @@ struct PopulationTuningSpec {
   std::string controller;
   std::size_t population = 32;  ///< N training plants, plants 0..N-1 of `seed`
   std::uint64_t seed = 101;     ///< the training plants' seed
-  std::string method = "cmaes"; ///< "cmaes" or "grid"
+  std::string method = "cmaes"; ///< "cmaes", "sbplx" (NLopt's local Subplex) or "grid"
   std::size_t budget = 0;       ///< objective evaluations for cmaes (0: kDefaultBudget); grid: its size
   std::string ranges_path;      ///< the ranges file (empty: the shipped bench/configs/sweep_ranges.toml)
 };
