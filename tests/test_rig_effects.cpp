@@ -204,8 +204,9 @@ TEST(FlexibleArm, TheStructuralDamperGivesTheModesTheDampingRatiosTheReadmeState
     a(0, 2) = a(1, 3) = 1;
     a(2, 0) = -(kg + k) / J1, a(2, 1) = k / J1, a(2, 2) = -c / J1, a(2, 3) = c / J1;
     a(3, 0) = k / J2, a(3, 1) = -k / J2, a(3, 2) = c / J2, a(3, 3) = -c / J2;
+    const Eigen::EigenSolver<Eigen::Matrix4d> solver(a);  // named: a temporary's eigenvalues die with it
     std::vector<std::complex<double>> modes;
-    for (const std::complex<double>& e : Eigen::EigenSolver<Eigen::Matrix4d>(a).eigenvalues())
+    for (const std::complex<double>& e : solver.eigenvalues())
       if (e.imag() > 0) modes.push_back(e);
     ASSERT_EQ(modes.size(), 2u);
     std::sort(modes.begin(), modes.end(), [](auto u, auto v) { return std::abs(u) < std::abs(v); });
