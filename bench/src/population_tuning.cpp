@@ -21,6 +21,7 @@
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/sweep.hpp"
 #include "hydroarc/bench/tuning.hpp"
+#include "hydroarc/reports/claims.hpp"
 #include "hydroarc/reports/figures.hpp"
 
 namespace hydroarc {
@@ -72,7 +73,7 @@ PlantCost CostOn(const StudyConfig& c, const std::string& controller) {
     const RunResult r = RunClosedLoop(c, set, controller, false);
     if (r.divergence.diverged) return {kDivergedCost_rad, true};
     p.cost += r.metrics.mu_rad + r.metrics.sigma_rad + r.metrics.max_rad;
-    p.failed = p.failed || r.metrics.max_rad > kPaperBound_rad;
+    p.failed = p.failed || !(r.metrics.max_rad <= reports::kPaperBound_rad);  // as the report counts it
   }
   return p;
 }
@@ -116,7 +117,7 @@ class Objective {
  public:
   Objective(PlantEvaluator evaluator, std::size_t plants, std::string controller, std::vector<Axis> axes,
             bool progress, std::size_t budget)
-      : evaluator_(std::move(evaluator)), plants_(plants), controller_(std::move(controller)), axes_(std::move(axes)),
+      : evaluator_(std::move(evaluator)), plant_count_(plants), controller_(std::move(controller)), axes_(std::move(axes)),
         progress_(progress), budget_(budget) {}
 
   double Evaluate(const std::vector<double>& unit, const std::vector<double>* exact_gains = nullptr) {
@@ -126,7 +127,7 @@ class Objective {
     if (exact_gains) e.gains = *exact_gains;
     if (unit == start_unit_) e.gains = start_gains_;  // the config's own gains, not their round trip
     std::vector<PlantCost> costs = evaluator_(e.gains);
-    if (costs.size() != plants_ + 1) throw std::logic_error("the evaluator returned another number of plants");
+    if (costs.size() != plant_count_ + 1) throw std::logic_error("the evaluator returned another number of plants");
     e.nominal_cost = costs.back().cost;
     costs.pop_back();
     for (std::size_t k = 0; k < costs.size(); ++k) {
@@ -159,12 +160,12 @@ class Objective {
     const double left = budget_ > done ? elapsed / static_cast<double>(done) * static_cast<double>(budget_ - done) : 0;
     fmt::print(stderr, "tune {}: evaluation {} of {}, robust cost {:.4g} rad (best {:.4g}), {} of {} plants failed, "
                        "{:.0f} s left\n",
-               controller_, done, budget_, log_.back().robust_cost, best, log_.back().failures, plants_, left);
+               controller_, done, budget_, log_.back().robust_cost, best, log_.back().failures, plant_count_, left);
   }
 
   using Clock = std::chrono::steady_clock;
   PlantEvaluator evaluator_;
-  std::size_t plants_;
+  std::size_t plant_count_;  ///< training plants (the evaluator returns one more: the nominal)
   std::string controller_;
   std::vector<Axis> axes_;
   bool progress_;
@@ -290,34 +291,30 @@ PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const Populat
       } catch (const nlopt::roundoff_limited&) {
         // the simplex collapsed: the log holds every evaluation made
       }
-      r.log = std::move(objective.log());
-      r.spec.budget = r.log.size();
-      r.best = r.log.front();
-      for (const PopulationEvaluation& e : r.log)
-        if (e.robust_cost < r.best.robust_cost) r.best = e;
-      return r;
-    }
-    // λ individuals: the config's own gains first (the start), the rest drawn uniformly from
-    // the cube by the run's seed; then generations of λ until the budget is spent.
-    const std::size_t lambda = CmaesPopulation(axes.size());
-    pagmo::problem problem{UnitCubeProblem{&objective, axes.size()}};
-    pagmo::population pop{problem, 0u, static_cast<unsigned>(spec.seed)};
-    std::mt19937_64 rng(spec.seed ^ 0x9e3779b97f4a7c15ULL);
-    std::uniform_real_distribution<double> uniform(0.0, 1.0);
-    for (std::size_t j = 0; j < lambda; ++j) {
-      pagmo::vector_double x(axes.size());
-      for (std::size_t i = 0; i < axes.size(); ++i) x[i] = j == 0 ? start_unit[i] : uniform(rng);
-      pop.push_back(x);
-    }
-    const auto generations = static_cast<unsigned>(r.spec.budget / lambda - 1);
-    if (generations > 0) {
-      // σ0 = 0.3 of the cube; no early stop (ftol = xtol = 0): the budget is the budget.
-      pagmo::algorithm cmaes{pagmo::cmaes(generations, -1, -1, -1, -1, 0.3, 0.0, 0.0, false, true,
-                                          static_cast<unsigned>(spec.seed))};
-      pop = cmaes.evolve(pop);
+    } else {
+      // λ individuals: the config's own gains first (the start), the rest drawn uniformly from
+      // the cube by the run's seed; then generations of λ until the budget is spent.
+      const std::size_t lambda = CmaesPopulation(axes.size());
+      pagmo::problem problem{UnitCubeProblem{&objective, axes.size()}};
+      pagmo::population pop{problem, 0u, static_cast<unsigned>(spec.seed)};
+      std::mt19937_64 rng(spec.seed ^ 0x9e3779b97f4a7c15ULL);
+      std::uniform_real_distribution<double> uniform(0.0, 1.0);
+      for (std::size_t j = 0; j < lambda; ++j) {
+        pagmo::vector_double x(axes.size());
+        for (std::size_t i = 0; i < axes.size(); ++i) x[i] = j == 0 ? start_unit[i] : uniform(rng);
+        pop.push_back(x);
+      }
+      const auto generations = static_cast<unsigned>(r.spec.budget / lambda - 1);
+      if (generations > 0) {
+        // σ0 = 0.3 of the cube; no early stop (ftol = xtol = 0): the budget is the budget.
+        pagmo::algorithm cmaes{pagmo::cmaes(generations, -1, -1, -1, -1, 0.3, 0.0, 0.0, false, true,
+                                            static_cast<unsigned>(spec.seed))};
+        pop = cmaes.evolve(pop);
+      }
     }
   }
   r.log = std::move(objective.log());
+  r.spec.budget = r.log.size();  // what was spent (Subplex may stop early on round-off)
   r.best = r.log.front();
   for (const PopulationEvaluation& e : r.log)
     if (e.robust_cost < r.best.robust_cost) r.best = e;  // first of equals: deterministic

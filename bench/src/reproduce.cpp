@@ -335,7 +335,8 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   // tune`); the config's own gains, the grid tuned on the nominal plant alone, are a study of
   // their own, so that the overfit stays in view.
   const StudyConfig nominal_tuned = cfg;
-  ApplyConfigToml(toml::parse(k_population_tuned_toml), "bench/configs/population_tuned.toml", cfg);
+  const toml::table population_tuned = toml::parse(k_population_tuned_toml);
+  ApplyConfigToml(population_tuned, "bench/configs/population_tuned.toml", cfg);
   StudyConfig paper = cfg;
   ApplyConfigToml(toml::parse(PaperGainsToml()), "bench/configs/paper_gains.toml", paper);
   StudyConfig ideal = cfg;
@@ -390,7 +391,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   // The population: the same pipeline on plants drawn from the shipped ranges, the gains of
   // the default study, no retuning, with a seed no tuning used (held-out plants).
   StudyConfig swept = as_given;
-  ApplyConfigToml(toml::parse(k_population_tuned_toml), "bench/configs/population_tuned.toml", swept);
+  ApplyConfigToml(population_tuned, "bench/configs/population_tuned.toml", swept);
   if (sweep_plants > 0) {
     fmt::print("[{}/{}] {} held-out plants (seed {}) drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n",
                steps - 1, steps, sweep_plants, kHeldOutSeed);

@@ -30,11 +30,6 @@ double TuningGain(const StudyConfig& config, const std::string& table, const std
   return *finder.number();
 }
 
-namespace {
-void SetGains(StudyConfig& c, const TuningResult& r, const std::vector<double>& gains) {
-  SetTuningGains(c, r.table, r.keys, gains);
-}
-}  // namespace
 
 const ControllerEntry& TunableController(const std::string& controller) {
   const ControllerEntry* entry = &ControllerNamed(controller);
@@ -76,7 +71,7 @@ TuningResult TuneController(const StudyConfig& config, const std::string& contro
   ParallelFor(r.candidates.size(), threads, [&](std::size_t j) {
       TuningCandidate& cand = r.candidates[j];
       StudyConfig nominal = config;
-      SetGains(nominal, r, cand.gains);
+      SetTuningGains(nominal, r.table, r.keys, cand.gains);
       StudyConfig doubled = nominal;  // the same gains on a rig whose valve flows twice as much
       doubled.plant.valve.rated_flow_m3_s *= kValveGainMargin;
       for (const StudyConfig* c : {&nominal, &doubled}) {
@@ -99,6 +94,6 @@ TuningResult TuneController(const StudyConfig& config, const std::string& contro
   return r;
 }
 
-void ApplyTuning(const TuningResult& r, StudyConfig& config) { SetGains(config, r, r.best.gains); }
+void ApplyTuning(const TuningResult& r, StudyConfig& config) { SetTuningGains(config, r.table, r.keys, r.best.gains); }
 
 }  // namespace hydroarc

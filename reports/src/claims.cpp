@@ -57,7 +57,7 @@ std::vector<Claim> EvaluateMetricClaims(const StudyData& s) {
     }
     out.push_back({"1", "ARC's |e| stays below 5e-3 rad in all four sets", "M < 5.00e-03 rad",
                    fmt::format("max over sets M = {}{}", Sci(worst), diverged ? "; a run DIVERGED" : ""),
-                   worst < 5e-3 && !diverged, true});
+                   worst < kPaperBound_rad && !diverged, true});
   }
   {  // 3: ARC best in μ, M, σ everywhere
     int wins = 0, total = 0;

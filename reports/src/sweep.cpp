@@ -15,9 +15,6 @@
 
 namespace hydroarc::reports {
 
-namespace {
-constexpr double kPaperBoundRad = 5e-3;  // the paper's claim 1
-}  // namespace
 
 namespace {
 
@@ -245,7 +242,7 @@ SweepSummary Summarise(const SweepData& d) {
     for (const SweepRun& r : d.runs) {
       if (r.controller != ci) continue;
       bool& f = failed[r.plant];
-      f = f || !r.ok || !(r.max <= kPaperBoundRad);
+      f = f || !r.ok || !(r.max <= kPaperBound_rad);
     }
     b.plants = failed.size();
     for (const auto& [plant, f] : failed)
@@ -344,7 +341,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
                     "one of its four runs diverged or has M > {:.0e} rad. The bound is the one-sided 99% Clopper-Pearson "
                     "upper bound of the failure rate over plants drawn like these: with 99% confidence, no more than that "
                     "share of such rigs breaks the bound.\n\n",
-                    kPaperBoundRad);
+                    kPaperBound_rad);
   Table bt;
   bt.header = {"controller", "failing plants", "failure rate", "99% upper bound", "failing plants (replay with --plant)"};
   for (const BoundRate& b : s.bound) {

@@ -29,7 +29,6 @@
 
 namespace hydroarc {
 
-inline constexpr double kPaperBound_rad = 5e-3;
 inline constexpr double kDivergedCost_rad = 1.0;     ///< a per-plant cost beyond any run's Σ(μ + σ + M)
 inline constexpr double kFailurePenalty_rad = 0.2;   ///< robust cost per unit failure rate
 inline constexpr double kTailFraction = 0.1;         ///< CVaR 0.9: the worst 10% of the plants

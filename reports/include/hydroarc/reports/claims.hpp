@@ -13,6 +13,10 @@
 
 namespace hydroarc::reports {
 
+/// The paper's claim 1: ARC's |e| below this in all four sets, rad. A run fails it when it
+/// diverged or its M is not below it.
+inline constexpr double kPaperBound_rad = 5e-3;
+
 struct Claim {
   std::string id;        ///< "1", "2", "3", "4a", ...
   std::string text;      ///< the paper's claim

@@ -108,6 +108,7 @@ class Oil {
         inv_knee_(1.0 / f.cavitation_knee_Pa),
         p_gas_(f.gas_law_pressure_Pa),
         beta_gas_(KneeLaw(f.gas_law_pressure_Pa)),
+        empty_chamber_(p_gas_ * p_gas_ / beta_gas_),
         watched_below_(8.0 * f.cavitation_knee_Pa) {}
   double BulkModulus(double p) const {
     if (Saturated(p)) return beta0_;
@@ -120,7 +121,7 @@ class Oil {
   double beta0() const { return beta0_; }
   /// The lowest pressure a chamber can hold, Pa: there the gas of the Boyle branch fills it
   /// whole (V_g / V = p / β(p) = 1 at p = p_g² / β(p_g)). A step that undershoots is cut here.
-  double EmptyChamberPressure() const { return p_gas_ * p_gas_ / beta_gas_; }
+  double EmptyChamberPressure() const { return empty_chamber_; }
   /// Below this pressure (8 knees, Pa) the step control watches the change of ln β within a
   /// step; above it |Δ ln β| ≤ |Δp| β'/β < |Δp| / (p_knee (e^8 − 1)) = |Δp| / 6e8 Pa at the
   /// default knee, below 0.2 for any change a step can make.
@@ -128,7 +129,7 @@ class Oil {
 
  private:
   double KneeLaw(double p) const { return beta0_ * (1.0 - std::exp(-p * inv_knee_)); }
-  double beta0_, inv_knee_, p_gas_, beta_gas_, watched_below_;
+  double beta0_, inv_knee_, p_gas_, beta_gas_, empty_chamber_, watched_below_;
 };
 
 /// End-stop contact force on the piston, N, at travel x (m) and rate ẋ (m/s); zero inside
