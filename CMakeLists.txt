@@ -46,6 +46,13 @@ add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
 if(HYDROARC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen turns its own aligned allocator on under ASan (__SANITIZE_ADDRESS__), which stores an
+  # offset byte before each block. Debian's libpagmo and libceres are built without ASan, so they
+  # allocate Eigen storage with plain malloc; an object they build and our code frees (pagmo's
+  # cmaes members, through its inline destructor) would be freed with the other allocator: a
+  # heap-buffer-overflow that is the build's mismatch, not a bug. One allocator for both sides.
+  # glibc's and ASan's malloc return 16-byte blocks on x86-64, and Eigen's Debug build asserts it.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -58,9 +58,11 @@ tune: build
 	@mv bench/configs/population_tuned.toml.partial bench/configs/population_tuned.toml
 	@echo "wrote bench/configs/population_tuned.toml"
 
-# The unit tests under AddressSanitizer and UBSan, in a build tree of their own.
+# The unit tests under AddressSanitizer and UBSan, in a build tree of their own. Debug keeps
+# every assertion (ours and Eigen's); -O1, as ASan's authors advise, makes it run in minutes.
 sanitize: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DHYDROARC_SANITIZE=ON -DHYDROARC_BENCHMARKS=OFF \
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" \
+	  -DHYDROARC_SANITIZE=ON -DHYDROARC_BENCHMARKS=OFF \
 	  -DCMAKE_DISABLE_FIND_PACKAGE_MPI=ON  # OpenMPI's own allocations are not ours to report
 	cmake --build build-asan -j $(JOBS)
 	ctest --test-dir build-asan --output-on-failure -j $(JOBS) -LE study
