@@ -3,6 +3,7 @@ add_library(hydroarc_bench
   src/files.cpp
   src/identify.cpp
   src/metrics.cpp
+  src/oscillation.cpp
   src/outputs.cpp
   src/plugins.cpp
   src/population_tuning.cpp

@@ -104,8 +104,11 @@ if(TARGET hydroarc_mpi)
   set_tests_properties(mpi_tune_equals_one_process PROPERTIES TIMEOUT 300)
 endif()
 
+hydroarc_test(test_oscillation hydroarc_bench)
+hydroarc_test(test_limit_cycles hydroarc_bench)
 hydroarc_test(test_study hydroarc_bench)
 hydroarc_test(test_sweep hydroarc_bench hydroarc_reports)
+hydroarc_test(test_claims hydroarc_reports)
 hydroarc_test(test_no_allocation hydroarc_bench)
 
 # The whole pipeline of `make reproduce`, with the claims check: a change that breaks one of

@@ -7,7 +7,8 @@
 #   - REPORT.md §3: for each study (a "### " heading, in that order), the μ, M and σ tables have
 #     a row for every set of its metrics.csv and a number in every controller column;
 #   - REPORT.md §5: a row for every claim id reports/src/claims.cpp emits, with a measurement and
-#     a verdict "pass" or "**fail**" (optionally " (gate)") for every study;
+#     a verdict "pass", "**fail**", "tie" or "not testable" (optionally " (gate)", and
+#     " (calibrated: not evidence)") for every study;
 #   - REPORT.md §2: the truth, the paper's OLS, the OLS and Ceres rows of the identification
 #     table carry numbers.
 # Usage: cmake -DDIR=<reproduce --out dir> -P check_report.cmake
@@ -416,8 +417,8 @@ foreach(line IN LISTS claims_sec)
     if(measured STREQUAL "")
       fail("${where}, claim ${id}: the '${h}' cell is empty")
     endif()
-    if(NOT verdict MATCHES "^(pass|\\*\\*fail\\*\\*)( \\(gate\\))?$")
-      fail("${where}, claim ${id}: the verdict after '${h}' is '${verdict}', expected 'pass' or '**fail**' (and ' (gate)')")
+    if(NOT verdict MATCHES "^(pass|\\*\\*fail\\*\\*|tie|not testable)( \\(gate\\))?( \\(calibrated: not evidence\\))?$")
+      fail("${where}, claim ${id}: the verdict after '${h}' is '${verdict}', expected 'pass', '**fail**', 'tie' or 'not testable' (and ' (gate)')")
     endif()
   endforeach()
 endforeach()
@@ -557,7 +558,7 @@ else()
   endif()
   foreach(c IN LISTS sweep_ctrls)
     foreach(set 1 2 3 4)
-      if(NOT report MATCHES "\n\\| ${c} \\| ${set} \\| ${SCI} \\[${SCI}, ${SCI}\\] \\| ${SCI} \\[${SCI}, ${SCI}\\] \\| [0-9]+ of ${sweep_n} \\|")
+      if(NOT report MATCHES "\n\\| ${c} \\| ${set} \\| ${SCI} \\[${SCI}, ${SCI}\\] \\| ${SCI} \\[${SCI}, ${SCI}\\] \\| [0-9]+ of ${sweep_n} \\([0-9.]+% \\[[0-9.]+%, [0-9.]+%\\]\\) \\| [0-9]+ of ${sweep_n} \\| [0-9]+ of ${sweep_n} \\|")
         fail("REPORT.md §7: no quantile row for ${c}, Set ${set} over ${sweep_n} plants")
       endif()
     endforeach()
@@ -574,10 +575,44 @@ else()
     fail("REPORT.md §7: no statement of the held-out seed against the tuning's")
   endif()
   foreach(id 1 3 4a 4b 4c)
-    if(NOT report MATCHES "\n\\| ${id} \\| [^\n]+ \\| [0-9]+ of ${sweep_n} \\| [0-9]+% \\[[0-9]+%, [0-9]+%\\] \\|")
+    if(NOT report MATCHES "\n\\| ${id} \\| [^\n]+ \\| [0-9]+ of ${sweep_n} \\| [0-9]+ \\| [0-9]+% \\[[0-9]+%, [0-9]+%\\] \\|")
       fail("REPORT.md §7: no pass-rate row for claim ${id}")
     endif()
   endforeach()
+endif()
+
+# ---- the verdict at the top, the noise floor, the limit cycles -----------------------------------
+string(FIND "${report}" "## Verdict" at_verdict)
+string(FIND "${report}" "## 1. What was run" at_run)
+if(at_verdict EQUAL -1 OR NOT at_verdict LESS at_run)
+  fail("REPORT.md: no '## Verdict' section before '## 1. What was run'")
+endif()
+foreach(id 1 2 3 4a 4b 4c 5 6 θ)  # one row per claim, its verdict in bold
+  if(NOT report MATCHES "\n\\| ${id} \\| [^\n]+ \\| \\*\\*(reproduced|not reproduced|not testable|not shown)[^|\n]*\\*\\* \\| [^\n]+ \\| [^\n]+ \\|")
+    fail("REPORT.md, verdict: no row for claim ${id} with a verdict in bold")
+  endif()
+endforeach()
+if(NOT report MATCHES "\\(calibrated on it: not counted\\)")
+  fail("REPORT.md, verdict: the study the rig was calibrated on is not marked as not counted")
+endif()
+if(NOT report MATCHES "\\*\\*Choosing a controller\\.\\*\\* Over the [0-9]+ held-out plants")
+  fail("REPORT.md, verdict: no 'Choosing a controller' paragraph")
+endif()
+if(NOT EXISTS ${DIR}/noise_floor/metrics.csv)
+  fail("noise_floor/metrics.csv missing")
+endif()
+if(NOT report MATCHES "\\*\\*Noise floor\\*\\*: the default study run with ([0-9]+) sensor-noise seeds")
+  fail("REPORT.md §3: no noise-floor statement (seeds and spread)")
+elseif(CMAKE_MATCH_1 LESS 16)
+  fail("REPORT.md §3: the noise floor has ${CMAKE_MATCH_1} seeds, fewer than 16")
+endif()
+string(REGEX MATCHALL "\\*\\*Limit cycles\\*\\* \\(a sustained line" lc_lines "${report}")
+list(LENGTH lc_lines n_lc)
+if(NOT n_lc EQUAL n_studies)
+  fail("REPORT.md §3: ${n_lc} 'Limit cycles' lines for ${n_studies} studies")
+endif()
+if(NOT report MATCHES "\\| limit cycles \\|")
+  fail("REPORT.md §7: the population table has no 'limit cycles' column")
 endif()
 
 # ---- verdict -------------------------------------------------------------------------------------

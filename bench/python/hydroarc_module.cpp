@@ -46,6 +46,9 @@ py::dict MetricsDict(const RunResult& r) {
   d["sigma_rad"] = r.metrics.sigma_rad;
   d["rms_rad"] = r.metrics.rms_rad;
   d["mean_e_rad"] = r.metrics.mean_e_rad;
+  d["limit_cycle"] = r.oscillation.limit_cycle;
+  d["oscillation_Hz"] = r.oscillation.frequency_Hz;
+  d["oscillation_amp_rad"] = r.oscillation.amplitude_rad;
   d["diverged"] = r.divergence.diverged;
   d["diverged_at_s"] = r.divergence.time_s;
   d["reason"] = r.divergence.reason;

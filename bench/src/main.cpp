@@ -48,7 +48,9 @@ void PrintMetricsRow(const RunResult& r) {
              PostureName(s.posture), r.controller, r.metrics.mu_rad, r.metrics.max_rad, r.metrics.sigma_rad,
              r.metrics.rms_rad,
              r.divergence.diverged ? fmt::format("DIVERGED at {:.3f} s: {}", r.divergence.time_s, r.divergence.reason)
-                                   : "ok");
+             : r.oscillation.limit_cycle
+                 ? fmt::format("LIMIT CYCLE at {:.1f} Hz, {:.2e} rad", r.oscillation.frequency_Hz, r.oscillation.amplitude_rad)
+                 : "ok");
 }
 
 }  // namespace

@@ -28,13 +28,15 @@ void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run) {
 
 void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunResult>& runs) {
   WriteFileAtomically(path, [&](std::ostream& os) {
-    os << "set,trajectory,posture,controller,mu_rad,max_rad,sigma_rad,rms_rad,mean_e_rad,status,diverged_at_s,reason\n";
+    os << "set,trajectory,posture,controller,mu_rad,max_rad,sigma_rad,rms_rad,mean_e_rad,status,diverged_at_s,reason,"
+          "limit_cycle,oscillation_Hz,oscillation_amp_rad\n";
     for (const RunResult& r : runs) {
       const ExperimentSet& set = SetById(r.set);
-      fmt::print(os, "{},{},{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},\"{}\"\n", r.set, set.trajectory,
+      fmt::print(os, "{},{},{},{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},\"{}\",{:d},{:.4g},{:.4g}\n", r.set, set.trajectory,
                  PostureName(set.posture), r.controller, r.metrics.mu_rad, r.metrics.max_rad, r.metrics.sigma_rad,
                  r.metrics.rms_rad, r.metrics.mean_e_rad, r.divergence.diverged ? "diverged" : "ok",
-                 r.divergence.diverged ? fmt::format("{:.3f}", r.divergence.time_s) : "", r.divergence.reason);
+                 r.divergence.diverged ? fmt::format("{:.3f}", r.divergence.time_s) : "", r.divergence.reason,
+                 r.oscillation.limit_cycle, r.oscillation.frequency_Hz, r.oscillation.amplitude_rad);
     }
   });
 }

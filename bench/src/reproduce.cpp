@@ -278,18 +278,18 @@ std::vector<std::string> Differences(const StudyConfig& c) {
                   "between the postures; the report shows what DRC makes of it.",
                   a.inertia_kgm2, b.inertia_kgm2, a.coulomb_Nm, b.coulomb_Nm),
       "**Baselines.** The paper's Kp1 = 0.013 cannot be used on any plausible valve (a 0.0045 1/s position loop). "
-      "Each study's tuned gains come from one grid search of three gains per family (ARC, PID, FF-PID) with the "
-      "same budget and cost, Σ(μ + σ + M) over the four sets, taken as the worse of the nominal plant and the plant "
-      "with twice the valve flow. The margin costs ARC most (its flow command and valve inverse scale with the "
-      "valve: on the nominal plant its cost is less than half the others'). Claims 3 and 4 (the ranking) are "
+      "The default study's gains come from one procedure for every family (ARC, PID, FF-PID): CMA-ES over three "
+      "gains, the same training plants, budget and robust cost (CVaR 0.9 of Σ(μ + σ + M) over the four sets, with a "
+      "penalty per failing plant; controllers/README.md). The one-plant study's come from one grid search per family "
+      "on the nominal plant, taken as the worse of it and the plant with twice the valve flow. Claims 3 and 4 (the ranking) are "
       "outcomes of plant and tuning: compare the four studies (on the gentle ideal plant the linear loops sit at "
       "the encoder floor with ARC; on the rig its model compensation and adaptation tell).",
       "**Bounds.** Claim 1 (|e| < 5e-3 rad) and the projection property gate `--check` on every study (with the "
-      "paper's gains too: the rig was calibrated to it); claim 2 (back to the noise level) gates on the ideal "
-      "profile with the first study's gains, "
-      "where ARC was tuned without the margin and the paper's claim is reproduced. Elsewhere it is a finding: with "
-      "the margin-tuned gains and with the paper's, ARC can stop a few counts off its target (the spool's dead band "
-      "and stiction: only the slow θ̂4 adaptation moves it on).",
+      "paper's gains too, though the rig was calibrated on that study to it: there the verdict does not count it). "
+      "Claim 2 (back to the noise level) does not gate: it holds only on the ideal profile with the first study's "
+      "gains, ARC tuned there without a margin, and gating on the one study where it holds would prove nothing. "
+      "Elsewhere ARC can stop a few counts off its target (the spool's dead band and stiction: only the slow θ̂4 "
+      "adaptation moves it on).",
       "**σ.** The paper's σ is computed about the mean absolute error μ, as printed; metrics.csv also gives the signed mean.",
       "**Identification.** The paper's three-column filtered OLS, shown beside the default seed, which adds what a "
       "rig's joint carries: a constant load D1n and a position-dependent one k q (a constant load leaks into the "
@@ -314,7 +314,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   StudyConfig cfg = LoadStudyConfig(config_path);
   const std::string profile = cfg.plant.profile;
 
-  constexpr std::size_t steps = 8;  // the identification, five studies, the sweep, the report
+  constexpr std::size_t steps = 9;  // the identification, five studies, the noise floor, the sweep, the report
   fmt::print("[1/{}] identification on the emulated plant ({} profile, Posture B) ...\n", steps, profile);
   const Seed seed = SeedFromIdentification(cfg);
   if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
@@ -351,7 +351,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
     const StudyConfig* config;
     reports::StudyEntry entry;
   };
-  const std::vector<std::string> bounds = {"1", "θ"}, all_bounds = {"1", "2", "θ"};
+  const std::vector<std::string> bounds = {"1", "θ"};
   // The paper's four were tuned by `hydroarc tune` (their defaults); a plug-in brings its own.
   std::string own_defaults;
   for (const auto& e : Registry())
@@ -363,20 +363,22 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
       {&cfg, {fmt::format("Default study: {} profile, every family tuned over {} training plants by the same procedure "
                           "(bench/configs/population_tuned.toml){}",
                           profile, kTuningPlants, own_defaults),
-              fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds}},
+              fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds, {}}},
       {&nominal_tuned, {fmt::format("{} profile, every family tuned on the nominal plant alone (the one-plant grid, "
                                     "each family's defaults)", profile),
-                        fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false, bounds}},
+                        fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false, bounds, {}}},
+      // The rig's free values were calibrated on this study so that ARC errs 1-5e-3 rad, most
+      // after a start from standstill: claims 1 and 6 are what it was made to show.
       {&paper, {fmt::format("{} profile, the paper's gains", profile), fmt::format("{}, paper's gains", profile),
-                out / "study_paper_gains", "paper", false, bounds}},
+                out / "study_paper_gains", "paper", false, bounds, {"1", "6"}}},
       {&ideal, {"Ideal profile, every family tuned on it by the same procedure (bench/configs/ideal_profile.toml)",
-                "ideal, tuned", out / "study_ideal", "ideal", false, bounds}},
+                "ideal, tuned", out / "study_ideal", "ideal", false, bounds, {}}},
       {&first, {"Ideal profile, the first study's gains and seed: ARC tuned without a valve-gain margin, θ̂(0) "
                 "from the paper's three-column fit (bench/configs/ideal_first_study.toml)",
-                "ideal, first study's gains", out / "study_ideal_first", "first", false, all_bounds}},
+                "ideal, first study's gains", out / "study_ideal_first", "first", false, bounds, {}}},
   };
-  static_assert(steps == 8);
-  if (plan.size() + 3 != steps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
+  static_assert(steps == 9);
+  if (plan.size() + 4 != steps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
   for (std::size_t k = 0; k < plan.size(); ++k) {
     fmt::print("[{}/{}] {} ...\n", k + 2, steps, plan[k].entry.title);
     const auto runs = RunStudy(*plan[k].config, ControllerNameList(), true, threads);
@@ -385,6 +387,23 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
         fmt::print("      set {} {:<6} M = {:.2e} rad{}\n", r.set, r.controller, r.metrics.max_rad,
                    r.divergence.diverged ? " DIVERGED: " + r.divergence.reason : "");
     WriteStudyCsv(plan[k].entry.dir, runs, threads);
+    fmt::print("      [{:.1f} s]\n", elapsed());
+  }
+
+  // The noise floor: the default study again with other sensor-noise seeds, metrics only. The
+  // spread of each metric over the seeds decides which of the report's comparisons are ties.
+  constexpr int kNoiseSeeds = 16;
+  fmt::print("[{}/{}] noise floor: the default study with {} sensor-noise seeds ...\n", steps - 2, steps, kNoiseSeeds);
+  {
+    std::string csv = "seed,set,controller,mu_rad,max_rad,sigma_rad\n";
+    for (int k = 0; k < kNoiseSeeds; ++k) {
+      StudyConfig c = cfg;
+      c.plant.sensors.seed = cfg.plant.sensors.seed + k;
+      for (const RunResult& r : RunStudy(c, ControllerNameList(), false, threads))
+        csv += fmt::format("{},{},{},{:.9e},{:.9e},{:.9e}\n", c.plant.sensors.seed, r.set, r.controller,
+                           r.metrics.mu_rad, r.metrics.max_rad, r.metrics.sigma_rad);
+    }
+    WriteFileAtomically(out / "noise_floor" / "metrics.csv", [&](std::ostream& os) { os << csv; });
     fmt::print("      [{:.1f} s]\n", elapsed());
   }
 
@@ -427,6 +446,11 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   in.claim_context.encoder_resolution_rad = cfg.plant.sensors.angle_resolution_rad;
   in.claim_context.theta_min = cfg.controllers.Get<ArcParams>("arc").theta_min;
   in.claim_context.theta_max = cfg.controllers.Get<ArcParams>("arc").theta_max;
+  if (cfg.plant.links.axis_tilt_rad == 0)
+    in.claim_context.no_posture_bias_mechanism =
+        "not testable: the swing axis is level, so gravity loads neither posture, and inertia is a few percent of the "
+        "torque on these references; nothing here biases DRC in one posture";
+  in.noise_floor = out / "noise_floor" / "metrics.csv";
   in.differences = Differences(cfg);
   if (sweep_plants > 0) {
     in.sweep_dir = out / "sweep";
@@ -450,7 +474,10 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
              }(), " | "));
   for (std::size_t i = 0; i < rep.claims.front().size(); ++i) {
     std::string verdicts;
-    for (const auto& study : rep.claims) verdicts += fmt::format("{:<5} ", study[i].pass ? "pass" : "FAIL");
+    for (const auto& study : rep.claims)
+      verdicts += fmt::format("{:<5} ", study[i].outcome == reports::Outcome::kFail ? "FAIL"
+                                        : study[i].outcome == reports::Outcome::kNotTestable ? "n/t"
+                                                                                               : reports::OutcomeName(study[i].outcome));
     fmt::print("      {:<4} {} {}\n", rep.claims.front()[i].id, verdicts, rep.claims.front()[i].text);
   }
   fmt::print("report: {}\n", rep.report.string());

@@ -36,6 +36,14 @@ std::string CheckHealth(const SampledPlant& plant, const JointState& x, double u
   return {};
 }
 
+OscillationSpec OscillationSpecFor(const StudyConfig& c) {
+  OscillationSpec s;
+  s.period_s = c.plant.sampling.period_s;
+  s.min_amplitude_rad =
+      std::max({2 * c.plant.sensors.angle_resolution_rad, 4 * c.plant.sensors.angle_noise_rad, 1e-5});
+  return s;
+}
+
 RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& controller, bool keep_trace) {
   const ControllerEntry& entry = ControllerNamed(controller);
   // The controller's own nominal model, from the [model] table: never from the plant it runs on.
@@ -84,6 +92,7 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& nam
     }
   }
   r.metrics = ComputeMetrics(errors);
+  if (!r.divergence.diverged) r.oscillation = DetectOscillation(errors, OscillationSpecFor(c));
   r.rk4_steps_per_period = static_cast<double>(s.rk4_steps) / static_cast<double>(std::max<std::size_t>(errors.size(), 1));
   return r;
 }

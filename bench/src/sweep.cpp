@@ -70,7 +70,7 @@ std::string PlantsHeader(const SweepSpec& s) {
   for (const SweepParameter& p : s.ranges.parameters) h += "," + p.key;
   return h + ",identification,J_hat_kgm2,Df_hat_Nms_rad,f_hat_Nm,D1n_hat_Nm,note\n";
 }
-constexpr const char* kRunsHeader = "plant,set,controller,mu_rad,max_rad,sigma_rad,rms_rad,mean_e_rad,status,reason\n";
+constexpr const char* kRunsHeader = "plant,set,controller,mu_rad,max_rad,sigma_rad,rms_rad,mean_e_rad,limit_cycle,oscillation_Hz,oscillation_amp_rad,status,reason\n";
 
 struct PlantRows {
   std::string plants, runs, error;
@@ -100,8 +100,10 @@ PlantRows RunPlant(const SweepSpec& spec, std::size_t k) {
     for (const std::string& name : spec.controllers) {
       const RunResult r = RunClosedLoop(c, set, name, false);
       const Metrics& m = r.metrics;
-      out.runs += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", k, set, name, m.mu_rad, m.max_rad, m.sigma_rad, m.rms_rad,
-                              m.mean_e_rad, r.divergence.diverged ? "diverged" : "ok",
+      const Oscillation& o = r.oscillation;
+      out.runs += fmt::format("{},{},{},{},{},{},{},{},{:d},{:.4g},{:.4g},{},{}\n", k, set, name, m.mu_rad, m.max_rad,
+                              m.sigma_rad, m.rms_rad, m.mean_e_rad, o.limit_cycle, o.frequency_Hz, o.amplitude_rad,
+                              r.divergence.diverged ? "diverged" : "ok",
                               CsvField(r.divergence.diverged ? fmt::format("at {:.3f} s: {}", r.divergence.time_s,
                                                                          r.divergence.reason)
                                                            : ""));

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -22,31 +24,82 @@ double MeanAbsTail(const Columns& tr, double window) {
   return n ? sum / n : 0.0;
 }
 
-// True when the instant of the largest |e| lies shortly after the reference leaves rest
-// (|q̇_d| small, then growing): a start from standstill or a reversal of the motion.
-bool MaxErrorAtAStart(const Columns& tr, double window, double* t_max) {
+// The reference's events before the largest |e|: a *start from standstill* (the reference at
+// rest for at least 0.2 s, then moving) or a *reversal* (q̇_d through zero without a rest).
+struct MaxEvent {
+  double t_max = 0;
+  std::string kind;  ///< "start", "reversal" or "" (neither within the window)
+  double after_s = 0;
+};
+MaxEvent MaxErrorEvent(const Columns& tr, double window) {
   const auto& t = tr["t_s"];
   const auto& e = tr["e_rad"];
   const auto& qd = tr["qd_rad"];
+  MaxEvent out;
+  if (t.size() < 3) return out;
   std::size_t kmax = 0;
   for (std::size_t k = 0; k < e.size(); ++k)
     if (std::abs(e[k]) > std::abs(e[kmax])) kmax = k;
-  *t_max = t[kmax];
+  out.t_max = t[kmax];
   const double T = t[1] - t[0];
-  auto speed = [&](std::size_t k) { return k + 1 < qd.size() && k > 0 ? std::abs(qd[k + 1] - qd[k - 1]) / (2 * T) : 0.0; };
-  const std::size_t back = static_cast<std::size_t>(window / T);
-  for (std::size_t k = kmax > back ? kmax - back : 1; k <= kmax; ++k)
-    if (speed(k) < 2e-3 && speed(std::min(k + 50, qd.size() - 2)) > speed(k)) return true;
-  return false;
+  constexpr double kRest_rad_s = 2e-3;
+  const auto rest_samples = static_cast<std::size_t>(0.2 / T);
+  auto v = [&](std::size_t k) { return k > 0 && k + 1 < qd.size() ? (qd[k + 1] - qd[k - 1]) / (2 * T) : 0.0; };
+  // A reversal passes through |q̇_d| < the rest threshold for a few ms: it is told from a
+  // start by the rest's length, and by the sign of the motion before and after it.
+  std::size_t still = rest_samples;  // the run starts at rest
+  double last_moving = 0;
+  for (std::size_t k = 1; k <= kmax; ++k) {
+    const bool at_rest = std::abs(v(k)) < kRest_rad_s;
+    if (!at_rest && still >= rest_samples) out.kind = "start", out.after_s = t[kmax] - t[k];
+    else if (!at_rest && last_moving * v(k) < 0) out.kind = "reversal", out.after_s = t[kmax] - t[k];
+    if (!at_rest) last_moving = v(k);
+    still = at_rest ? still + 1 : 0;
+  }
+  if (out.after_s > window) out.kind.clear();
+  return out;
 }
 
 std::string Sci(double v) { return fmt::format("{:.2e}", v); }
 
+// "μ vs PID in Sets 1, 2; M vs DRC in Set 4": comparisons grouped by what was compared, every
+// one of them listed (a list cut short would hide what it lists).
+std::string Grouped(const std::map<std::string, std::vector<int>>& by) {
+  std::string out;
+  for (const auto& [what, sets] : by) {
+    std::string list;
+    for (int set : sets) list += fmt::format("{}{}", list.empty() ? "" : ", ", set);
+    out += fmt::format("{}{} in Set{} {}", out.empty() ? "" : "; ", what, sets.size() > 1 ? "s" : "", list);
+  }
+  return out;
+}
+
+Claim Make(std::string id, std::string text, std::string claimed, std::string measured, Outcome o, bool gating) {
+  return {std::move(id), std::move(text), std::move(claimed), std::move(measured), o == Outcome::kPass, gating, o};
+}
+
+// The outcome of comparisons that should all come out one way: any against it fails, any
+// tie (and none against) ties.
+Outcome Of(int against, int ties) { return against ? Outcome::kFail : ties ? Outcome::kTie : Outcome::kPass; }
+
+const char* Word(int c) { return c < 0 ? "smaller" : c > 0 ? "larger" : "tied"; }
+
 }  // namespace
 
-std::vector<Claim> EvaluateMetricClaims(const StudyData& s) {
+const char* OutcomeName(Outcome o) {
+  switch (o) {
+    case Outcome::kPass: return "pass";
+    case Outcome::kFail: return "fail";
+    case Outcome::kTie: return "tie";
+    case Outcome::kNotTestable: return "not testable";
+  }
+  return "?";
+}
+
+std::vector<Claim> EvaluateMetricClaims(const StudyData& s, const NoiseFloor& noise) {
   std::vector<Claim> out;
   const std::vector<std::string> others = {"drc", "ffpid", "pid"};
+  const std::string tie_note = noise.empty() ? "" : " (ties: inside the seed-only noise floor)";
 
   {  // 1: the bound
     double worst = 0;
@@ -55,68 +108,88 @@ std::vector<Claim> EvaluateMetricClaims(const StudyData& s) {
       worst = std::max(worst, s.At(set, "arc").max);
       diverged = diverged || s.At(set, "arc").status != "ok";
     }
-    out.push_back({"1", "ARC's |e| stays below 5e-3 rad in all four sets", "M < 5.00e-03 rad",
-                   fmt::format("max over sets M = {}{}", Sci(worst), diverged ? "; a run DIVERGED" : ""),
-                   worst < kPaperBound_rad && !diverged, true});
+    out.push_back(Make("1", "ARC's |e| stays below 5e-3 rad in all four sets", "M < 5.00e-03 rad",
+                       fmt::format("max over sets M = {}{}", Sci(worst), diverged ? "; a run DIVERGED" : ""),
+                       worst < kPaperBound_rad && !diverged ? Outcome::kPass : Outcome::kFail, true));
   }
   {  // 3: ARC best in μ, M, σ everywhere
-    int wins = 0, total = 0;
-    std::string losses;
+    int wins = 0, ties = 0, losses = 0;
+    std::map<std::string, std::vector<int>> lost, tied;
     for (int set : kSets) {
       const MetricsRow& a = s.At(set, "arc");
       for (const auto& o : others) {
         const MetricsRow& b = s.At(set, o);
-        const std::pair<const char*, std::pair<double, double>> stats[] = {
-            {"μ", {a.mu, b.mu}}, {"M", {a.max, b.max}}, {"σ", {a.sigma, b.sigma}}};
-        for (const auto& [name, v] : stats) {
-          ++total;
-          if (v.first < v.second) ++wins;
-          else if (losses.size() < 160) losses += fmt::format("{}Set {} {} vs {}", losses.empty() ? "" : "; ", set, name, o);
+        const std::tuple<const char*, Metric, double, double> stats[] = {
+            {"μ", Metric::kMu, a.mu, b.mu}, {"M", Metric::kMax, a.max, b.max}, {"σ", Metric::kSigma, a.sigma, b.sigma}};
+        for (const auto& [name, m, va, vb] : stats) {
+          const int c = noise.Compare(set, "arc", va, o, vb, m);
+          const std::string what = fmt::format("{} vs {}", name, s.labels(o));
+          if (c < 0) ++wins;
+          else if (c == 0) ++ties, tied[what].push_back(set);
+          else ++losses, lost[what].push_back(set);
         }
       }
     }
-    out.push_back({"3", "ARC beats DRC, FF-PID and PID in μ, M and σ in every set", "36 of 36 comparisons",
-                   fmt::format("{} of {}{}", wins, total, losses.empty() ? "" : " (loses: " + losses + ")"),
-                   wins == total, false});
+    std::string m = fmt::format("{} wins, {} ties, {} losses of 36", wins, ties, losses);
+    if (losses) m += "; loses " + Grouped(lost);
+    if (ties) m += "; ties " + Grouped(tied);
+    out.push_back(Make("3", "ARC beats DRC, FF-PID and PID in μ, M and σ in every set", "36 of 36 comparisons won" + tie_note,
+                       m, Of(losses, ties), false));
   }
   {  // 4a: PID worst, worst in Set 4
-    bool worst_everywhere = true;
+    int against = 0, ties = 0;
+    std::map<std::string, std::vector<int>> not_worst, tied;
     for (int set : kSets)
-      for (const auto& c : s.controllers)
-        if (c != "pid" && s.At(set, c).mu > s.At(set, "pid").mu) worst_everywhere = false;
-    int worst_set = 1;
-    for (int set : kSets)
-      if (s.At(set, "pid").mu > s.At(worst_set, "pid").mu) worst_set = set;
-    out.push_back({"4a", "PID is worst in every set, worst of all in Set 4", "μ(PID) largest in each set; largest in Set 4",
-                   fmt::format("PID μ = {}, {}, {}, {}; worst in every set: {}; its worst set: {}", Sci(s.At(1, "pid").mu),
-                               Sci(s.At(2, "pid").mu), Sci(s.At(3, "pid").mu), Sci(s.At(4, "pid").mu),
-                               worst_everywhere ? "yes" : "no", worst_set),
-                   worst_everywhere && worst_set == 4, false});
+      for (const auto& c : s.controllers) {
+        if (c == "pid") continue;
+        const int cmp = noise.Compare(set, "pid", s.At(set, "pid").mu, c, s.At(set, c).mu, Metric::kMu);
+        if (cmp < 0) ++against, not_worst["below " + s.labels(c)].push_back(set);
+        else if (cmp == 0) ++ties, tied["with " + s.labels(c)].push_back(set);
+      }
+    std::string set4;
+    for (int set : {1, 2, 3}) {
+      const int cmp = noise.CompareSets("pid", 4, s.At(4, "pid").mu, set, s.At(set, "pid").mu, Metric::kMu);
+      if (cmp < 0) ++against;
+      if (cmp == 0) ++ties;
+      set4 += fmt::format("{}Set 4 {} than Set {}", set4.empty() ? "" : ", ", Word(cmp), set);
+    }
+    std::string m = fmt::format("PID μ = {}, {}, {}, {}; {}", Sci(s.At(1, "pid").mu), Sci(s.At(2, "pid").mu),
+                                Sci(s.At(3, "pid").mu), Sci(s.At(4, "pid").mu), set4);
+    if (!not_worst.empty()) m += "; not the worst: " + Grouped(not_worst);
+    if (!tied.empty()) m += "; tied " + Grouped(tied);
+    out.push_back(Make("4a", "PID is worst in every set, worst of all in Set 4",
+                       "μ(PID) largest in each set; largest in Set 4" + tie_note, m, Of(against, ties), false));
   }
   {  // 4b: FF-PID improves on PID
-    int better = 0;
-    for (int set : kSets) better += s.At(set, "ffpid").mu < s.At(set, "pid").mu;
-    out.push_back({"4b", "FF-PID improves on PID", "μ(FF-PID) < μ(PID) in 4 of 4 sets",
-                   fmt::format("{} of 4 sets", better), better == 4, false});
+    int better = 0, ties = 0, worse = 0;
+    for (int set : kSets) {
+      const int c = noise.Compare(set, "ffpid", s.At(set, "ffpid").mu, "pid", s.At(set, "pid").mu, Metric::kMu);
+      better += c < 0, ties += c == 0, worse += c > 0;
+    }
+    out.push_back(Make("4b", "FF-PID improves on PID", "μ(FF-PID) < μ(PID) in 4 of 4 sets" + tie_note,
+                       fmt::format("smaller in {}, tied in {}, larger in {} of 4 sets", better, ties, worse),
+                       Of(worse, ties), false));
   }
   {  // 4c: FF-PID ~ DRC in μ, DRC smaller σ
     double worst_ratio = 1;
-    int drc_smaller_sigma = 0;
+    int smaller = 0, ties = 0, larger = 0;
     for (int set : kSets) {
       const double r = s.At(set, "ffpid").mu / s.At(set, "drc").mu;
       worst_ratio = std::max(worst_ratio, std::max(r, 1 / r));
-      drc_smaller_sigma += s.At(set, "drc").sigma < s.At(set, "ffpid").sigma;
+      const int c = noise.Compare(set, "drc", s.At(set, "drc").sigma, "ffpid", s.At(set, "ffpid").sigma, Metric::kSigma);
+      smaller += c < 0, ties += c == 0, larger += c > 0;
     }
-    out.push_back({"4c", "FF-PID and DRC have similar μ, DRC the smaller σ",
-                   "μ within a factor 1.5; σ(DRC) < σ(FF-PID) in 4 of 4 sets",
-                   fmt::format("largest μ ratio {:.2f}; σ(DRC) smaller in {} of 4", worst_ratio, drc_smaller_sigma),
-                   worst_ratio <= 1.5 && drc_smaller_sigma == 4, false});
+    out.push_back(Make("4c", "FF-PID and DRC have similar μ, DRC the smaller σ",
+                       "μ within a factor 1.5; σ(DRC) < σ(FF-PID) in 4 of 4 sets" + tie_note,
+                       fmt::format("largest μ ratio {:.2f}; σ(DRC) smaller in {}, tied in {}, larger in {} of 4", worst_ratio,
+                                   smaller, ties, larger),
+                       worst_ratio > 1.5 ? Outcome::kFail : Of(larger, ties), false));
   }
   return out;
 }
 
 std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
-  const std::vector<Claim> from_metrics = EvaluateMetricClaims(s);
+  const std::vector<Claim> from_metrics = EvaluateMetricClaims(s, ctx.noise);
   std::vector<Claim> out = {from_metrics.front()};  // 1, then 2, as the paper numbers them
   {  // 2: back to the noise level
     double worst = 0;
@@ -126,39 +199,49 @@ std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
       worst = std::max(worst, m);
       per_set += fmt::format("{}{}", per_set.empty() ? "" : ", ", Sci(m));
     }
-    out.push_back({"2", "after large acceleration and deceleration ARC's error returns to the measurement-noise level",
-                   fmt::format("mean |e| at rest after the motion <= one encoder count ({})", Sci(ctx.encoder_resolution_rad)),
-                   fmt::format("last {:.1f} s, Sets 1-4: {}", ctx.final_rest_window_s, per_set),
-                   worst <= ctx.encoder_resolution_rad, true});
+    out.push_back(Make("2", "after large acceleration and deceleration ARC's error returns to the measurement-noise level",
+                       fmt::format("mean |e| at rest after the motion <= one encoder count ({})", Sci(ctx.encoder_resolution_rad)),
+                       fmt::format("last {:.1f} s, Sets 1-4: {}", ctx.final_rest_window_s, per_set),
+                       worst <= ctx.encoder_resolution_rad ? Outcome::kPass : Outcome::kFail, true));
   }
   out.insert(out.end(), from_metrics.begin() + 1, from_metrics.end());
   {  // 5: DRC biased in A, near zero in B
+    const std::string text = "DRC's error is biased (always > 0) in Posture A (Sets 1, 3) and near zero in Posture B (Sets 2, 4)";
+    const std::string claimed = "e > 0 in >= 90% of Sets 1, 3; |mean e| of Sets 2, 4 < 1/3 of Posture A's";
     double frac[5] = {}, mean[5] = {};
     for (int set : kSets) {
       const auto& e = s.Trace(set, "drc")["e_rad"];
       frac[set] = static_cast<double>(std::count_if(e.begin(), e.end(), [](double v) { return v > 0; })) / e.size();
       mean[set] = s.At(set, "drc").mean_e;
     }
+    const std::string m = fmt::format("e > 0 in {:.0f}%, {:.0f}%, {:.0f}%, {:.0f}% of Sets 1-4; mean e = {}, {}, {}, {}",
+                                      100 * frac[1], 100 * frac[2], 100 * frac[3], 100 * frac[4], Sci(mean[1]),
+                                      Sci(mean[2]), Sci(mean[3]), Sci(mean[4]));
     const bool biased_a = frac[1] >= 0.9 && frac[3] >= 0.9;
     const bool small_b = std::abs(mean[2]) < std::min(mean[1], mean[3]) / 3 && std::abs(mean[4]) < std::min(mean[1], mean[3]) / 3;
-    out.push_back({"5", "DRC's error is biased (always > 0) in Posture A (Sets 1, 3) and near zero in Posture B (Sets 2, 4)",
-                   "e > 0 in >= 90% of Sets 1, 3; |mean e| of Sets 2, 4 < 1/3 of Posture A's",
-                   fmt::format("e > 0 in {:.0f}%, {:.0f}%, {:.0f}%, {:.0f}% of Sets 1-4; mean e = {}, {}, {}, {}",
-                               100 * frac[1], 100 * frac[2], 100 * frac[3], 100 * frac[4], Sci(mean[1]), Sci(mean[2]),
-                               Sci(mean[3]), Sci(mean[4])),
-                   biased_a && small_b, false});
+    if (!ctx.no_posture_bias_mechanism.empty())
+      out.push_back(Make("5", text, claimed, fmt::format("{} ({})", ctx.no_posture_bias_mechanism, m), Outcome::kNotTestable,
+                         false));
+    else
+      out.push_back(Make("5", text, claimed, m, biased_a && small_b ? Outcome::kPass : Outcome::kFail, false));
   }
-  {  // 6: largest ARC error at a start from standstill
-    int at_start = 0;
-    std::string times;
+  {  // 6: largest ARC error at a start from standstill (a reversal is told apart)
+    int starts = 0, reversals = 0;
+    std::string per_set;
     for (int set : kSets) {
-      double t = 0;
-      at_start += MaxErrorAtAStart(s.Trace(set, "arc"), ctx.start_window_s, &t);
-      times += fmt::format("{}{:.2f} s", times.empty() ? "" : ", ", t);
+      const MaxEvent ev = MaxErrorEvent(s.Trace(set, "arc"), ctx.start_window_s);
+      starts += ev.kind == "start";
+      reversals += ev.kind == "reversal";
+      per_set += fmt::format("{}Set {}: {:.2f} s, {}", per_set.empty() ? "" : "; ", set, ev.t_max,
+                             ev.kind == "start"      ? fmt::format("{:.2f} s after a start from standstill", ev.after_s)
+                             : ev.kind == "reversal" ? fmt::format("{:.2f} s after a reversal", ev.after_s)
+                                                     : "after neither");
     }
-    out.push_back({"6", "the largest ARC errors occur when the cylinder starts from standstill",
-                   fmt::format("max |e| within {:.1f} s after the reference leaves rest, 4 of 4 sets", ctx.start_window_s),
-                   fmt::format("{} of 4 (max at {})", at_start, times), at_start == 4, false});
+    out.push_back(Make("6", "the largest ARC errors occur when the cylinder starts from standstill",
+                       fmt::format("max |e| within {:.1f} s after the reference leaves a rest of >= 0.2 s, 4 of 4 sets",
+                                   ctx.start_window_s),
+                       fmt::format("after a start {} of 4, after a reversal {} of 4 ({})", starts, reversals, per_set),
+                       starts == 4 ? Outcome::kPass : Outcome::kFail, false));
   }
   {  // θ̂ inside its bounds
     bool inside = true;
@@ -168,8 +251,9 @@ std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
         for (double th : tr[fmt::format("theta{}", i + 1)])
           inside = inside && th >= ctx.theta_min[i] && th <= ctx.theta_max[i];
     }
-    out.push_back({"θ", "the projection keeps θ̂ inside [θ_min, θ_max] (Section 3)", "θ_min <= θ̂ <= θ_max at every sample",
-                   inside ? "inside at every sample of Sets 1-4" : "OUTSIDE its bounds", inside, true});
+    out.push_back(Make("θ", "the projection keeps θ̂ inside [θ_min, θ_max] (Section 3)", "θ_min <= θ̂ <= θ_max at every sample",
+                       inside ? "inside at every sample of Sets 1-4" : "OUTSIDE its bounds",
+                       inside ? Outcome::kPass : Outcome::kFail, true));
   }
   return out;
 }

@@ -3,34 +3,66 @@
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
+#include <tuple>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "hydroarc/reports/figures.hpp"
+#include "verdict.hpp"
 
 namespace hydroarc::reports {
 
 namespace {
 
-// One μ, M or σ table: sets as rows, controllers as columns, the best of each set in bold.
-std::string MetricTable(const StudyData& s, double MetricsRow::*field) {
+// One μ, M or σ table: sets as rows, controllers as columns, the best of each set in bold and,
+// with a noise floor, every value tied with it (inside the noise) in bold too, marked "(tie)".
+std::string MetricTable(const StudyData& s, double MetricsRow::*field, Metric metric, const NoiseFloor& noise,
+                        int* tied_sets) {
   Table t;
   t.header = {"set"};
   for (const auto& c : s.controllers) t.header.push_back(s.labels(c));
   for (int set = 1; set <= 4; ++set) {
     std::vector<std::string> row = {SetTitle(s, set, true)};
-    double best = 1e300;
-    for (const auto& c : s.controllers) best = std::min(best, s.At(set, c).*field);
-    for (const auto& c : s.controllers) {
-      const MetricsRow& m = s.At(set, c);
+    std::string best_c = s.controllers.front();
+    for (const auto& c : s.controllers)
+      if (s.At(set, c).*field < s.At(set, best_c).*field) best_c = c;
+    const double best = s.At(set, best_c).*field;
+    std::vector<bool> bold;
+    for (const auto& c : s.controllers)
+      bold.push_back(c == best_c || noise.Compare(set, c, s.At(set, c).*field, best_c, best, metric) == 0);
+    const bool tie = std::count(bold.begin(), bold.end(), true) > 1;
+    *tied_sets += tie;
+    for (std::size_t i = 0; i < s.controllers.size(); ++i) {
+      const MetricsRow& m = s.At(set, s.controllers[i]);
       std::string v = fmt::format("{:.2e}", m.*field);
       if (m.status != "ok") v += " (diverged)";
-      row.push_back(m.*field == best ? "**" + v + "**" : v);
+      if (m.limit_cycle) v += " (limit cycle)";
+      row.push_back(bold[i] ? "**" + v + "**" + (tie ? " (tie)" : "") : v);
     }
     t.rows.push_back(row);
   }
   return MarkdownTable(t);
+}
+
+// "Limit cycles: none." or every run that holds one, with its line.
+std::string LimitCycles(const StudyData& s) {
+  std::string list;
+  for (const MetricsRow& m : s.metrics)
+    if (m.limit_cycle)
+      list += fmt::format("{}{} in {} ({:.0f} Hz, {:.1e} rad)", list.empty() ? "" : "; ", s.labels(m.controller),
+                          SetTitle(s, m.set, true), m.oscillation_Hz, m.oscillation_amp_rad);
+  return "**Limit cycles** (a sustained line of e between 5 and 250 Hz, not a divergence): " +
+         (list.empty() ? std::string("none.") : list + ".") + "\n\n";
+}
+
+std::string OutcomeCell(const Claim& c) {
+  return c.outcome == Outcome::kFail ? "**fail**" : OutcomeName(c.outcome);
+}
+
+bool Circular(const StudyEntry& s, const Claim& c) {
+  return std::find(s.circular.begin(), s.circular.end(), c.id) != s.circular.end();
 }
 
 bool Gates(const StudyEntry& s, const Claim& c) {
@@ -51,7 +83,8 @@ std::string ClaimsTable(const std::vector<StudyEntry>& studies, const std::vecto
     for (std::size_t k = 0; k < studies.size(); ++k) {
       const Claim& m = claims[k][i];
       row.push_back(m.measured);
-      row.push_back(std::string(m.pass ? "pass" : "**fail**") + (Gates(studies[k], m) ? " (gate)" : ""));
+      row.push_back(OutcomeCell(m) + (Gates(studies[k], m) ? " (gate)" : "") +
+                    (Circular(studies[k], m) ? " (calibrated: not evidence)" : ""));
     }
     t.rows.push_back(row);
   }
@@ -93,20 +126,27 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   for (std::size_t k = 0; k < data.size(); ++k)
     DrawStudyFigures(data[k], fig_dir, in.studies[k].figure_prefix, in.studies[k].label, in.studies[k].all_figures, enc);
 
+  ClaimContext ctx = in.claim_context;
+  if (!in.noise_floor.empty()) ctx.noise = NoiseFloor::Read(in.noise_floor);
   ReportResult r;
   for (std::size_t k = 0; k < data.size(); ++k) {
-    r.claims.push_back(EvaluateClaims(data[k], in.claim_context));
+    r.claims.push_back(EvaluateClaims(data[k], ctx));
     for (const Claim& c : r.claims.back())
       if (!c.pass && Gates(in.studies[k], c))
         r.gate_failures.push_back(fmt::format("claim {} on {}: {} (claimed {}; measured {})", c.id, in.studies[k].label,
                                               c.text, c.claimed, c.measured));
   }
 
+  std::optional<SweepData> sweep;
+  std::optional<SweepSummary> summary;
+  if (!in.sweep_dir.empty()) sweep = ReadSweep(in.sweep_dir), summary = Summarise(*sweep, ctx.noise);
+
   std::string md;
   md += "# hydroarc: the comparative study of Xia et al. (2022) on an emulated hydraulic swing joint\n\n";
   md += "Adaptive robust control (ARC), deterministic robust control (DRC = ARC with Γ = 0), PID and feedforward PID "
         "track a point-to-point S-curve and a sine with the arm in two postures (Sets 1-4 of the paper's Table 1). "
         "Errors are e = q_measured - q_d over the whole run, in rad.\n\n";
+  md += VerdictSection(in, r.claims, sweep ? &*sweep : nullptr, summary ? &*summary : nullptr);
   md += "## 1. What was run\n\n";
   Table run = {{"item", "value"},
                {{"commit", in.commit}, {"date", in.date}, {"config digest (FNV-1a of the effective values)", in.config_digest},
@@ -128,20 +168,38 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   }
 
   md += "## 3. Mean, maximum and standard deviation of the tracking error (Figures 8-10)\n\n";
-  md += "Best of each set in bold. σ is taken as the paper prints it, about the mean *absolute* error μ.\n\n";
-  const std::pair<const char*, double MetricsRow::*> tables[] = {
-      {"μ = mean |e| (rad)", &MetricsRow::mu}, {"M = max |e| (rad)", &MetricsRow::max}, {"σ (rad)", &MetricsRow::sigma}};
+  md += "Best of each set in bold. σ is taken as the paper prints it, about the mean *absolute* error μ.";
+  if (ctx.noise.empty())
+    md += " No noise floor was measured: every difference counts.\n\n";
+  else
+    md += fmt::format(
+        " **Noise floor**: the default study run with {} sensor-noise seeds (`noise_floor/metrics.csv`) gives each "
+        "metric's seed-only spread; the largest relative standard deviation over the sets and controllers is {:.1f}% "
+        "for μ, {:.1f}% for M and {:.1f}% for σ. Two values whose difference lies within twice the standard deviation "
+        "of the difference are tied: every value tied with the best is bold and marked (tie). The other studies, run "
+        "with one seed, use the same relative spreads.\n\n",
+        ctx.noise.seeds(), 100 * ctx.noise.LargestRelative(Metric::kMu), 100 * ctx.noise.LargestRelative(Metric::kMax),
+        100 * ctx.noise.LargestRelative(Metric::kSigma));
+  const std::tuple<const char*, double MetricsRow::*, Metric> tables[] = {
+      {"μ = mean |e| (rad)", &MetricsRow::mu, Metric::kMu},
+      {"M = max |e| (rad)", &MetricsRow::max, Metric::kMax},
+      {"σ (rad)", &MetricsRow::sigma, Metric::kSigma}};
   for (std::size_t k = 0; k < data.size(); ++k) {
     const StudyEntry& e = in.studies[k];
     md += "### " + e.title + "\n\n";
-    for (const auto& [title, field] : tables) md += fmt::format("**{}**\n\n", title) + MetricTable(data[k], field);
+    int tied = 0;
+    for (const auto& [title, field, metric] : tables)
+      md += fmt::format("**{}**\n\n", title) + MetricTable(data[k], field, metric, ctx.noise, &tied);
+    if (!ctx.noise.empty()) md += fmt::format("Best tied with another inside the noise floor: {} of 12 set-metric cells.\n\n", tied);
+    md += LimitCycles(data[k]);
     const std::string p = e.figure_prefix;
     if (k == 0)
       md += Figure(p + "_mu", "Figure 8 redrawn: μ per set and controller") +
             Figure(p + "_max", "Figure 9 redrawn: M per set and controller") +
             Figure(p + "_sigma", "Figure 10 redrawn: σ per set and controller");
     else
-      md += Figure(p + "_mu", "μ, " + e.label) + Figure(p + "_max", "M, " + e.label);
+      md += Figure(p + "_mu", "μ, " + e.label) + Figure(p + "_max", "M, " + e.label) +
+            Figure(p + "_sigma", "σ, " + e.label);
   }
 
   const std::string p0 = in.studies.front().figure_prefix;
@@ -166,12 +224,10 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   for (const auto& d : in.differences) md += "- " + d + "\n";
   md += "\n";
 
-  if (!in.sweep_dir.empty()) {
-    const SweepData sweep = ReadSweep(in.sweep_dir);
-    const SweepSummary summary = Summarise(sweep);
-    md += fmt::format("## 7. Across {} plants\n\n", summary.plants);
+  if (sweep) {
+    md += fmt::format("## 7. Across {} plants\n\n", summary->plants);
     if (!in.sweep_note.empty()) md += in.sweep_note + "\n\n";
-    md += SweepSection(sweep, summary, out_dir / "figures", in.sweep_replay);
+    md += SweepSection(*sweep, *summary, out_dir / "figures", in.sweep_replay);
   }
 
   const auto path = out_dir / "REPORT.md";

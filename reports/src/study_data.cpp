@@ -118,11 +118,20 @@ StudyData ReadStudy(const std::filesystem::path& dir) {
   const auto head = SplitCsv(line);
   if (head.size() < 10 || head[0] != "set" || head[4] != "mu_rad")
     throw std::runtime_error(fmt::format("{}: not a hydroarc metrics file", path.string()));
+  // The limit-cycle columns are read by name: a study written before them has none.
+  const auto named = [&](const char* name) {
+    const auto it = std::find(head.begin(), head.end(), name);
+    return it == head.end() ? head.size() : static_cast<std::size_t>(it - head.begin());
+  };
+  const std::size_t c_cycle = named("limit_cycle"), c_hz = named("oscillation_Hz"), c_amp = named("oscillation_amp_rad");
   for (int n = 2; std::getline(is, line); ++n) {
     const auto f = SplitCsv(line);
-    if (f.size() < 10) throw std::runtime_error(fmt::format("{}: line {}: too few fields", path.string(), n));
+    if (f.size() < 10 || f.size() != head.size())
+      throw std::runtime_error(fmt::format("{}: line {}: {} fields, the header {}", path.string(), n, f.size(), head.size()));
     MetricsRow m{std::stoi(f[0]), f[1], f[2], f[3], f[9], std::stod(f[4]), std::stod(f[5]), std::stod(f[6]),
                  std::stod(f[7]), std::stod(f[8])};
+    if (c_cycle < f.size() && c_hz < f.size() && c_amp < f.size())
+      m.limit_cycle = f[c_cycle] == "1", m.oscillation_Hz = std::stod(f[c_hz]), m.oscillation_amp_rad = std::stod(f[c_amp]);
     if (std::find(s.controllers.begin(), s.controllers.end(), m.controller) == s.controllers.end())
       s.controllers.push_back(m.controller);
     s.metrics.push_back(m);

@@ -129,6 +129,17 @@ std::pair<double, double> Wilson(std::size_t passed, std::size_t n) {
   return {passed == 0 ? 0.0 : std::max(0.0, centre - half), passed == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
+double SpearmanThreshold(std::size_t n, double alpha, std::size_t tests) {
+  if (n < 3 || tests == 0) return 1.0;
+  const double tail = alpha / (2.0 * static_cast<double>(tests));  // two-sided, per test
+  double lo = 0, hi = 40;  // z with P(Z > z) = tail, by bisection on the normal's tail
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(mid / std::sqrt(2.0)) > tail ? lo : hi) = mid;
+  }
+  return std::min(1.0, 0.5 * (lo + hi) / std::sqrt(static_cast<double>(n) - 1.0));
+}
+
 SweepData ReadSweep(const std::filesystem::path& dir) {
   SweepData d;
   d.dir = dir;
@@ -152,12 +163,17 @@ SweepData ReadSweep(const std::filesystem::path& dir) {
     d.identification.push_back(r[id_col]);
   });
   std::size_t c_plant = 0, c_set = 0, c_ctrl = 0, c_mu = 0, c_max = 0, c_sigma = 0, c_rms = 0, c_mean = 0, c_status = 0,
-              c_reason = 0;
+              c_reason = 0, c_cycle = 0, c_osc_hz = 0, c_osc_amp = 0;
+  bool has_cycles = false;  // a sweep written before the limit-cycle test has none of its columns
   auto runs_header = [&](const std::vector<std::string>& h) {
     c_plant = Column(h, "plant", runs_path), c_set = Column(h, "set", runs_path), c_ctrl = Column(h, "controller", runs_path);
     c_mu = Column(h, "mu_rad", runs_path), c_max = Column(h, "max_rad", runs_path), c_sigma = Column(h, "sigma_rad", runs_path);
     c_rms = Column(h, "rms_rad", runs_path), c_mean = Column(h, "mean_e_rad", runs_path);
     c_status = Column(h, "status", runs_path), c_reason = Column(h, "reason", runs_path);
+    has_cycles = std::find(h.begin(), h.end(), "limit_cycle") != h.end();
+    if (has_cycles)
+      c_cycle = Column(h, "limit_cycle", runs_path), c_osc_hz = Column(h, "oscillation_Hz", runs_path),
+      c_osc_amp = Column(h, "oscillation_amp_rad", runs_path);
   };
   ForEachRow(runs_path, runs_header, [&](const std::vector<std::string>& r, std::size_t n) {
     SweepRun run;
@@ -174,13 +190,18 @@ SweepData ReadSweep(const std::filesystem::path& dir) {
     run.rms = Number(r[c_rms], runs_path, n);
     run.mean_e = Number(r[c_mean], runs_path, n);
     run.ok = r[c_status] == "ok";
+    if (has_cycles) {
+      run.limit_cycle = Number(r[c_cycle], runs_path, n) != 0;
+      run.oscillation_Hz = static_cast<float>(Number(r[c_osc_hz], runs_path, n));
+      run.oscillation_amp_rad = static_cast<float>(Number(r[c_osc_amp], runs_path, n));
+    }
     if (!run.ok) d.reasons[d.runs.size()] = r[c_reason];
     d.runs.push_back(run);
   });
   return d;
 }
 
-SweepSummary Summarise(const SweepData& d) {
+SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
   SweepSummary s;
   s.plants = d.plants.size();
   for (std::size_t i = 0; i < d.plants.size(); ++i) s.invalid += !d.Valid(i);
@@ -196,9 +217,12 @@ SweepSummary Summarise(const SweepData& d) {
       for (const SweepRun& r : d.runs) {
         if (r.controller != ci || r.set != set) continue;
         ++cell.runs;
+        cell.limit_cycles += r.ok && r.limit_cycle;
+        cell.above_bound += !r.ok || !(r.max <= kPaperBound_rad);
         if (!r.ok) ++cell.diverged;
         else mu.push_back(r.mu), max.push_back(r.max);
       }
+      std::tie(cell.above_lo, cell.above_hi) = Wilson(cell.above_bound, cell.runs);
       auto quantiles = [](std::vector<double>& v) {
         return Quantiles{Quantile(v, 0.05), Quantile(v, 0.25), Quantile(v, 0.5), Quantile(v, 0.75), Quantile(v, 0.95)};
       };
@@ -221,7 +245,7 @@ SweepSummary Summarise(const SweepData& d) {
     begin = end;
     std::vector<Claim> claims;
     try {
-      claims = EvaluateMetricClaims(plant);
+      claims = EvaluateMetricClaims(plant, noise);
     } catch (const std::runtime_error&) {  // a plant without all of its runs
       continue;
     }
@@ -230,6 +254,7 @@ SweepSummary Summarise(const SweepData& d) {
     for (std::size_t k = 0; k < claims.size(); ++k) {
       ++s.claims[k].plants;
       s.claims[k].passed += claims[k].pass;
+      s.claims[k].tied += claims[k].outcome == Outcome::kTie;
     }
   }
   for (ClaimRate& c : s.claims) std::tie(c.lo, c.hi) = Wilson(c.passed, c.plants);
@@ -273,6 +298,14 @@ SweepSummary Summarise(const SweepData& d) {
       std::vector<double> x;
       for (std::size_t i : valid) x.push_back(d.drawn[i][j]);
       s.sensitivities.push_back({d.controllers[ci], d.parameters[j], Spearman(x, y)});
+    }
+    std::vector<std::size_t> by_M = valid;  // the tail: worst first, ties by plant order
+    std::stable_sort(by_M.begin(), by_M.end(), [&](std::size_t a, std::size_t b) { return worst_M[a] > worst_M[b]; });
+    for (std::size_t k = 0; k < std::min<std::size_t>(3, by_M.size()); ++k) {
+      bool cycles = false;
+      for (const SweepRun& r : d.runs)
+        cycles = cycles || (r.controller == ci && r.plant == d.plants[by_M[k]] && r.limit_cycle);
+      s.tail.push_back({d.controllers[ci], by_M[k], worst_M[by_M[k]], cycles});
     }
     if (!valid.empty()) {
       std::size_t w = valid.front();
@@ -329,13 +362,41 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
       s.plants, d.parameters.size(), d.dir.filename().string(), refused, s.invalid);
 
   Table t;
-  t.header = {"controller", "set", "M median [5%, 95%] (rad)", "μ median [5%, 95%] (rad)", "diverged"};
+  t.header = {"controller", "set", "M median [5%, 95%] (rad)", "μ median [5%, 95%] (rad)",
+              fmt::format("M > {:.0e} rad or diverged [95% Wilson]", kPaperBound_rad), "diverged", "limit cycles"};
   for (const SweepCell& c : s.cells)
     t.rows.push_back({d.labels(c.controller), fmt::format("{}", c.set),
                       fmt::format("{} [{}, {}]", Sci(c.max.p50), Sci(c.max.p05), Sci(c.max.p95)),
                       fmt::format("{} [{}, {}]", Sci(c.mu.p50), Sci(c.mu.p05), Sci(c.mu.p95)),
-                      fmt::format("{} of {}", c.diverged, c.runs)});
+                      fmt::format("{} of {} ({:.1f}% [{:.1f}%, {:.1f}%])", c.above_bound, c.runs,
+                                  c.runs ? 100.0 * static_cast<double>(c.above_bound) / static_cast<double>(c.runs) : 0.0,
+                                  100 * c.above_lo, 100 * c.above_hi),
+                      fmt::format("{} of {}", c.diverged, c.runs), fmt::format("{} of {}", c.limit_cycles, c.runs)});
   md += MarkdownTable(t) + "\n";
+  md += "A *limit cycle* is a run that neither diverged nor settled: its error holds one line between 5 and 250 Hz, "
+        "above two encoder counts, over at least a quarter of the run and three seconds in a row "
+        "(bench/include/hydroarc/bench/oscillation.hpp). Its M may stay below the paper's bound; it is still not a "
+        "working loop.\n\n";
+  {  // every limit cycle, with its replay: none left out
+    Table lt;
+    lt.header = {"controller", "runs", "plant, set: frequency, amplitude", "replay the first"};
+    for (std::uint32_t ci = 0; ci < d.controllers.size(); ++ci) {
+      std::string list;
+      std::size_t n = 0;
+      const SweepRun* first = nullptr;
+      for (const SweepRun& r : d.runs)
+        if (r.controller == ci && r.ok && r.limit_cycle) {
+          if (!first) first = &r;
+          list += fmt::format("{}{}, {}: {:.0f} Hz, {:.1e} rad", n++ ? "; " : "", r.plant, r.set, r.oscillation_Hz,
+                              r.oscillation_amp_rad);
+        }
+      if (first)
+        lt.rows.push_back({d.labels(d.controllers[ci]), fmt::format("{}", n), list,
+                           fmt::format("`{} --plant {} --set {} --controller {}`", replay, first->plant, first->set,
+                                       d.controllers[ci])});
+    }
+    md += lt.rows.empty() ? "No run holds a limit cycle.\n\n" : "Every run that holds a limit cycle:\n\n" + MarkdownTable(lt) + "\n";
+  }
 
   md += fmt::format("**The paper's bound across the plants** (claim 1 as a guarantee): a plant fails for a controller if "
                     "one of its four runs diverged or has M > {:.0e} rad. The bound is the one-sided 99% Clopper-Pearson "
@@ -355,9 +416,9 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
 
   md += "Each claim that metrics decide, per plant (claims 2, 5, 6 and θ need the traces, which a sweep does not keep):\n\n";
   Table ct;
-  ct.header = {"claim", "the paper says", "holds on", "pass rate [95% Wilson]"};
+  ct.header = {"claim", "the paper says", "holds on", "tied (inside the noise floor)", "pass rate [95% Wilson]"};
   for (const ClaimRate& c : s.claims)
-    ct.rows.push_back({c.id, c.text, fmt::format("{} of {}", c.passed, c.plants),
+    ct.rows.push_back({c.id, c.text, fmt::format("{} of {}", c.passed, c.plants), fmt::format("{}", c.tied),
                        fmt::format("{:.0f}% [{:.0f}%, {:.0f}%]", c.plants ? 100.0 * c.passed / c.plants : 0.0, 100 * c.lo,
                                    100 * c.hi)});
   md += MarkdownTable(ct) + "\n";
@@ -378,10 +439,43 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
   }
   md += MarkdownTable(st) + "\n";
 
+  {  // the tail: each controller's three worst plants beside the population's medians
+    std::vector<double> median(d.parameters.size());
+    for (std::size_t j = 0; j < d.parameters.size(); ++j) {
+      std::vector<double> v;
+      for (std::size_t i = 0; i < d.plants.size(); ++i)
+        if (d.Valid(i)) v.push_back(d.drawn[i][j]);
+      median[j] = v.empty() ? 0.0 : Quantile(v, 0.5);
+    }
+    md += "The tails: each controller's three worst plants (M, max over the sets), with the drawn values of the three "
+          "parameters that drive its M most, beside the population's median:\n\n";
+    Table tt;
+    tt.header = {"controller", "plant", "M (rad)", "limit cycle", "drawn value (median of the plants)"};
+    for (const TailPlant& w : s.tail) {
+      std::string values;
+      int n = 0;
+      for (const Sensitivity& x : s.sensitivities) {
+        if (x.controller != w.controller || n++ >= 3) continue;
+        const auto j = static_cast<std::size_t>(
+            std::find(d.parameters.begin(), d.parameters.end(), x.parameter) - d.parameters.begin());
+        values += fmt::format("{}`{}` = {:.3g} ({:.3g})", values.empty() ? "" : ", ", x.parameter.substr(x.parameter.find('.') + 1),
+                              d.drawn[w.plant_index][j], median[j]);
+      }
+      tt.rows.push_back({d.labels(w.controller), fmt::format("{}", d.plants[w.plant_index]), Sci(w.max),
+                         w.limit_cycle ? "yes" : "no", values});
+    }
+    md += MarkdownTable(tt) + "\n";
+  }
+
   // Figure: M per controller and set as box plots (5-25-50-75-95%), log scale.
-  std::string csv = "x,p05,p25,p50,p75,p95,controller,set\n";
-  std::string script = "set logscale y\nset ylabel 'max |e|  M (rad)'\nset boxwidth 0.6\nset style fill solid 0.5\n"
-                       "set title 'M across the plants: 5-25-50-75-95%'\nset key top left\nset xtics (";
+  // Every run beyond the whiskers is a point (diverged runs are not drawn: their M is not one).
+  std::string csv = "x,p05,p25,p50,p75,p95,controller,set,outlier\n";
+  std::string script = fmt::format(
+      "set logscale y\nset ylabel 'max |e|  M (rad)'\nset boxwidth 0.6\nset style fill solid 0.5\n"
+      "set title 'M across the plants: 5-25-50-75-95%, every run beyond as a point, the paper bound dashed'\n"
+      "set key top left\nset arrow from graph 0, first {0:g} to graph 1, first {0:g} nohead dt 2 lw 1.5 lc rgb 'black'\n"
+      "set label 'paper bound {0:.0e} rad' at graph 0.99, first {1:g} right font ',9'\nset xtics (",
+      kPaperBound_rad, kPaperBound_rad * 1.15);
   const std::size_t nc = d.controllers.size();
   for (int set = 1; set <= kSets; ++set)
     script += fmt::format("{}'Set {}' {}", set > 1 ? ", " : "", set, (set - 1) * (nc + 1) + (nc - 1) / 2.0 + 1);
@@ -390,13 +484,19 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
     for (int set = 1; set <= kSets; ++set) {
       const SweepCell& c = s.cells[ci * kSets + static_cast<std::size_t>(set - 1)];  // controller-major
       if (c.runs == c.diverged) continue;  // no run to draw
-      csv += fmt::format("{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{}\n", (set - 1) * (nc + 1) + ci + 1, c.max.p05,
-                         c.max.p25, c.max.p50, c.max.p75, c.max.p95, d.controllers[ci], set);
+      const auto x = (set - 1) * (nc + 1) + ci + 1;
+      csv += fmt::format("{},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{},{},NaN\n", x, c.max.p05, c.max.p25, c.max.p50,
+                         c.max.p75, c.max.p95, d.controllers[ci], set);
+      for (const SweepRun& r : d.runs)
+        if (r.controller == ci && r.set == set && r.ok && (r.max > c.max.p95 || r.max < c.max.p05))
+          csv += fmt::format("{},NaN,NaN,NaN,NaN,NaN,{},{},{:.6e}\n", x, d.controllers[ci], set, r.max);
     }
     script += fmt::format(
         "{}'sweep_max_box.csv' using (strcol(7) eq '{}' ? $1 : NaN):3:2:6:5 with candlesticks whiskerbars lc rgb '{}' title '{}', "
-        "'' using (strcol(7) eq '{}' ? $1 : NaN):4:4:4:4 with candlesticks lc rgb 'black' notitle",
-        ci ? ", " : "", d.controllers[ci], ControllerColour(ci), d.labels(d.controllers[ci]), d.controllers[ci]);
+        "'' using (strcol(7) eq '{}' ? $1 : NaN):4:4:4:4 with candlesticks lc rgb 'black' notitle, "
+        "'' using (strcol(7) eq '{}' ? $1 : NaN):9 with points pt 6 ps 0.6 lc rgb '{}' notitle",
+        ci ? ", " : "", d.controllers[ci], ControllerColour(ci), d.labels(d.controllers[ci]), d.controllers[ci],
+        d.controllers[ci], ControllerColour(ci));
   }
   Plot(figures_dir, "sweep_max_box", csv, script + "\n");
 
@@ -427,17 +527,30 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
         if (x.controller == c && x.parameter == p) scsv += fmt::format(",{:.4f}", x.rho);
     scsv += "\n";
   }
-  std::string plot = "set style data histogram\nset style histogram clustered gap 1\nset style fill solid 0.7\n"
-                     "set yrange [-1:1]\nset ylabel \"Spearman rho with M (max over the sets)\"\nset xtics rotate by -40 "
-                     "left font ',8'\nset bmargin 12\nset rmargin 14\nset key outside top center horizontal\n"
-                     "set title 'What drives M across the plants'\nplot ";
+  std::size_t n_valid = 0;
+  for (std::size_t i = 0; i < d.plants.size(); ++i) n_valid += d.Valid(i);
+  const double r05 = SpearmanThreshold(n_valid), rb = SpearmanThreshold(n_valid, 0.05, d.parameters.size());
+  std::string plot = fmt::format(
+      "set style data histogram\nset style histogram clustered gap 1\nset style fill solid 0.7\n"
+      "set yrange [-1:1]\nset ylabel \"Spearman rho with M (max over the sets)\"\nset xtics rotate by -40 "
+      "left font ',8'\nset bmargin 12\nset rmargin 14\nset key outside top center horizontal\n"
+      "set title 'What drives M: |rho| beyond the dashed lines is significant at 5% (fine: one parameter; bold: all {0})'\n"
+      "set arrow from graph 0, first {1:g} to graph 1, first {1:g} nohead dt 3 lc rgb 'gray40'\n"
+      "set arrow from graph 0, first {2:g} to graph 1, first {2:g} nohead dt 3 lc rgb 'gray40'\n"
+      "set arrow from graph 0, first {3:g} to graph 1, first {3:g} nohead dt 2 lw 2 lc rgb 'black'\n"
+      "set arrow from graph 0, first {4:g} to graph 1, first {4:g} nohead dt 2 lw 2 lc rgb 'black'\nplot ",
+      d.parameters.size(), r05, -r05, rb, -rb);
   for (std::size_t ci = 0; ci < nc; ++ci)
     plot += fmt::format("{}'sweep_sensitivity.csv' using {}:xtic(1) lc rgb '{}' title columnhead", ci ? ", " : "", ci + 2,
                         ControllerColour(ci));
   Plot(figures_dir, "sweep_sensitivity", scsv, plot + "\n");
 
-  md += "![M across the plants](figures/sweep_max_box.png)\n\n![The claims' pass rates](figures/sweep_claims.png)\n\n"
-        "![What drives M](figures/sweep_sensitivity.png)\n\n";
+  md += fmt::format(
+      "![M across the plants](figures/sweep_max_box.png)\n\n![The claims' pass rates](figures/sweep_claims.png)\n\n"
+      "![What drives M](figures/sweep_sensitivity.png)\n\nOver {} plants a Spearman |ρ| above {:.2f} differs from 0 at "
+      "the 5% level for one parameter, above {:.2f} for any of the {} at once (Bonferroni); a smaller ρ is not evidence "
+      "that the parameter matters.\n\n",
+      n_valid, r05, rb, d.parameters.size());
   return md;
 }
 

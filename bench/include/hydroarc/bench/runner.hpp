@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hydroarc/bench/metrics.hpp"
+#include "hydroarc/bench/oscillation.hpp"
 #include "hydroarc/bench/study_config.hpp"
 #include "hydroarc/plant/sampled_plant.hpp"
 
@@ -33,6 +34,7 @@ struct RunResult {
   int set = 0;
   std::string controller;
   Metrics metrics;
+  Oscillation oscillation;  ///< a limit cycle in e(t) (none looked for in a diverged run)
   Divergence divergence;
   double rk4_steps_per_period = 0;  ///< the integration's cost (1: one RK4 step per period)
   std::vector<TraceRow> trace;  ///< empty unless asked for
@@ -40,6 +42,11 @@ struct RunResult {
 
 /// The reference of a set (1..4).
 std::unique_ptr<Trajectory> MakeTrajectory(const StudyConfig& config, int set_id);
+
+/// The limit-cycle test of a run's error under this config: its sampling, and an amplitude
+/// threshold of two encoder counts (four noise deviations, 10 µrad at least) so that the
+/// sensor's own hunting is not a cycle.
+OscillationSpec OscillationSpecFor(const StudyConfig& config);
 
 /// Checks the state after a period; returns the reason or an empty string.
 std::string CheckHealth(const SampledPlant& plant, const JointState& x, double u_V);

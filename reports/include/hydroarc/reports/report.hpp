@@ -25,6 +25,9 @@ struct StudyEntry {
   std::string figure_prefix;       ///< "fig", "paper", ...
   bool all_figures = false;        ///< the traces' figures too (Figures 4-7, 11-13, θ̂), not only the bars
   std::vector<std::string> gates;  ///< ids of the gating claims (bounds) that gate on this study
+  /// Claims this study cannot evidence: the plant was calibrated on it to show them (e.g. the
+  /// paper's gains' error level and where it peaks). Shown, marked, never counted.
+  std::vector<std::string> circular;
 };
 
 struct ReportInputs {
@@ -41,6 +44,7 @@ struct ReportInputs {
   std::filesystem::path sweep_dir;        ///< a sweep's directory for section 7 (empty: no section)
   std::string sweep_replay;               ///< the command prefix that replays one of its runs
   std::string sweep_note;                 ///< a paragraph at the top of section 7 (e.g. its seed against the tuning's)
+  std::filesystem::path noise_floor;      ///< noise_floor/metrics.csv of the default study's seeds (empty: no ties)
 };
 
 struct ReportResult {

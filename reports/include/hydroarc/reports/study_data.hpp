@@ -14,6 +14,8 @@ struct MetricsRow {
   int set = 0;
   std::string trajectory, posture, controller, status;
   double mu = 0, max = 0, sigma = 0, rms = 0, mean_e = 0;
+  bool limit_cycle = false;  ///< the run's error holds a sustained line (absent column: false)
+  double oscillation_Hz = 0, oscillation_amp_rad = 0;
 };
 
 /// A numeric CSV: header names and columns.

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "hydroarc/reports/noise_floor.hpp"
 #include "hydroarc/reports/report.hpp"
 
 namespace hydroarc::reports {
@@ -21,6 +22,8 @@ struct SweepRun {
   int set = 0;
   std::uint32_t controller = 0;  ///< index into SweepData::controllers
   bool ok = true;                ///< false: diverged (runs.csv has the reason)
+  bool limit_cycle = false;      ///< a sustained oscillation of e (bench/oscillation.hpp)
+  float oscillation_Hz = 0, oscillation_amp_rad = 0;
   double mu = 0, max = 0, sigma = 0, rms = 0, mean_e = 0;
 };
 
@@ -48,11 +51,14 @@ struct SweepCell {  ///< one controller on one set, over the plants
   std::string controller;
   int set = 0;
   std::size_t runs = 0, diverged = 0;
+  std::size_t limit_cycles = 0;  ///< runs that did not diverge but never settled
+  std::size_t above_bound = 0;   ///< runs with M > 5e-3 rad or diverged: the tail
+  double above_lo = 0, above_hi = 0;  ///< its 95% Wilson interval, as a fraction of the runs
   Quantiles mu, max;  ///< over the runs that did not diverge
 };
 struct ClaimRate {
   std::string id, text;
-  std::size_t passed = 0, plants = 0;
+  std::size_t passed = 0, tied = 0, plants = 0;  ///< tied: no comparison against, one inside the noise floor
   double lo = 0, hi = 0;  ///< 95% Wilson interval of the pass rate
 };
 /// The paper's bound over the plants, per controller: a plant fails if a run diverged or its
@@ -74,6 +80,13 @@ struct WorstPlant {
   double max = 0;
   std::string status;  ///< "ok", or "diverged: " and runs.csv's reason
 };
+/// One of a controller's worst plants, with its drawn values.
+struct TailPlant {
+  std::string controller;
+  std::size_t plant_index = 0;  ///< into SweepData::plants
+  double max = 0;               ///< M, max over the sets (inf: diverged)
+  bool limit_cycle = false;
+};
 struct SweepSummary {
   std::size_t plants = 0;
   std::size_t invalid = 0;                  ///< drawn plants the config's checks refused (not run)
@@ -82,15 +95,21 @@ struct SweepSummary {
   std::vector<BoundRate> bound;             ///< per controller: M <= 5e-3 rad in all four sets
   std::vector<Sensitivity> sensitivities;   ///< per controller, by |ρ| descending
   std::vector<WorstPlant> worst;            ///< per controller
+  std::vector<TailPlant> tail;              ///< per controller, its three worst plants, worst first
 };
 
-SweepSummary Summarise(const SweepData& data);
+/// `noise`: the claims' ties (the default study's relative spreads, applied to each plant's
+/// values); empty, as in `hydroarc sweep`'s own claims.csv, every comparison is strict.
+SweepSummary Summarise(const SweepData& data, const NoiseFloor& noise = {});
 
 /// Linear-interpolation quantile (type 7) of `v`, q in [0, 1]; `v` is sorted in place.
 double Quantile(std::vector<double>& v, double q);
 /// Spearman's ρ with average ranks for ties (+inf ranks last); 0 if either side is constant,
 /// NaN if either holds a NaN.
 double Spearman(const std::vector<double>& x, const std::vector<double>& y);
+/// The |ρ| above which Spearman's ρ over n plants differs from 0 at two-sided level `alpha`,
+/// Bonferroni-corrected over `tests` parameters (Fisher's normal approximation, z/√(n−1)).
+double SpearmanThreshold(std::size_t n, double alpha = 0.05, std::size_t tests = 1);
 /// The 95% Wilson score interval of `passed` of `n`.
 std::pair<double, double> Wilson(std::size_t passed, std::size_t n);
 

@@ -1,0 +1,91 @@
+// The limit-cycle detector on signals whose answer is known: a sustained line is found with
+// its frequency and amplitude; tracking error, sensor noise, quantisation hunting and a
+// ringing after a start are not limit cycles.
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "hydroarc/bench/oscillation.hpp"
+
+namespace hydroarc {
+namespace {
+
+constexpr double kT = 1e-3;         // s
+constexpr double kCount = 9.587e-5;  // rad, the rig's encoder count
+
+// What the encoder and its noise make of e(t) = f(t): noise 2e-5 rad, then quantised.
+template <class F>
+std::vector<double> Measured(double duration_s, F f, unsigned seed = 3) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 2e-5);
+  std::vector<double> e;
+  for (double t = 0; t < duration_s; t += kT) e.push_back(kCount * std::round((f(t) + noise(rng)) / kCount));
+  return e;
+}
+
+OscillationSpec Spec() {
+  OscillationSpec s;
+  s.min_amplitude_rad = 2 * kCount;
+  return s;
+}
+
+TEST(Oscillation, ASustainedLineIsALimitCycleWithItsFrequencyAndAmplitude) {
+  for (double f : {80.0, 37.3, 12.6}) {  // on a bin and between bins
+    const auto e = Measured(12.0, [&](double t) { return 1e-3 * std::sin(2 * std::numbers::pi * f * t); });
+    const Oscillation o = DetectOscillation(e, Spec());
+    EXPECT_TRUE(o.limit_cycle) << f << " Hz";
+    EXPECT_NEAR(o.frequency_Hz, f, 1.0) << f << " Hz";
+    EXPECT_NEAR(o.amplitude_rad, 1e-3, 0.1e-3) << f << " Hz";
+    EXPECT_DOUBLE_EQ(o.fraction, 1.0) << f << " Hz";
+  }
+}
+
+TEST(Oscillation, ALineOnTopOfTrackingErrorIsStillFound) {
+  const auto e = Measured(12.0, [](double t) {
+    return 4e-4 * std::sin(2 * std::numbers::pi * 0.25 * t) + 5e-4 * std::sin(2 * std::numbers::pi * 45 * t);
+  });
+  const Oscillation o = DetectOscillation(e, Spec());
+  EXPECT_TRUE(o.limit_cycle);
+  EXPECT_NEAR(o.frequency_Hz, 45, 1.0);
+}
+
+TEST(Oscillation, TrackingErrorNoiseAndQuantisationAreNot) {
+  // The sine's slow error, much larger than the threshold, with the sensors' noise.
+  const auto slow = Measured(12.0, [](double t) { return 2e-3 * std::sin(2 * std::numbers::pi * 0.25 * t); });
+  EXPECT_FALSE(DetectOscillation(slow, Spec()).limit_cycle);
+  // An arm at rest, one count of hunting and noise: below two counts, the sensor's.
+  const auto hunting = Measured(12.0, [](double t) { return 0.6 * kCount * std::sin(2 * std::numbers::pi * 20 * t); });
+  EXPECT_FALSE(DetectOscillation(hunting, Spec()).limit_cycle);
+  // Broadband error of twice the threshold: no line holds half the band's power.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> wide(0.0, 4e-4);
+  std::vector<double> broadband(12000);
+  for (double& v : broadband) v = wide(rng);
+  EXPECT_FALSE(DetectOscillation(broadband, Spec()).limit_cycle);
+}
+
+TEST(Oscillation, ARingingAfterEachStartIsNotSustained) {
+  // A 40 Hz mode rung at each of the S-curve's four ramps, decaying in 0.1 s: it oscillates
+  // in the windows that hold a ramp, never three windows in a row.
+  const double starts[] = {1.5, 4.0, 7.0, 9.5};
+  const auto e = Measured(12.0, [&](double t) {
+    double v = 0;
+    for (double t0 : starts)
+      if (t >= t0) v += 2e-3 * std::exp(-(t - t0) / 0.1) * std::sin(2 * std::numbers::pi * 40 * (t - t0));
+    return v;
+  });
+  const Oscillation o = DetectOscillation(e, Spec());
+  EXPECT_FALSE(o.limit_cycle);
+  EXPECT_GT(o.fraction, 0.0);  // the ringing windows are seen, and not taken for a cycle
+}
+
+TEST(Oscillation, ARunTooShortToJudgeHoldsNone) {
+  const auto e = Measured(1.5, [](double t) { return 1e-3 * std::sin(2 * std::numbers::pi * 80 * t); });
+  EXPECT_FALSE(DetectOscillation(e, Spec()).limit_cycle);
+}
+
+}  // namespace
+}  // namespace hydroarc
