@@ -41,8 +41,8 @@ bench: build
 
 # The shipped population-tuned gains: every family by one procedure (the same training plants,
 # objective, optimiser and budget), assembled into bench/configs/population_tuned.toml.
-# Deterministic: a rerun writes the same bytes. About 5 min per family on 2 cores.
-TUNE_PLANTS ?= 32
+# Deterministic: a rerun writes the same bytes. About 11 min per family on 2 cores.
+TUNE_PLANTS ?= 96
 TUNE_SEED   ?= 101
 TUNE_BUDGET ?= 84
 TUNE_FAMILIES := arc pid ffpid

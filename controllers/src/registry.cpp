@@ -9,7 +9,7 @@ namespace hydroarc {
 
 namespace {
 
-// Each family's tuning grid has about 220-240 candidates, contains the paper's values (where
+// Each family's tuning grid has about 220-280 candidates, contains the paper's values (where
 // they are usable) and spans about two decades around them. The optimum must lie inside its
 // grid (a best value on an edge means the grid is to be widened).
 std::deque<ControllerEntry> BuiltIns() {
@@ -19,7 +19,7 @@ std::deque<ControllerEntry> BuiltIns() {
                  return std::make_unique<ArcController>(c.Params<ArcParams>(), c.model, c.period_s);
                },
                // k1, k2s1, k3s1 (1/s); the paper's 80, 60, 60 are on the grid
-               {{"k1", {80, 120, 160, 200, 240, 320}},
+               {{"k1", {80, 120, 160, 200, 240, 320, 480}},
                 {"k2s1", {15, 30, 60, 100, 150, 250, 400, 600}},
                 {"k3s1", {30, 60, 100, 200, 400}}}});
   e.push_back({"drc", "DRC", "deterministic robust control: ARC with Γ = 0", "arc", nullptr,

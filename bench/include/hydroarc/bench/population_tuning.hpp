@@ -35,7 +35,7 @@ inline constexpr double kTailFraction = 0.1;         ///< CVaR 0.9: the worst 10
 
 struct PopulationTuningSpec {
   std::string controller;
-  std::size_t population = 32;  ///< N training plants, plants 0..N-1 of `seed`
+  std::size_t population = 96;  ///< N training plants, plants 0..N-1 of `seed`
   std::uint64_t seed = 101;     ///< the training plants' seed
   std::string method = "cmaes"; ///< "cmaes", "sbplx" (NLopt's local Subplex) or "grid"
   std::size_t budget = 0;       ///< objective evaluations for cmaes (0: kDefaultBudget); grid: its size
@@ -47,7 +47,7 @@ inline constexpr std::size_t kDefaultBudget = 84;  ///< 12 CMA-ES generations of
 /// The shipped tuning (`make tune`, bench/configs/population_tuned.toml) and the report's
 /// held-out sweep: the training seed and the held-out seed differ, so no claim of the report
 /// is judged on a plant that chose the gains.
-inline constexpr std::size_t kTuningPlants = 32;
+inline constexpr std::size_t kTuningPlants = 96;
 inline constexpr std::uint64_t kTuningSeed = 101;
 inline constexpr std::uint64_t kHeldOutSeed = 2027;
 
