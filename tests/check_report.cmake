@@ -40,6 +40,21 @@ foreach(l ${links})
     message(FATAL_ERROR "${l} is nearly empty (${size} bytes)")
   endif()
 endforeach()
+# Every figure drawn is placed in the report; the adaptation's and the hydraulics' figures are
+# among them, the θ̂ one with the plant's values and the bounds drawn.
+file(GLOB drawn RELATIVE ${DIR} ${DIR}/figures/*.png)
+foreach(png ${drawn} figures/fig_theta.png figures/fig_hydraulics_a.png figures/fig_hydraulics_b.png)
+  if(NOT "${png}" IN_LIST links)
+    message(FATAL_ERROR "${png}: drawn (or expected) but not shown in REPORT.md")
+  endif()
+endforeach()
+file(READ ${DIR}/figures/fig_theta.gp theta_gp)
+foreach(mark "title 'plant, A'" "title 'plant, B'" "dt 2 lc rgb 'gray' notitle")
+  string(FIND "${theta_gp}" "${mark}" pos)
+  if(pos EQUAL -1)
+    message(FATAL_ERROR "figures/fig_theta.gp draws no \"${mark}\" line (the plant's θ or the bounds)")
+  endif()
+endforeach()
 foreach(section "## 1. What was run" "## 2. Identification" "## 3. Mean, maximum" "## 4. Tracking errors" "## 5. The paper's claims" "## 6. What differs"
                 "### Default study")
   string(FIND "${report}" "${section}" pos)
@@ -346,7 +361,7 @@ endif()
 
 # ---- REPORT.md §5: the claims ------------------------------------------------------------------
 # The ids the code emits: those known today, plus any `out.push_back({"<id>", ...` in claims.cpp.
-set(claim_ids 1 2 3 4a 4b 4c 5 6 θ)
+set(claim_ids 1 2 3 4a 4b 4c 5 6 7 θ)
 set(claims_cpp ${CMAKE_CURRENT_LIST_DIR}/../reports/src/claims.cpp)
 if(EXISTS ${claims_cpp})
   file(READ ${claims_cpp} src)
@@ -588,7 +603,7 @@ string(FIND "${report}" "## 1. What was run" at_run)
 if(at_verdict EQUAL -1 OR NOT at_verdict LESS at_run)
   fail("REPORT.md: no '## Verdict' section before '## 1. What was run'")
 endif()
-foreach(id 1 2 3 4a 4b 4c 5 6 θ)  # one row per claim, its verdict in bold
+foreach(id 1 2 3 4a 4b 4c 5 6 7 θ)  # one row per claim, its verdict in bold
   if(NOT report MATCHES "\n\\| ${id} \\| [^\n]+ \\| \\*\\*(reproduced|not reproduced|not testable|not shown)[^|\n]*\\*\\* \\| [^\n]+ \\| [^\n]+ \\|")
     fail("REPORT.md, verdict: no row for claim ${id} with a verdict in bold")
   endif()

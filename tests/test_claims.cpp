@@ -98,5 +98,55 @@ TEST(Claims, Claim3ListsEveryLossAndTieGroupedNoneCut) {
     EXPECT_NE(lost.measured.find(who), std::string::npos) << who << " not in: " << lost.measured;
 }
 
+// A study whose ARC traces hold θ̂ only: θ̂1 goes from 1.2 to `end_a` in Posture A (Sets 1, 3)
+// and to 1.24 in B; the other θ̂ stay at their start. ARC's μ is `arc_mu` of DRC's.
+StudyData AdaptationStudy(const fs::path& dir, double end_a, double arc_mu) {
+  fs::create_directories(dir);
+  StudyData s = Study(0.0);
+  s.dir = dir;
+  for (MetricsRow& m : s.metrics)
+    if (m.controller == "arc") m.mu = arc_mu * s.At(m.set, "drc").mu;
+  for (int set = 1; set <= 4; ++set) {
+    std::ofstream os(dir / ("trace_set" + std::to_string(set) + "_arc.csv"));
+    os << "t_s,theta1,theta2,theta3,theta4,theta5,theta6,theta7\n";
+    const double end = set % 2 ? end_a : 1.24;
+    for (int k = 0; k <= 100; ++k)
+      os << 0.01 * k << "," << 1.2 + (end - 1.2) * k / 100.0 << ",60,10,0,1.5e9," << (k > 50 ? 3000 : 0) << ",0\n";
+  }
+  return s;
+}
+
+ClaimContext AdaptationContext() {
+  ClaimContext ctx;
+  ctx.theta_min = {0.5, 10, 0, -50, 1e9, -3000, -3000};
+  ctx.theta_max = {5, 300, 60, 50, 2e9, 3000, 3000};
+  ctx.truth.theta = {{{3.5, 190, 30}, {1.25, 69, 11}}};
+  ctx.truth.inertia_share = {0.004, 0.01, 0.01, 0.02};
+  return ctx;
+}
+
+TEST(Claims, AdaptationNeedsThetaOneToLearnEachPosturesInertiaAndArcToBeatDrc) {
+  const fs::path dir = fs::temp_directory_path() / "hydroarc_test_adaptation";
+  const ClaimContext ctx = AdaptationContext();
+  // θ̂1 hardly moves in Posture A (1.2 -> 1.25 of a gap to 3.5): ARC beats DRC, yet the
+  // posture's change is not what the adaptation learnt.
+  Claim c = EvaluateAdaptationClaim(AdaptationStudy(dir, 1.25, 0.5), ctx);
+  EXPECT_EQ(c.outcome, Outcome::kFail) << c.measured;
+  EXPECT_NE(c.measured.find("learnt its posture's value in 2 of 4 sets"), std::string::npos) << c.measured;
+  EXPECT_NE(c.measured.find("θ̂6 Set 1 50%"), std::string::npos) << c.measured;  // on its bound half the run
+  EXPECT_NE(c.measured.find("inertia is 0.4%"), std::string::npos) << c.measured;
+  // Half-way to 3.5 and better than DRC: the claim holds.
+  c = EvaluateAdaptationClaim(AdaptationStudy(dir, 2.5, 0.5), ctx);
+  EXPECT_EQ(c.outcome, Outcome::kPass) << c.measured;
+  // Learnt, but no better than DRC in one set.
+  StudyData worse = AdaptationStudy(dir, 2.5, 0.5);
+  for (MetricsRow& m : worse.metrics)
+    if (m.controller == "arc" && m.set == 3) m.mu = 2 * worse.At(3, "drc").mu;
+  EXPECT_EQ(EvaluateAdaptationClaim(worse, ctx).outcome, Outcome::kFail);
+  // No truth given: nothing to judge the estimates by.
+  EXPECT_EQ(EvaluateAdaptationClaim(AdaptationStudy(dir, 2.5, 0.5), ClaimContext{}).outcome, Outcome::kNotTestable);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace hydroarc::reports

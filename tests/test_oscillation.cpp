@@ -68,9 +68,10 @@ TEST(Oscillation, TrackingErrorNoiseAndQuantisationAreNot) {
 }
 
 TEST(Oscillation, ARingingAfterEachStartIsNotSustained) {
-  // A 40 Hz mode rung at each of the S-curve's four ramps, decaying in 0.1 s: it oscillates
-  // in the windows that hold a ramp, never three windows in a row.
-  const double starts[] = {1.5, 4.0, 7.0, 9.5};
+  // A 40 Hz mode rung at six starts, decaying in 0.1 s, in windows 0, 1, 3, 4, 6, 7 of the ten
+  // (each window 1.024 s from the 1 s settle): more than min_fraction of the windows ring, so
+  // only the rule of three windows in a row keeps this from being a cycle.
+  const double starts[] = {1.1, 2.224, 4.272, 5.296, 7.344, 8.368};
   const auto e = Measured(12.0, [&](double t) {
     double v = 0;
     for (double t0 : starts)
@@ -79,7 +80,7 @@ TEST(Oscillation, ARingingAfterEachStartIsNotSustained) {
   });
   const Oscillation o = DetectOscillation(e, Spec());
   EXPECT_FALSE(o.limit_cycle);
-  EXPECT_GT(o.fraction, 0.0);  // the ringing windows are seen, and not taken for a cycle
+  EXPECT_GE(o.fraction, 0.5);  // the ringing windows are seen, and not taken for a cycle
 }
 
 TEST(Oscillation, ARunTooShortToJudgeHoldsNone) {

@@ -257,6 +257,30 @@ Table RefusedTable(const Seed& seed) {
   return t;
 }
 
+// What ARC's θ1..θ3 = [1/J, D_f/J, f/J] are on this plant's rigid equivalent, per posture,
+// and how much of the rigid-body torque J q̈_d + D_f q̇_d + f sgn q̇_d along each reference is
+// inertia: the part of the motion that can teach θ̂1 anything.
+reports::AdaptationTruth TruthOf(const StudyConfig& c) {
+  reports::AdaptationTruth t;
+  for (int set = 1; set <= kNumSets; ++set) {
+    const Posture posture = SetById(set).posture;
+    const PostureLoad load = LoadOf(c.plant, posture);
+    const double J = load.inertia_kgm2, D = c.plant.friction.viscous_Nms_rad, f = load.coulomb_Nm;
+    t.theta[posture == Posture::A ? 0 : 1] = {1 / J, D / J, f / J};
+    const auto reference = MakeTrajectory(c, set);
+    double inertia = 0, total = 0;
+    const double T = c.plant.sampling.period_s;
+    for (long k = 0; static_cast<double>(k) * T <= reference->duration(); ++k) {
+      const RefSample r = reference->Evaluate(static_cast<double>(k) * T);
+      const double sgn = r.qd > 0 ? 1.0 : r.qd < 0 ? -1.0 : 0.0;
+      inertia = std::max(inertia, std::abs(J * r.qdd));
+      total = std::max(total, std::abs(J * r.qdd + D * r.qd + f * sgn));
+    }
+    t.inertia_share[set - 1] = total > 0 ? inertia / total : 0.0;
+  }
+  return t;
+}
+
 std::vector<std::string> Differences(const StudyConfig& c) {
   const PostureLoad a = LoadOf(c.plant, Posture::A), b = LoadOf(c.plant, Posture::B);
   return {
@@ -284,7 +308,7 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "on the nominal plant, taken as the worse of it and the plant with twice the valve flow. Claims 3 and 4 (the ranking) are "
       "outcomes of plant and tuning: compare the four studies (on the gentle ideal plant the linear loops sit at "
       "the encoder floor with ARC; on the rig its model compensation and adaptation tell).",
-      "**Bounds.** Claim 1 (|e| < 5e-3 rad) and the projection property gate `--check` on every study (with the "
+      "**Bounds.** Claim 1 (|e| <= 5e-3 rad) and the projection property gate `--check` on every study (with the "
       "paper's gains too, though the rig was calibrated on that study to it: there the verdict does not count it). "
       "Claim 2 (back to the noise level) does not gate: it holds only on the ideal profile with the first study's "
       "gains, ARC tuned there without a margin, and gating on the one study where it holds would prove nothing. "
@@ -363,19 +387,19 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
       {&cfg, {fmt::format("Default study: {} profile, every family tuned over {} training plants by the same procedure "
                           "(bench/configs/population_tuned.toml){}",
                           profile, kTuningPlants, own_defaults),
-              fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds, {}}},
+              fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds, {}, TruthOf(cfg)}},
       {&nominal_tuned, {fmt::format("{} profile, every family tuned on the nominal plant alone (the one-plant grid, "
                                     "each family's defaults)", profile),
-                        fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false, bounds, {}}},
+                        fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false, bounds, {}, TruthOf(nominal_tuned)}},
       // The rig's free values were calibrated on this study so that ARC errs 1-5e-3 rad, most
       // after a start from standstill: claims 1 and 6 are what it was made to show.
       {&paper, {fmt::format("{} profile, the paper's gains", profile), fmt::format("{}, paper's gains", profile),
-                out / "study_paper_gains", "paper", false, bounds, {"1", "6"}}},
+                out / "study_paper_gains", "paper", false, bounds, {"1", "6"}, TruthOf(paper)}},
       {&ideal, {"Ideal profile, every family tuned on it by the same procedure (bench/configs/ideal_profile.toml)",
-                "ideal, tuned", out / "study_ideal", "ideal", false, bounds, {}}},
+                "ideal, tuned", out / "study_ideal", "ideal", false, bounds, {}, TruthOf(ideal)}},
       {&first, {"Ideal profile, the first study's gains and seed: ARC tuned without a valve-gain margin, θ̂(0) "
                 "from the paper's three-column fit (bench/configs/ideal_first_study.toml)",
-                "ideal, first study's gains", out / "study_ideal_first", "first", false, bounds, {}}},
+                "ideal, first study's gains", out / "study_ideal_first", "first", false, bounds, {}, TruthOf(first)}},
   };
   static_assert(steps == 9);
   if (plan.size() + 4 != steps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");

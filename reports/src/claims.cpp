@@ -103,14 +103,16 @@ std::vector<Claim> EvaluateMetricClaims(const StudyData& s, const NoiseFloor& no
 
   {  // 1: the bound
     double worst = 0;
-    bool diverged = false;
+    bool diverged = false, broken = false;
     for (int set : kSets) {
-      worst = std::max(worst, s.At(set, "arc").max);
-      diverged = diverged || s.At(set, "arc").status != "ok";
+      const MetricsRow& m = s.At(set, "arc");
+      worst = std::isnan(m.max) ? m.max : std::max(worst, m.max);
+      diverged = diverged || m.status != "ok";
+      broken = broken || BreaksBound(m.status == "ok", m.max);
     }
-    out.push_back(Make("1", "ARC's |e| stays below 5e-3 rad in all four sets", "M < 5.00e-03 rad",
+    out.push_back(Make("1", "ARC's |e| stays below 5e-3 rad in all four sets", "M <= 5.00e-03 rad",
                        fmt::format("max over sets M = {}{}", Sci(worst), diverged ? "; a run DIVERGED" : ""),
-                       worst < kPaperBound_rad && !diverged ? Outcome::kPass : Outcome::kFail, true));
+                       broken ? Outcome::kFail : Outcome::kPass, true));
   }
   {  // 3: ARC best in μ, M, σ everywhere
     int wins = 0, ties = 0, losses = 0;
@@ -202,7 +204,7 @@ std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
     out.push_back(Make("2", "after large acceleration and deceleration ARC's error returns to the measurement-noise level",
                        fmt::format("mean |e| at rest after the motion <= one encoder count ({})", Sci(ctx.encoder_resolution_rad)),
                        fmt::format("last {:.1f} s, Sets 1-4: {}", ctx.final_rest_window_s, per_set),
-                       worst <= ctx.encoder_resolution_rad ? Outcome::kPass : Outcome::kFail, true));
+                       worst <= ctx.encoder_resolution_rad ? Outcome::kPass : Outcome::kFail, false));
   }
   out.insert(out.end(), from_metrics.begin() + 1, from_metrics.end());
   {  // 5: DRC biased in A, near zero in B
@@ -243,6 +245,7 @@ std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
                        fmt::format("after a start {} of 4, after a reversal {} of 4 ({})", starts, reversals, per_set),
                        starts == 4 ? Outcome::kPass : Outcome::kFail, false));
   }
+  out.push_back(EvaluateAdaptationClaim(s, ctx));
   {  // θ̂ inside its bounds
     bool inside = true;
     for (int set : kSets) {
@@ -256,6 +259,73 @@ std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
                        inside ? Outcome::kPass : Outcome::kFail, true));
   }
   return out;
+}
+
+// 7: the projection adaptation compensates the posture's change of parameters (paper, Sections
+// 4 and 5: "the comparison between DRC and ARC illustrated the effectiveness of the parameter
+// adaptation"). Two parts, both needed: θ̂1 (1/J, what the posture changes) learns its
+// posture's value, ending within 10% of it or having closed at least half the gap from θ̂1(0),
+// and ARC's μ is below DRC's in every set. The references' inertia share and the time each θ̂
+// spends on a bound say how much the runs could teach the adaptation, and what it did instead.
+Claim EvaluateAdaptationClaim(const StudyData& s, const ClaimContext& ctx) {
+  const std::string text = "the projection adaptation compensates the change of the arm's parameters between postures, "
+                           "so ARC beats DRC";
+  const std::string claimed = "θ̂1 ends each run within 10% of its posture's 1/J or half-way there from θ̂1(0); "
+                              "ARC's μ < DRC's in Sets 1-4";
+  if (ctx.truth.empty())
+    return Make("7", text, claimed, "not testable: the study gave no plant truth for θ", Outcome::kNotTestable, false);
+  std::string postures, bounds;
+  int learnt = 0;
+  for (int posture = 0; posture < 2; ++posture) {
+    std::string per_theta;
+    for (int i = 0; i < 3; ++i) {
+      const double truth = ctx.truth.theta[posture][i];
+      std::string ends, closed;
+      double start = 0;
+      for (int set : kSets) {
+        if ((set % 2 == 1) != (posture == 0)) continue;  // Sets 1, 3: Posture A; 2, 4: B
+        const auto& th = s.Trace(set, "arc")[fmt::format("theta{}", i + 1)];
+        start = th.front();
+        const double gap0 = std::abs(th.front() - truth), gap = std::abs(th.back() - truth);
+        const double fraction = gap0 > 0 ? 1 - gap / gap0 : 1.0;
+        ends += fmt::format("{}{:.3g}", ends.empty() ? "" : ", ", th.back());
+        closed += fmt::format("{}{:.0f}%", closed.empty() ? "" : ", ", 100 * fraction);
+        if (i == 0) learnt += gap <= 0.1 * std::abs(truth) || fraction >= 0.5;
+      }
+      per_theta += i == 0 ? fmt::format("θ̂1 {:.3g} → {} (plant {:.3g}; gap closed {})", start, ends, truth, closed)
+                          : fmt::format(", θ̂{} {:.3g} → {} (plant {:.3g})", i + 1, start, ends, truth);
+    }
+    postures += fmt::format("{}Posture {} (Sets {}): {}", posture ? "; " : "", posture ? 'B' : 'A',
+                            posture ? "2, 4" : "1, 3", per_theta);
+  }
+  for (int set : kSets) {
+    const Columns& tr = s.Trace(set, "arc");
+    for (int i : {0, 1, 2, 3, 5, 6}) {
+      const auto& th = tr[fmt::format("theta{}", i + 1)];
+      const auto on = std::count_if(th.begin(), th.end(), [&](double v) {
+        return v <= ctx.theta_min[i] || v >= ctx.theta_max[i];
+      });
+      const double share = static_cast<double>(on) / static_cast<double>(th.size());
+      if (share > ctx.on_bound_fraction)
+        bounds += fmt::format("{}θ̂{} Set {} {:.0f}%", bounds.empty() ? "" : ", ", i + 1, set, 100 * share);
+    }
+  }
+  int ties = 0, larger = 0;
+  std::string ratios;
+  for (int set : kSets) {
+    const double a = s.At(set, "arc").mu, d = s.At(set, "drc").mu;
+    const int c = ctx.noise.Compare(set, "arc", a, "drc", d, Metric::kMu);
+    ties += c == 0, larger += c > 0;
+    ratios += fmt::format("{}{:.2f}{}", ratios.empty() ? "" : ", ", a / d, c == 0 ? " (tie)" : "");
+  }
+  const std::string measured = fmt::format(
+      "{}; θ̂1 learnt its posture's value in {} of 4 sets; inertia is {:.1f}%, {:.1f}%, {:.1f}%, {:.1f}% of the "
+      "rigid-body torque's peak along Sets 1-4 (what the references can teach θ̂1); on a bound > {:.0f}% of a run: {}; ARC μ / DRC μ in Sets 1-4: {}",
+      postures, learnt, 100 * ctx.truth.inertia_share[0], 100 * ctx.truth.inertia_share[1],
+      100 * ctx.truth.inertia_share[2], 100 * ctx.truth.inertia_share[3], 100 * ctx.on_bound_fraction,
+      bounds.empty() ? "none" : bounds, ratios);
+  const Outcome o = learnt < 4 || larger > 0 ? Outcome::kFail : ties ? Outcome::kTie : Outcome::kPass;
+  return Make("7", text, claimed, measured, o, false);
 }
 
 }  // namespace hydroarc::reports

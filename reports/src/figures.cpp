@@ -1,5 +1,6 @@
 #include "hydroarc/reports/figures.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -61,7 +62,9 @@ std::string GnuplotQuoted(std::string text) {
 }  // namespace
 
 std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesystem::path& dir,
-                                          const std::string& prefix, const std::string& title, bool all, double enc) {
+                                          const std::string& prefix, const std::string& title, bool all,
+                                          const FigureContext& fc) {
+  const double enc = fc.encoder_resolution_rad;
   std::vector<std::string> names;
   // Figures 8-10: grouped bars of μ, M, σ.
   const std::pair<const char*, const char*> stats[] = {{"mu", "mean |e|  mu (rad)"}, {"max", "max |e|  M (rad)"},
@@ -110,8 +113,17 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
         "set ylabel 'q_d (rad)'\nunset xlabel\nset key off\nplot '{}.csv' using 1:2 with lines lw 2 lc rgb 'black'\n"
         "set ylabel 'e (rad)'\nset xlabel 't (s)'\nset key top right horizontal\nset format y '%.1e'\nplot ",
         SetTitle(s, set), name);
+    // ARC drawn last and thicker, so that the others do not cover it.
+    std::vector<std::size_t> order;
     for (std::size_t i = 0; i < s.controllers.size(); ++i)
-      plot += fmt::format("{}'{}.csv' using 1:{} with lines lw 1.2 lc rgb '{}'", i ? ", " : "", name, i + 3, ControllerColour(i));
+      if (s.controllers[i] != "arc") order.push_back(i);
+    for (std::size_t i = 0; i < s.controllers.size(); ++i)
+      if (s.controllers[i] == "arc") order.push_back(i);
+    for (std::size_t j = 0; j < order.size(); ++j) {
+      const std::size_t i = order[j];
+      plot += fmt::format("{}'{}.csv' using 1:{} with lines lw {} lc rgb '{}'", j ? ", " : "", name, i + 3,
+                          s.controllers[i] == "arc" ? 2.0 : 1.0, ControllerColour(i));
+    }
     plot += "\nunset multiplot\nunset format\n";
     Plot(dir, name, csv, plot);
     names.push_back(name);
@@ -164,12 +176,14 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
     names.push_back(name);
   }
 
-  // θ̂ of ARC: θ1..θ3 relative to their start, θ4, θ6, θ7 absolute (they start at 0); θ5 is
-  // not adapted (Γ5 = 0).
+  // θ̂ of ARC, absolute, on axes a little past the projection's bounds (a θ̂ on its bound is
+  // then seen to sit there, not clipped by the frame), with the plant's rigid-equivalent θ1..θ3
+  // per posture where given. θ5 is not adapted (Γ5 = 0).
   {
+    constexpr int kShown[] = {1, 2, 3, 4, 6, 7};
     std::string csv = "t_s";
     for (int set = 1; set <= 4; ++set)
-      for (int i : {1, 2, 3, 4, 6, 7}) csv += fmt::format(",s{}_th{}", set, i);
+      for (int i : kShown) csv += fmt::format(",s{}_th{}", set, i);
     csv += "\n";
     std::size_t n = 0;
     for (int set = 1; set <= 4; ++set) n = std::max(n, s.Trace(set, "arc").rows());
@@ -177,25 +191,68 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
       csv += fmt::format("{:.3f}", 1e-3 * static_cast<double>(k));
       for (int set = 1; set <= 4; ++set) {
         const Columns& tr = s.Trace(set, "arc");
-        for (int i : {1, 2, 3, 4, 6, 7}) {
+        for (int i : kShown) {
           const auto& th = tr[fmt::format("theta{}", i)];
-          const double v = k < th.size() ? (i <= 3 ? th[k] / th[0] : th[k]) : NAN;
-          csv += std::isnan(v) ? ",NaN" : fmt::format(",{:.6g}", v);
+          csv += k < th.size() ? fmt::format(",{:.8g}", th[k]) : ",NaN";
         }
       }
       csv += "\n";
     }
     const std::string name = prefix + "_theta";
-    std::string plot = "set multiplot layout 2,3 title 'ARC parameter estimates (lines: Sets 1-4)'\nset xlabel 't (s)'\n"
-                       "set key bottom right font ',8'\n";
-    const char* ylabels[] = {"θ1/θ1(0)", "θ2/θ2(0)", "θ3/θ3(0)", "θ4 (rad/s^2)", "θ6 (Pa m^3/s)", "θ7 (Pa m^3/s)"};
+    std::string plot = "set multiplot layout 2,3 title 'ARC parameter estimates (lines: Sets 1-4; dashed: bounds; "
+                       "dotted: the plant, Posture A red, B blue)'\nset xlabel 't (s)'\nset key bottom right font ',8'\n";
+    const char* ylabels[] = {"θ1 = 1/J (1/(kg m^2))", "θ2 = D_f/J (1/s)", "θ3 = f/J (rad/s^2)", "θ4 (rad/s^2)",
+                             "θ6 (Pa m^3/s)", "θ7 (Pa m^3/s)"};
     for (int j = 0; j < 6; ++j) {
-      plot += fmt::format("set ylabel '{}'\nplot ", ylabels[j]);
+      const int i = kShown[j] - 1;
+      const double lo = fc.theta_min[i], hi = fc.theta_max[i], margin = 0.06 * (hi - lo);
+      plot += fmt::format("set ylabel '{}'\n", ylabels[j]);
+      if (hi > lo) plot += fmt::format("set yrange [{:.6g}:{:.6g}]\n", lo - margin, hi + margin);
+      plot += "plot ";
       for (int set = 1; set <= 4; ++set)
         plot += fmt::format("{}'{}.csv' using 1:{} with lines lc rgb '{}' title 'Set {}'", set > 1 ? ", " : "", name,
                             1 + (set - 1) * 6 + j + 1, kColors[set - 1], set);
-      plot += "\n";
+      if (hi > lo)
+        plot += fmt::format(", {:.8g} dt 2 lc rgb 'gray' notitle, {:.8g} dt 2 lc rgb 'gray' notitle", lo, hi);
+      if (i < 3 && !fc.truth.empty())
+        plot += fmt::format(", {:.8g} dt 3 lw 2 lc rgb '{}' title 'plant, A', {:.8g} dt 3 lw 2 lc rgb '{}' title 'plant, B'",
+                            fc.truth.theta[0][i], kColors[0], fc.truth.theta[1][i], kColors[1]);
+      plot += "\nset autoscale y\n";
     }
+    plot += "unset multiplot\n";
+    Plot(dir, name, csv, plot);
+    names.push_back(name);
+  }
+
+  // The hydraulics behind the errors, per posture on the P2P move: p1, p2, ps, the valve
+  // command and the spool, ARC beside PID (chatter and saturation are judged here).
+  for (int set : {1, 2}) {
+    const Columns& a = s.Trace(set, "arc");
+    const Columns& b = s.Trace(set, "pid");
+    const auto pid_at = std::find(s.controllers.begin(), s.controllers.end(), "pid") - s.controllers.begin();
+    const char* pid_colour = ControllerColour(static_cast<std::size_t>(pid_at));
+    std::string csv = "t_s,ARC p1,ARC p2,ARC ps,ARC u,ARC xv,PID p1,PID p2,PID ps,PID u,PID xv\n";
+    for (std::size_t k = 0; k < std::min(a.rows(), b.rows()); k += 2) {
+      csv += fmt::format("{:.3f}", a["t_s"][k]);
+      for (const Columns* tr : {&a, &b})
+        csv += fmt::format(",{:.5g},{:.5g},{:.5g},{:.5g},{:.5g}", 1e-6 * (*tr)["p1_Pa"][k], 1e-6 * (*tr)["p2_Pa"][k],
+                           1e-6 * (*tr)["ps_Pa"][k], (*tr)["u_V"][k], (*tr)["xv"][k]);
+      csv += "\n";
+    }
+    const std::string name = fmt::format("{}_hydraulics_{}", prefix, set == 1 ? 'a' : 'b');
+    std::string plot = fmt::format("set multiplot layout 3,2 title '{}: hydraulics of ARC (left) and PID (right)'\n"
+                                   "set key top right font ',8'\n", SetTitle(s, set));
+    const std::pair<const char*, int> rows[] = {{"pressure (MPa)", 2}, {"valve command u (V)", 5}, {"spool x_v (-)", 6}};
+    for (const auto& [ylabel, column] : rows)
+      for (int side = 0; side < 2; ++side) {
+        const int c = column + 5 * side;
+        plot += fmt::format("set ylabel '{}'\n{}plot ", ylabel, column == 6 ? "set xlabel 't (s)'\n" : "unset xlabel\n");
+        if (column == 2)
+          plot += fmt::format("'{0}.csv' using 1:{1} with lines lc rgb '#d62728', '' using 1:{2} with lines lc rgb "
+                              "'#1f77b4', '' using 1:{3} with lines lc rgb 'black'\n", name, c, c + 1, c + 2);
+        else
+          plot += fmt::format("'{}.csv' using 1:{} with lines lc rgb '{}'\n", name, c, side ? pid_colour : kColors[0]);
+      }
     plot += "unset multiplot\n";
     Plot(dir, name, csv, plot);
     names.push_back(name);

@@ -25,9 +25,10 @@ std::string MetricTable(const StudyData& s, double MetricsRow::*field, Metric me
   for (const auto& c : s.controllers) t.header.push_back(s.labels(c));
   for (int set = 1; set <= 4; ++set) {
     std::vector<std::string> row = {SetTitle(s, set, true)};
+    // The smallest finite value (a NaN is never best, nor does it hide the best).
     std::string best_c = s.controllers.front();
     for (const auto& c : s.controllers)
-      if (s.At(set, c).*field < s.At(set, best_c).*field) best_c = c;
+      if (std::isnan(s.At(set, best_c).*field) || s.At(set, c).*field < s.At(set, best_c).*field) best_c = c;
     const double best = s.At(set, best_c).*field;
     std::vector<bool> bold;
     for (const auto& c : s.controllers)
@@ -53,16 +54,12 @@ std::string LimitCycles(const StudyData& s) {
     if (m.limit_cycle)
       list += fmt::format("{}{} in {} ({:.0f} Hz, {:.1e} rad)", list.empty() ? "" : "; ", s.labels(m.controller),
                           SetTitle(s, m.set, true), m.oscillation_Hz, m.oscillation_amp_rad);
-  return "**Limit cycles** (a sustained line of e between 5 and 250 Hz, not a divergence): " +
+  return "**Limit cycles** (a sustained line of e between 7 and 250 Hz, not a divergence): " +
          (list.empty() ? std::string("none.") : list + ".") + "\n\n";
 }
 
 std::string OutcomeCell(const Claim& c) {
   return c.outcome == Outcome::kFail ? "**fail**" : OutcomeName(c.outcome);
-}
-
-bool Circular(const StudyEntry& s, const Claim& c) {
-  return std::find(s.circular.begin(), s.circular.end(), c.id) != s.circular.end();
 }
 
 bool Gates(const StudyEntry& s, const Claim& c) {
@@ -84,7 +81,7 @@ std::string ClaimsTable(const std::vector<StudyEntry>& studies, const std::vecto
       const Claim& m = claims[k][i];
       row.push_back(m.measured);
       row.push_back(OutcomeCell(m) + (Gates(studies[k], m) ? " (gate)" : "") +
-                    (Circular(studies[k], m) ? " (calibrated: not evidence)" : ""));
+                    (studies[k].CalibratedFor(m.id) ? " (calibrated: not evidence)" : ""));
     }
     t.rows.push_back(row);
   }
@@ -122,14 +119,17 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   for (const StudyEntry& e : in.studies) data.push_back(ReadStudy(e.dir));
   const StudyData& s = data.front();
   const auto fig_dir = out_dir / "figures";
-  const double enc = in.claim_context.encoder_resolution_rad;
-  for (std::size_t k = 0; k < data.size(); ++k)
-    DrawStudyFigures(data[k], fig_dir, in.studies[k].figure_prefix, in.studies[k].label, in.studies[k].all_figures, enc);
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    const FigureContext fc{in.claim_context.encoder_resolution_rad, in.claim_context.theta_min,
+                           in.claim_context.theta_max, in.studies[k].truth};
+    DrawStudyFigures(data[k], fig_dir, in.studies[k].figure_prefix, in.studies[k].label, in.studies[k].all_figures, fc);
+  }
 
   ClaimContext ctx = in.claim_context;
   if (!in.noise_floor.empty()) ctx.noise = NoiseFloor::Read(in.noise_floor);
   ReportResult r;
   for (std::size_t k = 0; k < data.size(); ++k) {
+    ctx.truth = in.studies[k].truth;
     r.claims.push_back(EvaluateClaims(data[k], ctx));
     for (const Claim& c : r.claims.back())
       if (!c.pass && Gates(in.studies[k], c))
@@ -211,7 +211,11 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   md += Figure(p0 + "_arc_error", "Figure 13 redrawn: ARC's error per set; dashed lines at +-1 encoder count");
   md += Figure(p0 + "_ff_fb_p2p", "Figure 11 redrawn: feedforward and feedback parts of ARC (Q_Lda, Q_Lds) and FF-PID (Kf q̇_d, PID), Set 2");
   md += Figure(p0 + "_ff_fb_sine", "Figure 12 redrawn: the same for the sine, Set 4");
-  md += Figure(p0 + "_theta", "ARC's θ̂ in Sets 1-4 (θ5 = βe is not adapted: Γ5 = 0)");
+  md += Figure(p0 + "_theta", "ARC's θ̂ in Sets 1-4 (θ5 = βe is not adapted: Γ5 = 0); dotted: the plant's rigid-"
+                              "equivalent value in Posture A (red) and B (blue); dashed: the projection's bounds");
+  md += Figure(p0 + "_hydraulics_a", "Set 1 (P2P, Posture A): chamber and supply pressures, valve command and spool "
+                                     "position of ARC (left) and PID (right)");
+  md += Figure(p0 + "_hydraulics_b", "Set 2 (P2P, Posture B): the same");
 
   md += "## 5. The paper's claims\n\n";
   md += "Each claim on every study. A verdict marked *(gate)* is a bound (or the projection property) that "

@@ -218,7 +218,7 @@ SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
         if (r.controller != ci || r.set != set) continue;
         ++cell.runs;
         cell.limit_cycles += r.ok && r.limit_cycle;
-        cell.above_bound += !r.ok || !(r.max <= kPaperBound_rad);
+        cell.above_bound += BreaksBound(r.ok, r.max);
         if (!r.ok) ++cell.diverged;
         else mu.push_back(r.mu), max.push_back(r.max);
       }
@@ -267,11 +267,11 @@ SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
     for (const SweepRun& r : d.runs) {
       if (r.controller != ci) continue;
       bool& f = failed[r.plant];
-      f = f || !r.ok || !(r.max <= kPaperBound_rad);
+      f = f || BreaksBound(r.ok, r.max);
     }
     b.plants = failed.size();
     for (const auto& [plant, f] : failed)
-      if (f) ++b.failing, b.worst.push_back(plant);
+      if (f) ++b.failing, b.failing_plants.push_back(plant);
     b.upper99 = ClopperPearsonUpper(b.failing, b.plants);
     s.bound.push_back(std::move(b));
   }
@@ -373,7 +373,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
                                   100 * c.above_lo, 100 * c.above_hi),
                       fmt::format("{} of {}", c.diverged, c.runs), fmt::format("{} of {}", c.limit_cycles, c.runs)});
   md += MarkdownTable(t) + "\n";
-  md += "A *limit cycle* is a run that neither diverged nor settled: its error holds one line between 5 and 250 Hz, "
+  md += "A *limit cycle* is a run that neither diverged nor settled: its error holds one line between 7 and 250 Hz, "
         "above two encoder counts, over at least a quarter of the run and three seconds in a row "
         "(bench/include/hydroarc/bench/oscillation.hpp). Its M may stay below the paper's bound; it is still not a "
         "working loop.\n\n";
@@ -407,7 +407,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
   bt.header = {"controller", "failing plants", "failure rate", "99% upper bound", "failing plants (replay with --plant)"};
   for (const BoundRate& b : s.bound) {
     std::string list;
-    for (std::size_t i = 0; i < b.worst.size(); ++i) list += fmt::format("{}{}", i ? ", " : "", b.worst[i]);
+    for (std::size_t i = 0; i < b.failing_plants.size(); ++i) list += fmt::format("{}{}", i ? ", " : "", b.failing_plants[i]);
     bt.rows.push_back({d.labels(b.controller), fmt::format("{} of {}", b.failing, b.plants),
                        fmt::format("{:.1f}%", b.plants ? 100.0 * static_cast<double>(b.failing) / static_cast<double>(b.plants) : 0.0),
                        fmt::format("{:.2f}%", 100 * b.upper99), list.empty() ? "none" : list});

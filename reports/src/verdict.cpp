@@ -26,7 +26,7 @@ Reading Read(const ReportInputs& in, const std::vector<std::vector<Claim>>& clai
   for (std::size_t k = 0; k < in.studies.size(); ++k) {
     const Claim& c = claims[k][i];
     const StudyEntry& s = in.studies[k];
-    const bool circular = std::find(s.circular.begin(), s.circular.end(), c.id) != s.circular.end();
+    const bool circular = s.CalibratedFor(c.id);
     evidence += fmt::format("{}{}: {}{}", evidence.empty() ? "" : "; ", s.label, OutcomeName(c.outcome),
                             circular ? " (calibrated on it: not counted)" : "");
     if (circular) continue;
@@ -46,12 +46,13 @@ Reading Read(const ReportInputs& in, const std::vector<std::vector<Claim>>& clai
   }
   if (rate && rate->plants) {
     const double p = 100.0 * static_cast<double>(rate->passed) / static_cast<double>(rate->plants);
-    if (rate->lo >= 0.9 && pass == counted) r.verdict = fmt::format("reproduced (on {:.0f}% of held-out plants [{:.0f}%, {:.0f}%])", p, 100 * rate->lo, 100 * rate->hi);
+    if (rate->lo >= 0.9 && counted > 0 && pass == counted) r.verdict = fmt::format("reproduced (on {:.0f}% of held-out plants [{:.0f}%, {:.0f}%])", p, 100 * rate->lo, 100 * rate->hi);
     else if (rate->hi <= 0.1 && pass == 0) r.verdict = fmt::format("not reproduced ({:.0f}% of held-out plants [{:.0f}%, {:.0f}%])", p, 100 * rate->lo, 100 * rate->hi);
     else r.verdict = fmt::format("reproduced on {:.0f}% of held-out plants [{:.0f}%, {:.0f}%]; on {} of {} studies", p, 100 * rate->lo, 100 * rate->hi, pass, counted);
     return r;
   }
-  if (pass == counted) r.verdict = "reproduced on every study";
+  if (counted == 0) r.verdict = "not counted: every study was calibrated to show it";
+  else if (pass == counted) r.verdict = "reproduced on every study";
   else if (pass == 0 && tie == 0) r.verdict = "not reproduced";
   else if (pass == 0) r.verdict = fmt::format("not shown: inside the noise floor on {} of {} studies, failed on the rest", tie, counted);
   else r.verdict = fmt::format("reproduced on {} of {} studies ({})", pass, counted, passing);
@@ -104,13 +105,14 @@ std::string VerdictSection(const ReportInputs& in, const std::vector<std::vector
       return a.rate != b.rate ? a.rate < b.rate : a.median_M < b.median_M;
     });
     md += fmt::format("**Choosing a controller.** Over the {} held-out plants, ranked by the share of plants on which "
-                      "the paper's bound breaks (then by the median M over the sets):", sweep->plants);
+                      "the paper's bound breaks (then by the median M, averaged over the four sets):", sweep->plants);
     for (std::size_t k = 0; k < rows.size(); ++k)
       md += fmt::format("{} {} breaks it on {:.1f}% (99% bound {:.1f}%), median M {:.2e} rad, {} limit-cycling run{}",
                         k ? ";" : "", data->labels(rows[k].name), 100 * rows[k].rate, 100 * rows[k].upper,
                         rows[k].median_M, rows[k].cycles, rows[k].cycles == 1 ? "" : "s");
-    md += fmt::format(". On a rig known only to these ranges, {} is the one these numbers support; a ranking on the "
-                      "nominal plant alone (section 3) is one plant's.\n\n",
+    md += fmt::format(". On a rig known only to these ranges, {} has the lowest observed rate (where two 99% bounds "
+                      "overlap, the plants cannot tell the two apart); a ranking on the nominal plant alone (section 3) "
+                      "is one plant's.\n\n",
                       data->labels(rows.front().name));
   }
   return md;

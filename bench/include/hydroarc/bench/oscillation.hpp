@@ -11,7 +11,8 @@
 //     `min_peak_share` of the band's power: one frequency, not broadband noise;
 //   - the run holds a limit cycle when at least `min_fraction` of its windows oscillate, and
 //     at least three of them in a row (sustained, not one ringing after a start).
-// The band, 5-250 Hz, holds the loop's own dynamics: the valve, the oil column (54-90 Hz on
+// The band, 5-250 Hz, holds the loop's own dynamics (a line must stand two bins inside its
+// lower edge, so the lowest reported is about 7 Hz with the 1.024 s window): the valve, the oil column (54-90 Hz on
 // the rig), the links' first mode (21-38 Hz). Below it lie the references (the sine's 1/6 Hz)
 // and the error's bumps at each start and reversal, whose slow spectrum would otherwise read
 // as a line; a stick-slip hunting at rest (a cycle of seconds) is not looked for here: it
@@ -34,7 +35,7 @@ struct OscillationSpec {
 
 struct Oscillation {
   bool limit_cycle = false;
-  double frequency_Hz = 0;  ///< the oscillating windows' median line (0: none oscillates)
+  double frequency_Hz = 0;  ///< the oscillating windows' median line, the upper one of an even count (0: none oscillates)
   double amplitude_rad = 0; ///< the largest amplitude among the oscillating windows
   double fraction = 0;      ///< of the analysed windows that oscillate
 };

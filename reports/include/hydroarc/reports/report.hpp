@@ -3,6 +3,7 @@
 // figures of the paper redrawn, the claims checked, and what differs from the paper.
 // Everything comes in as files (the studies) and ready-made tables (the parameters).
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -28,6 +29,10 @@ struct StudyEntry {
   /// Claims this study cannot evidence: the plant was calibrated on it to show them (e.g. the
   /// paper's gains' error level and where it peaks). Shown, marked, never counted.
   std::vector<std::string> circular;
+  AdaptationTruth truth;  ///< the plant's θ1..θ3 per posture (claim 7 and the θ̂ figure); empty: not given
+  bool CalibratedFor(const std::string& claim_id) const {
+    return std::find(circular.begin(), circular.end(), claim_id) != circular.end();
+  }
 };
 
 struct ReportInputs {

@@ -67,7 +67,7 @@ struct BoundRate {
   std::string controller;
   std::size_t plants = 0, failing = 0;
   double upper99 = 0;                ///< one-sided 99% Clopper-Pearson bound of the failure rate
-  std::vector<std::uint64_t> worst;  ///< the failing plants (all of them, in plant order)
+  std::vector<std::uint64_t> failing_plants;  ///< all of them, in plant order
 };
 struct Sensitivity {
   std::string controller, parameter;
@@ -108,7 +108,7 @@ double Quantile(std::vector<double>& v, double q);
 /// NaN if either holds a NaN.
 double Spearman(const std::vector<double>& x, const std::vector<double>& y);
 /// The |ρ| above which Spearman's ρ over n plants differs from 0 at two-sided level `alpha`,
-/// Bonferroni-corrected over `tests` parameters (Fisher's normal approximation, z/√(n−1)).
+/// Bonferroni-corrected over `tests` parameters (the large-sample null distribution of ρ: normal with sd 1/√(n−1)).
 double SpearmanThreshold(std::size_t n, double alpha = 0.05, std::size_t tests = 1);
 /// The 95% Wilson score interval of `passed` of `n`.
 std::pair<double, double> Wilson(std::size_t passed, std::size_t n);
