@@ -41,10 +41,10 @@ bench: build
 
 # The shipped population-tuned gains: every family by one procedure (the same training plants,
 # objective, optimiser and budget), assembled into bench/configs/population_tuned.toml.
-# Deterministic: a rerun writes the same bytes. About 11 min per family on 2 cores.
+# Deterministic: a rerun writes the same bytes. About 20 min per family on 2 cores (40 min of CPU).
 TUNE_PLANTS ?= 96
 TUNE_SEED   ?= 101
-TUNE_BUDGET ?= 84
+TUNE_BUDGET ?= 112
 TUNE_FAMILIES := arc pid ffpid
 tune: build
 	@for c in $(TUNE_FAMILIES); do \

@@ -78,6 +78,28 @@ TEST(Drc, IsArcWithZeroAdaptationGainStepForStep) {
   EXPECT_EQ(drc.trace.back().theta, StudyConfig{}.controllers.Get<ArcParams>("arc").theta0);
 }
 
+TEST(ArcGammaScale, ScalesEveryAdaptationGainAndZeroIsDrc) {
+  // The population tuning's axis: Γ = gamma_scale diag(gamma), step for step.
+  StudyConfig scaled, halved, zero;
+  scaled.controllers.Get<ArcParams>("arc").gamma_scale = 0.5;
+  for (double& g : halved.controllers.Get<ArcParams>("arc").gamma) g *= 0.5;
+  zero.controllers.Get<ArcParams>("arc").gamma_scale = 0.0;
+  const RunResult a = RunClosedLoop(scaled, 1, "arc", true);
+  const RunResult b = RunClosedLoop(halved, 1, "arc", true);
+  const RunResult drc = RunClosedLoop(StudyConfig{}, 1, "drc", true);
+  const RunResult arc0 = RunClosedLoop(zero, 1, "arc", true);
+  const RunResult arc = RunClosedLoop(StudyConfig{}, 1, "arc", true);
+  ASSERT_EQ(a.trace.size(), b.trace.size());
+  ASSERT_EQ(drc.trace.size(), arc0.trace.size());
+  bool scale_acts = false;
+  for (std::size_t k = 0; k < a.trace.size(); ++k) {
+    ASSERT_EQ(a.trace[k].u_V, b.trace[k].u_V) << "sample " << k;
+    ASSERT_EQ(drc.trace[k].u_V, arc0.trace[k].u_V) << "sample " << k;
+    scale_acts = scale_acts || a.trace[k].u_V != arc.trace[k].u_V;
+  }
+  EXPECT_TRUE(scale_acts);
+}
+
 TEST(ArcProjection, KeepsThetaInsideItsBoundsUnderAggressiveAdaptation) {
   StudyConfig c;
   for (double& g : c.controllers.Get<ArcParams>("arc").gamma) g *= 1e3;

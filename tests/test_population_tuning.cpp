@@ -30,7 +30,7 @@ PopulationTuningSpec Small(const std::string& controller) {
   s.controller = controller;
   s.population = 4;
   s.seed = 5;
-  s.budget = MinimumBudget(3);
+  s.budget = MinimumBudget(TunableController(controller).tuning.size());
   return s;
 }
 
@@ -108,12 +108,13 @@ TEST(PopulationTuning, RefusesBadInputBeforeRunningAnything) {
   s.population = 0;
   EXPECT_THROW(CheckPopulationTuning(base, s), std::invalid_argument);
   s = Small("arc");
-  s.budget = MinimumBudget(3) - 1;
+  s.budget = MinimumBudget(4) - 1;
   EXPECT_THROW(CheckPopulationTuning(base, s), std::invalid_argument);
   s = Small("arc");
   s.method = "annealing";
   EXPECT_THROW(CheckPopulationTuning(base, s), std::invalid_argument);
-  s = Small("drc");  // it reads ARC's table and declares no axes of its own
+  s = Small("pid");
+  s.controller = "drc";  // it reads ARC's table and declares no axes of its own
   EXPECT_THROW(CheckPopulationTuning(base, s), std::invalid_argument);
   s = Small("arc");
   const fs::path ranges = fs::temp_directory_path() / "hydroarc_test_bad_ranges.toml";

@@ -73,7 +73,7 @@ PlantCost CostOn(const StudyConfig& c, const std::string& controller) {
     const RunResult r = RunClosedLoop(c, set, controller, false);
     if (r.divergence.diverged) return {kDivergedCost_rad, true};
     p.cost += r.metrics.mu_rad + r.metrics.sigma_rad + r.metrics.max_rad;
-    p.failed = p.failed || !(r.metrics.max_rad <= reports::kPaperBound_rad);  // as the report counts it
+    p.failed = p.failed || reports::BreaksBound(true, r.metrics.max_rad);  // as the report counts it
   }
   return p;
 }
@@ -212,7 +212,8 @@ void CheckPopulationTuning(const StudyConfig& base, const PopulationTuningSpec& 
     throw std::invalid_argument(fmt::format("--method: '{}' is not one of cmaes, sbplx, grid", spec.method));
   if (spec.method != "grid" && spec.budget != 0 && spec.budget < MinimumBudget(e.tuning.size()))
     throw std::invalid_argument(fmt::format(
-        "--budget: {} evaluations are below CMA-ES's minimum of {} for {} axes (two generations of {})", spec.budget,
+        "--budget: {} evaluations are below the minimum of {} for {} axes (two CMA-ES generations of {}, for every "
+        "method so that budgets compare)", spec.budget,
         MinimumBudget(e.tuning.size()), e.tuning.size(), CmaesPopulation(e.tuning.size())));
   if (spec.method == "grid" && spec.budget != 0 && spec.budget != EvaluationsOf(spec, e))
     throw std::invalid_argument(fmt::format("--budget: the grid of {} has {} points; a grid takes no other budget",

@@ -54,7 +54,7 @@ ArcController::ArcController(const ArcParams& params, const ActuatorModel& model
       theta_(ToTheta(params.theta0)),
       theta_min_(ToTheta(params.theta_min)),
       theta_max_(ToTheta(params.theta_max)),
-      gamma_(ToTheta(params.gamma)) {}
+      gamma_(params.gamma_scale * ToTheta(params.gamma)) {}
 
 void ArcController::Reset(const ControlInput& first) {
   filter_.Reset(first.y.q_rad);

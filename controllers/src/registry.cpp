@@ -18,10 +18,14 @@ std::deque<ControllerEntry> BuiltIns() {
                [](const ControllerContext& c) -> std::unique_ptr<Controller> {
                  return std::make_unique<ArcController>(c.Params<ArcParams>(), c.model, c.period_s);
                },
-               // k1, k2s1, k3s1 (1/s); the paper's 80, 60, 60 are on the grid
+               // k1, k2s1, k3s1 (1/s) and the scale of Γ (-); the paper's 80, 60, 60, 1 are on the grid.
+               // Γ's scale is an axis because the adaptation of θ1..θ4 at the paper's rate drives
+               // 17-30 Hz limit cycles on some plants (the links' first mode) that DRC, with the
+               // same gains, does not have (controllers/README.md).
                {{"k1", {80, 120, 160, 200, 240, 320, 480}},
                 {"k2s1", {15, 30, 60, 100, 150, 250, 400, 600}},
-                {"k3s1", {30, 60, 100, 200, 400}}}});
+                {"k3s1", {10, 30, 60, 100, 200, 400}},
+                {"gamma_scale", {0.001, 0.01, 0.1, 1, 3}}}});
   e.push_back({"drc", "DRC", "deterministic robust control: ARC with Γ = 0", "arc", nullptr,
                [](const ControllerContext& c) -> std::unique_ptr<Controller> {
                  ArcParams p = c.Params<ArcParams>();

@@ -82,7 +82,7 @@ Claim Make(std::string id, std::string text, std::string claimed, std::string me
 // tie (and none against) ties.
 Outcome Of(int against, int ties) { return against ? Outcome::kFail : ties ? Outcome::kTie : Outcome::kPass; }
 
-const char* Word(int c) { return c < 0 ? "smaller" : c > 0 ? "larger" : "tied"; }
+const char* Word(int c) { return c < 0 ? "smaller than" : c > 0 ? "larger than" : "tied with"; }
 
 }  // namespace
 
@@ -153,7 +153,7 @@ std::vector<Claim> EvaluateMetricClaims(const StudyData& s, const NoiseFloor& no
       const int cmp = noise.CompareSets("pid", 4, s.At(4, "pid").mu, set, s.At(set, "pid").mu, Metric::kMu);
       if (cmp < 0) ++against;
       if (cmp == 0) ++ties;
-      set4 += fmt::format("{}Set 4 {} than Set {}", set4.empty() ? "" : ", ", Word(cmp), set);
+      set4 += fmt::format("{}Set 4 {} Set {}", set4.empty() ? "" : ", ", Word(cmp), set);
     }
     std::string m = fmt::format("PID μ = {}, {}, {}, {}; {}", Sci(s.At(1, "pid").mu), Sci(s.At(2, "pid").mu),
                                 Sci(s.At(3, "pid").mu), Sci(s.At(4, "pid").mu), set4);

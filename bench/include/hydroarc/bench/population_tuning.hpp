@@ -42,7 +42,8 @@ struct PopulationTuningSpec {
   std::string ranges_path;      ///< the ranges file (empty: the shipped bench/configs/sweep_ranges.toml)
 };
 
-inline constexpr std::size_t kDefaultBudget = 84;  ///< 12 CMA-ES generations of 7
+/// 16 CMA-ES generations of 7 (3 axes: PID, FF-PID) = 14 of 8 (4 axes: ARC): every family the same budget.
+inline constexpr std::size_t kDefaultBudget = 112;
 
 /// The shipped tuning (`make tune`, bench/configs/population_tuned.toml) and the report's
 /// held-out sweep: the training seed and the held-out seed differ, so no claim of the report
