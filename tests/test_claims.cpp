@@ -22,7 +22,8 @@ StudyData Study(double gap) {
   for (int set = 1; set <= 4; ++set)
     for (const auto& c : s.controllers) {
       const double base = c == "arc" ? 1e-4 : c == "drc" ? 3e-4 : c == "pid" ? 2e-4 * (1 + gap) : 2e-4;
-      s.metrics.push_back({set, "p2p", "A", c, "ok", base * (set == 4 ? 1.2 : 1.0), 10 * base, base, base, 0});
+      s.metrics.push_back({set, set <= 2 ? "p2p" : "sine", set % 2 ? "A" : "B", c, "ok", base * (set == 4 ? 1.2 : 1.0),
+                           10 * base, base, base, 0});  // the paper's Sets 1-4
     }
   return s;
 }
@@ -135,6 +136,9 @@ TEST(Claims, AdaptationNeedsThetaOneToLearnEachPosturesInertiaAndArcToBeatDrc) {
   EXPECT_NE(c.measured.find("learnt its posture's value in 2 of 4 sets"), std::string::npos) << c.measured;
   EXPECT_NE(c.measured.find("θ̂6 Set 1 50%"), std::string::npos) << c.measured;  // on its bound half the run
   EXPECT_NE(c.measured.find("inertia is 0.4%"), std::string::npos) << c.measured;
+  // Each set is judged against the posture metrics.csv gives it.
+  EXPECT_NE(c.measured.find("Posture A (Sets 1, 3)"), std::string::npos) << c.measured;
+  EXPECT_NE(c.measured.find("Posture B (Sets 2, 4)"), std::string::npos) << c.measured;
   // Half-way to 3.5 and better than DRC: the claim holds.
   c = EvaluateAdaptationClaim(AdaptationStudy(dir, 2.5, 0.5), ctx);
   EXPECT_EQ(c.outcome, Outcome::kPass) << c.measured;

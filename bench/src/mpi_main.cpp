@@ -9,6 +9,7 @@
 #include <climits>
 #include <filesystem>
 #include <system_error>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,11 @@ namespace {
 
 using namespace hydroarc;
 namespace fs = std::filesystem;
+
+// An error whose message a rank has already printed.
+struct ReportedError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // The lowest rank whose `ok` is false, on every rank; -1 when all are ok. That rank reports:
 // one message, even where the error is a rank's own (a path only it cannot see).
@@ -74,24 +80,35 @@ int Tune(const std::string& config_path, PopulationTuningSpec spec, const std::s
   for (const StudyConfig& c : mine.configs) own.push_back(&c);
   const int axes = static_cast<int>(keys.size());
   // One candidate on this rank's block: cost and failure as pairs of doubles, gathered on rank 0.
+  // A rank whose evaluation throws still takes part in the gather (every rank meets the same
+  // collectives, so none hangs) and reports its message; returns the lowest failed rank, or -1.
   auto run_block = [&](const std::vector<double>& gains, std::vector<double>* gathered) {
     std::vector<double> block;
-    for (const PlantCost& p : EvaluateOn(own, spec.controller, entry.table, keys, gains, threads))
-      block.push_back(p.cost), block.push_back(p.failed ? 1.0 : 0.0);
+    std::string failure;
+    try {
+      for (const PlantCost& p : EvaluateOn(own, spec.controller, entry.table, keys, gains, threads))
+        block.push_back(p.cost), block.push_back(p.failed ? 1.0 : 0.0);
+    } catch (const std::exception& e) {
+      failure = e.what();
+      block.assign(2 * static_cast<std::size_t>(n_mine), 0.0);
+    }
     std::vector<int> c2(counts.size()), o2(counts.size());
     for (std::size_t r = 0; r < counts.size(); ++r) c2[r] = 2 * counts[r], o2[r] = 2 * offsets[r];
     if (gathered) gathered->assign(2 * static_cast<std::size_t>(total), 0.0);
     MPI_Gatherv(block.data(), 2 * n_mine, MPI_DOUBLE, gathered ? gathered->data() : nullptr, c2.data(), o2.data(),
                 MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    const int failed = FirstFailure(failure.empty(), rank);
+    if (failed == rank) fmt::print(stderr, "hydroarc_mpi: error: rank {}: {}\n", rank, failure);
+    return failed;
   };
-  if (rank != 0) {  // a worker: candidates until rank 0 says stop
+  if (rank != 0) {  // a worker: candidates until rank 0 says stop (also after a failed one)
     for (;;) {
       int go = 0;
       MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);
       if (!go) break;
       std::vector<double> gains(static_cast<std::size_t>(axes));
       MPI_Bcast(gains.data(), axes, MPI_DOUBLE, 0, MPI_COMM_WORLD);
-      run_block(gains, nullptr);
+      (void)run_block(gains, nullptr);
     }
     int status = 0;
     MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -104,7 +121,8 @@ int Tune(const std::string& config_path, PopulationTuningSpec spec, const std::s
     std::vector<double> gains = g;
     MPI_Bcast(gains.data(), axes, MPI_DOUBLE, 0, MPI_COMM_WORLD);
     std::vector<double> gathered;
-    run_block(gains, &gathered);
+    if (const int failed = run_block(gains, &gathered); failed >= 0)
+      throw ReportedError(fmt::format("rank {} could not evaluate a candidate (its message above)", failed));
     std::vector<PlantCost> costs;
     for (int k = 0; k < total; ++k)
       costs.push_back({gathered[2 * static_cast<std::size_t>(k)], gathered[2 * static_cast<std::size_t>(k) + 1] != 0.0});
@@ -119,6 +137,8 @@ int Tune(const std::string& config_path, PopulationTuningSpec spec, const std::s
     fmt::print("best {} of {} evaluations over {} training plants on {} ranks: robust cost {:.5g} rad\n",
                t.spec.controller, t.log.size(), t.plants.size(), ranks, t.best.robust_cost);
     if (!out.empty()) WritePopulationTuning(t, out, command);
+  } catch (const ReportedError&) {
+    status = 2;  // the failing rank has said why
   } catch (const std::exception& e) {
     fmt::print(stderr, "hydroarc_mpi: error: {}\n", e.what());
     status = 2;

@@ -283,7 +283,7 @@ Claim EvaluateAdaptationClaim(const StudyData& s, const ClaimContext& ctx) {
       std::string ends, closed;
       double start = 0;
       for (int set : kSets) {
-        if ((set % 2 == 1) != (posture == 0)) continue;  // Sets 1, 3: Posture A; 2, 4: B
+        if (s.At(set, "arc").posture != (posture ? "B" : "A")) continue;  // as metrics.csv says
         const auto& th = s.Trace(set, "arc")[fmt::format("theta{}", i + 1)];
         start = th.front();
         const double gap0 = std::abs(th.front() - truth), gap = std::abs(th.back() - truth);
@@ -295,8 +295,10 @@ Claim EvaluateAdaptationClaim(const StudyData& s, const ClaimContext& ctx) {
       per_theta += i == 0 ? fmt::format("θ̂1 {:.3g} → {} (plant {:.3g}; gap closed {})", start, ends, truth, closed)
                           : fmt::format(", θ̂{} {:.3g} → {} (plant {:.3g})", i + 1, start, ends, truth);
     }
-    postures += fmt::format("{}Posture {} (Sets {}): {}", posture ? "; " : "", posture ? 'B' : 'A',
-                            posture ? "2, 4" : "1, 3", per_theta);
+    std::string sets;
+    for (int set : kSets)
+      if (s.At(set, "arc").posture == (posture ? "B" : "A")) sets += fmt::format("{}{}", sets.empty() ? "" : ", ", set);
+    postures += fmt::format("{}Posture {} (Sets {}): {}", posture ? "; " : "", posture ? 'B' : 'A', sets, per_theta);
   }
   for (int set : kSets) {
     const Columns& tr = s.Trace(set, "arc");

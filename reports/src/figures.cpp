@@ -199,8 +199,11 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
       csv += "\n";
     }
     const std::string name = prefix + "_theta";
+    // Each posture's plant line in the colour of its first set (from metrics.csv's posture column).
+    const char* posture_colour[2] = {"black", "black"};
+    for (int set = 4; set >= 1; --set) posture_colour[s.At(set, "arc").posture == "B"] = kColors[set - 1];
     std::string plot = "set multiplot layout 2,3 title 'ARC parameter estimates (lines: Sets 1-4; dashed: bounds; "
-                       "dotted: the plant, Posture A red, B blue)'\nset xlabel 't (s)'\nset key bottom right font ',8'\n";
+                       "dotted: the plant per posture, coloured as its first set)'\nset xlabel 't (s)'\nset key bottom right font ',8'\n";
     const char* ylabels[] = {"θ1 = 1/J (1/(kg m^2))", "θ2 = D_f/J (1/s)", "θ3 = f/J (rad/s^2)", "θ4 (rad/s^2)",
                              "θ6 (Pa m^3/s)", "θ7 (Pa m^3/s)"};
     for (int j = 0; j < 6; ++j) {
@@ -216,7 +219,7 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
         plot += fmt::format(", {:.8g} dt 2 lc rgb 'gray' notitle, {:.8g} dt 2 lc rgb 'gray' notitle", lo, hi);
       if (i < 3 && !fc.truth.empty())
         plot += fmt::format(", {:.8g} dt 3 lw 2 lc rgb '{}' title 'plant, A', {:.8g} dt 3 lw 2 lc rgb '{}' title 'plant, B'",
-                            fc.truth.theta[0][i], kColors[0], fc.truth.theta[1][i], kColors[1]);
+                            fc.truth.theta[0][i], posture_colour[0], fc.truth.theta[1][i], posture_colour[1]);
       plot += "\nset autoscale y\n";
     }
     plot += "unset multiplot\n";

@@ -208,14 +208,18 @@ SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
   std::map<std::uint64_t, std::size_t> index;
   for (std::size_t i = 0; i < d.plants.size(); ++i) index[d.plants[i]] = i;
 
+  // The runs of each (controller, set) cell, in file order: one pass over runs.csv.
+  std::vector<std::vector<const SweepRun*>> by_cell(d.controllers.size() * kSets);
+  for (const SweepRun& r : d.runs)
+    if (r.set >= 1 && r.set <= kSets) by_cell[r.controller * kSets + static_cast<std::size_t>(r.set - 1)].push_back(&r);
   for (std::uint32_t ci = 0; ci < d.controllers.size(); ++ci)
     for (int set = 1; set <= kSets; ++set) {
       SweepCell cell;
       cell.controller = d.controllers[ci];
       cell.set = set;
       std::vector<double> mu, max;
-      for (const SweepRun& r : d.runs) {
-        if (r.controller != ci || r.set != set) continue;
+      for (const SweepRun* run : by_cell[ci * kSets + static_cast<std::size_t>(set - 1)]) {
+        const SweepRun& r = *run;
         ++cell.runs;
         cell.limit_cycles += r.ok && r.limit_cycle;
         cell.above_bound += BreaksBound(r.ok, r.max);

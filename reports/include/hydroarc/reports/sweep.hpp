@@ -65,6 +65,8 @@ struct ClaimRate {
 /// M exceeds 5e-3 rad in any of the four sets.
 struct BoundRate {
   std::string controller;
+  /// plants: those with at least one run of this controller (a claim's rate counts only the
+  /// plants with every run, so the two may differ on a sweep with missing rows).
   std::size_t plants = 0, failing = 0;
   double upper99 = 0;                ///< one-sided 99% Clopper-Pearson bound of the failure rate
   std::vector<std::uint64_t> failing_plants;  ///< all of them, in plant order
