@@ -172,3 +172,47 @@ endif()
 # The libraries' one-way dependencies (README "Layout"), on every source's includes.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 set_tests_properties(layering PROPERTIES LABELS unit)
+
+# Hostile input (issue 21): an integer out of its range is refused with exit 2, the accepted
+# range, and nothing written. ARGS separated by '|'.
+set(hostile ${CMAKE_CURRENT_BINARY_DIR}/hostile)
+function(hydroarc_refused name expect args)
+  cmake_parse_arguments(R "" "NEVER" "" ${ARGN})
+  add_test(NAME cli_refused_${name} COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hydroarc> "-DARGS=${args}"
+    "-DEXPECT=${expect}" -DNEVER=${R_NEVER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_refused.cmake)
+endfunction()
+set(int64 "9223372036854775807")
+hydroarc_refused(plants_2_64 "--plants: '18446744073709551616' is not an integer in \\[1, ${int64}\\]"
+  "sweep|--plants|18446744073709551616|--out|${hostile}/never_plants" NEVER ${hostile}/never_plants)
+hydroarc_refused(plants_negative "--plants: '-1' is not an integer in \\[1, ${int64}\\]"
+  "sweep|--plants=-1|--out|${hostile}/never_plants" NEVER ${hostile}/never_plants)
+hydroarc_refused(seed_2_63 "--seed: '9223372036854775808' is not an integer in \\[0, ${int64}\\]"
+  "sweep|--plants|1|--seed|9223372036854775808|--out|${hostile}/never_seed" NEVER ${hostile}/never_seed)
+hydroarc_refused(threads "--threads: '100000' is not an integer in \\[0, 1024\\]"
+  "sweep|--plants|1|--threads|100000|--out|${hostile}/never_threads" NEVER ${hostile}/never_threads)
+hydroarc_refused(shard_n_2_64 "--shard N: '18446744073709551616' is not an integer in \\[1, ${int64}\\]"
+  "sweep|--plants|4|--shard|0/18446744073709551616|--out|${hostile}/never_shard" NEVER ${hostile}/never_shard)
+hydroarc_refused(set "--set: '5' is not an integer in \\[1, 4\\]" "run|--set|5|--controller|arc")
+hydroarc_refused(replay_plant "--plant: '18446744073709551616' is not an integer in \\[0, ${int64}\\]"
+  "run|--sweep|${data}|--plant|18446744073709551616|--set|1|--controller|arc")
+hydroarc_refused(population "--population: '100001' is not an integer in \\[1, 100000\\]"
+  "tune|--controller|arc|--population|100001")
+hydroarc_refused(budget "--budget: '18446744073709551616' is not an integer in \\[0, ${int64}\\]"
+  "tune|--controller|arc|--population|4|--budget|18446744073709551616")
+hydroarc_refused(tune_seed "--seed: '-1' is not an integer in \\[0, ${int64}\\]"
+  "tune|--controller|arc|--population|4|--seed=-1")
+hydroarc_refused(study_threads "--threads: '4294967296' is not an integer in \\[0, 1024\\]"
+  "study|--threads|4294967296|--out|${hostile}/never_study" NEVER ${hostile}/never_study)
+hydroarc_refused(sweep_plants "--sweep-plants: '1.5' is not an integer in \\[0, ${int64}\\]"
+  "reproduce|--sweep-plants|1.5|--out|${hostile}/never_reproduce" NEVER ${hostile}/never_reproduce)
+if(TARGET hydroarc_mpi)  # its option definitions are those of hydroarc (CLI11's own exit code on rank 0)
+  add_test(NAME cli_refused_mpi_plants COMMAND $<TARGET_FILE:hydroarc_mpi> sweep --plants 18446744073709551616
+    --out ${hostile}/never_mpi)
+  set_tests_properties(cli_refused_mpi_plants PROPERTIES PASS_REGULAR_EXPRESSION
+    "--plants: '18446744073709551616' is not an integer in \\[1, ${int64}\\]")
+  add_test(NAME cli_refused_mpi_budget COMMAND $<TARGET_FILE:hydroarc_mpi> tune --controller arc --population 4
+    --budget 18446744073709551616)
+  set_tests_properties(cli_refused_mpi_budget PROPERTIES PASS_REGULAR_EXPRESSION
+    "--budget: '18446744073709551616' is not an integer in \\[0, ${int64}\\]")
+endif()

@@ -1,8 +1,15 @@
 // Configuration: every error names the file, the key and the reason; nothing half-applied.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <limits>
+#include <utility>
+#include <vector>
+
 #include "hydroarc/bench/config_io.hpp"
+#include "hydroarc/bench/integers.hpp"
 #include "hydroarc/bench/study_config.hpp"
+#include "hydroarc/bench/sweep.hpp"
 
 namespace hydroarc {
 namespace {
@@ -92,6 +99,55 @@ TEST(ModelTable, InconsistentModelIsRejectedWithItsKey) {
   EXPECT_NE(ErrorOf("[model]\nrod_m = 0.05\n").find("my.toml: key 'model.rod_m': the rod must be narrower"),
             std::string::npos)
       << ErrorOf("[model]\nrod_m = 0.05\n");
+}
+
+// Integers a user types (issue 21): CLI11 saturated 2^64 to 2^64 - 1 and ran it.
+
+TEST(Integers, TheWholeTextInDecimalWithinTheRange) {
+  constexpr auto kMax = std::numeric_limits<std::size_t>::max();
+  EXPECT_EQ(ParseInteger<std::size_t>("18446744073709551615", "--plants", 1, kMax), kMax);
+  EXPECT_EQ(ParseInteger<std::int64_t>("9223372036854775807", "--seed", 0, kTomlIntegerMax), kTomlIntegerMax);
+  EXPECT_EQ(ParseInteger<int>("-3", "x", -5, 5), -3);
+  for (const char* bad : {"18446744073709551616", "-1", "0", "", "1.5", " 1", "1 ", "+1", "0x10", "1e3", "12abc"}) {
+    try {
+      ParseInteger<std::size_t>(bad, "--plants", 1, kMax);
+      ADD_FAILURE() << "'" << bad << "' accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), fmt::format("--plants: '{}' is not an integer in [1, 18446744073709551615]", bad));
+    }
+  }
+  EXPECT_THROW(ParseInteger<std::int64_t>("9223372036854775808", "--seed", 0, kTomlIntegerMax), std::invalid_argument);
+  EXPECT_THROW(ParseInteger<int>("6", "x", -5, 5), std::invalid_argument);
+}
+
+TEST(Integers, AShardOutOfRangeIsRefusedWithTheRange) {
+  auto message = [](const std::string& text) {
+    try {
+      ParseShard(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message("0/18446744073709551616"),
+            "--shard N: '18446744073709551616' is not an integer in [1, 9223372036854775807]");
+  EXPECT_EQ(message("-1/4"), "--shard K: '-1' is not an integer in [0, 9223372036854775807]");
+  EXPECT_EQ(message("1/ 4"), "--shard N: ' 4' is not an integer in [1, 9223372036854775807]");
+  EXPECT_EQ(message("4/4"), "--shard: '4/4': K = 4 must be below N = 4 (shards are numbered from 0)");
+  EXPECT_EQ(ParseShard("9223372036854775806/9223372036854775807").index, 9223372036854775806u);
+}
+
+TEST(Integers, TheShardsOfAHugePopulationTileItWithoutOverflow) {
+  constexpr std::size_t kPlants = std::numeric_limits<std::size_t>::max();  // plants·K overflowed 64 bits
+  EXPECT_EQ((Shard{1, 3}.first(kPlants)), kPlants / 3);
+  EXPECT_EQ((Shard{2, 3}.first(kPlants)), kPlants / 3 * 2);  // 2^64 - 1 is divisible by 3
+  EXPECT_EQ((Shard{2, 3}.end(kPlants)), kPlants);
+  // N·K overflowing too: 2^62 shards of 2^40 plants, shard K holds plants [K/2^22, (K+1)/2^22)
+  const std::size_t n = std::size_t{1} << 62, plants = std::size_t{1} << 40;
+  for (const std::size_t k : {std::size_t{0}, std::size_t{1} << 22, (std::size_t{1} << 61) + 12345, n - 1}) {
+    EXPECT_EQ((Shard{k, n}.first(plants)), k >> 22) << k;
+    EXPECT_EQ((Shard{k, n}.end(plants)), (k + 1) >> 22) << k;
+  }
 }
 
 }  // namespace

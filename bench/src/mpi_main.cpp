@@ -142,14 +142,14 @@ int Run(int argc, char** argv, int rank, int ranks) {
   unsigned tune_threads = 1;
   bool tune_quiet = false;
   tune->add_option("--controller", tuning.controller, "a controller that declares tuning axes")->required();
-  tune->add_option("--population", tuning.population, "N training plants")->required()->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
-  tune->add_option("--seed", tuning.seed, "the training plants' seed");
+  tune->add_option("--population", tuning.population, "N training plants")->required()->check(PopulationRange());
+  tune->add_option("--seed", tuning.seed, "the training plants' seed")->check(SeedRange());
   tune->add_option("--method", tuning.method, "cmaes, sbplx or grid")->check(CLI::IsMember({"cmaes", "sbplx", "grid"}));
-  tune->add_option("--budget", tuning.budget, "objective evaluations for cmaes");
+  tune->add_option("--budget", tuning.budget, "objective evaluations for cmaes")->check(CountRange());
   tune->add_option("--ranges", tuning.ranges_path, "the ranges file")->check(CLI::ExistingFile);
   tune->add_option("--config", tune_config, "TOML config")->check(CLI::ExistingFile);
   tune->add_option("--out", tune_out, "write gains.toml, search.csv, plants.csv, convergence.png here");
-  tune->add_option("--threads", tune_threads, "worker threads per rank");
+  tune->add_option("--threads", tune_threads, "worker threads per rank")->check(ThreadsRange());
   tune->add_flag("--quiet", tune_quiet, "no progress lines");
   try {
     app.parse(argc, argv);

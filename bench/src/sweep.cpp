@@ -18,6 +18,7 @@
 #include "hydroarc/bench/config_io.hpp"
 #include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/identify.hpp"
+#include "hydroarc/bench/integers.hpp"
 #include "hydroarc/bench/outputs.hpp"
 #include "hydroarc/bench/plugins.hpp"
 #include "hydroarc/reports/sweep.hpp"
@@ -213,21 +214,14 @@ SweepSpec ReadSweepSpec(const fs::path& dir) {
 
 Shard ParseShard(const std::string& text) {
   const auto slash = text.find('/');
-  Shard s;
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no '/'");
-    std::size_t used = 0;
-    const long long k = std::stoll(text.substr(0, slash), &used);
-    if (used != slash) throw std::invalid_argument("K");
-    const std::string n_text = text.substr(slash + 1);
-    const long long n = std::stoll(n_text, &used);
-    if (used != n_text.size()) throw std::invalid_argument("N");
-    if (k < 0 || n <= 0) throw std::out_of_range("sign");
-    s.index = static_cast<std::size_t>(k);
-    s.count = static_cast<std::size_t>(n);
-  } catch (const std::exception&) {
+  if (slash == std::string::npos)
     throw std::invalid_argument(fmt::format("--shard: '{}' is not K/N with integers 0 <= K < N", text));
-  }
+  // N as shard.toml records it (an int64), K below it.
+  Shard s;
+  s.count = static_cast<std::size_t>(
+      ParseInteger(std::string_view(text).substr(slash + 1), "--shard N", std::int64_t{1}, kTomlIntegerMax));
+  s.index = static_cast<std::size_t>(
+      ParseInteger(std::string_view(text).substr(0, slash), "--shard K", std::int64_t{0}, kTomlIntegerMax));
   if (s.index >= s.count)
     throw std::invalid_argument(fmt::format("--shard: '{}': K = {} must be below N = {} (shards are numbered from 0)", text,
                                             s.index, s.count));

@@ -2,13 +2,15 @@
 // The options of `hydroarc sweep` and `hydroarc_mpi sweep`, declared once (CLI11), and the
 // spec they make. Private to the two programs (the libraries do not link CLI11).
 
+#include <concepts>
 #include <cstdint>
-#include <limits>
 #include <string>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
+#include "hydroarc/bench/integers.hpp"
 #include "hydroarc/bench/plugins.hpp"
 #include "hydroarc/bench/sweep.hpp"
 
@@ -23,6 +25,22 @@ struct SweepArgs {
   std::vector<std::string> plugins;
 };
 
+/// Every integer option of the two programs is checked by this: the whole argument, in decimal,
+/// within [lo, hi], or refused with the range (CLI11 then converts the checked text).
+template <std::integral T> CLI::Validator IntegerIn(T lo, T hi) {
+  return CLI::Validator(
+      [lo, hi](std::string& text) { return ToInteger(text, lo, hi) ? std::string() : IntegerRefusal(text, lo, hi); },
+      fmt::format("INT in [{}, {}]", lo, hi));
+}
+/// The accepted ranges, shared by both programs. A seed or count is written to a TOML file
+/// (sweep.toml, gains.toml), whose integers are int64.
+inline CLI::Validator SeedRange() { return IntegerIn(std::int64_t{0}, kTomlIntegerMax); }
+inline CLI::Validator CountRange(std::size_t lo = 0) { return IntegerIn(lo, static_cast<std::size_t>(kTomlIntegerMax)); }
+/// More threads than this is a typing error: a thread that cannot be made would end the process.
+inline constexpr unsigned kMaxThreads = 1024;
+inline CLI::Validator ThreadsRange() { return IntegerIn(0u, kMaxThreads); }
+inline CLI::Validator PopulationRange() { return IntegerIn(std::size_t{1}, std::size_t{100000}); }
+
 /// --plugin, repeatable: shared libraries whose controllers join the registered ones.
 inline void AddPluginOption(CLI::App* app, std::vector<std::string>& plugins) {
   app->add_option("--plugin", plugins, "load controllers from this plug-in (a shared library; repeatable)");
@@ -35,13 +53,12 @@ inline void LoadPlugins(const std::vector<std::string>& plugins) {
 
 /// `with_shard`: hydroarc_mpi shards by rank itself.
 inline void AddSweepOptions(CLI::App* app, SweepArgs& a, bool with_shard) {
-  app->add_option("--plants", a.plants, "number of plants N")->required()->check(CLI::PositiveNumber);
-  app->add_option("--seed", a.seed, "the sweep's seed S: plant k is a function of (S, k)")
-      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
+  app->add_option("--plants", a.plants, "number of plants N")->required()->check(CountRange(1));
+  app->add_option("--seed", a.seed, "the sweep's seed S: plant k is a function of (S, k)")->check(SeedRange());
   app->add_option("--ranges", a.ranges, "ranges file (default: the shipped bench/configs/sweep_ranges.toml)")
       ->check(CLI::ExistingFile);
   app->add_option("--config", a.config, "TOML config every plant starts from")->check(CLI::ExistingFile);
-  app->add_option("--threads", a.threads, "worker threads (0: all cores)");
+  app->add_option("--threads", a.threads, "worker threads (0: all cores)")->check(ThreadsRange());
   if (with_shard)
     app->add_option("--shard", a.shard, "run part K of N (0 <= K < N) of the plants; join the parts with sweep-merge");
   app->add_option("--out", a.out, "output directory")->required();

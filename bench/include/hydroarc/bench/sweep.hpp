@@ -46,8 +46,13 @@ SweepSpec ReadSweepSpec(const std::filesystem::path& dir);
 
 struct Shard {
   std::size_t index = 0, count = 1;  ///< shard K of N, 0 <= K < N
-  std::size_t first(std::size_t plants) const { return plants * index / count; }
-  std::size_t end(std::size_t plants) const { return plants * (index + 1) / count; }
+  std::size_t first(std::size_t plants) const { return Bound(plants, index); }
+  std::size_t end(std::size_t plants) const { return Bound(plants, index + 1); }
+  /// plants·k/N, in 128 bits: the product of two 64-bit counts overflows (and ran the wrong plants).
+  std::size_t Bound(std::size_t plants, std::size_t k) const {
+    __extension__ typedef unsigned __int128 Wide;  // GCC and Clang have it; __extension__ tells -Wpedantic
+    return static_cast<std::size_t>(static_cast<Wide>(plants) * k / count);
+  }
 };
 /// "K/N" with 0 <= K < N; throws std::invalid_argument naming --shard and the reason.
 Shard ParseShard(const std::string& text);

@@ -1,0 +1,16 @@
+# A command refused as bad input: exit code 2, a message on stderr matching EXPECT, and
+# nothing left at NEVER (the output it names). ARGS: its arguments, separated by '|'.
+if(NEVER)
+  file(REMOVE_RECURSE ${NEVER})
+endif()
+string(REPLACE "|" ";" args "${ARGS}")
+execute_process(COMMAND ${CLI} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc STREQUAL "2")
+  message(FATAL_ERROR "exit ${rc}, not 2\nstdout: ${out}\nstderr: ${err}")
+endif()
+if(NOT err MATCHES "${EXPECT}")
+  message(FATAL_ERROR "stderr does not match '${EXPECT}':\n${err}")
+endif()
+if(NEVER AND EXISTS ${NEVER})
+  message(FATAL_ERROR "${NEVER} was written")
+endif()
