@@ -173,13 +173,14 @@ endif()
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 set_tests_properties(layering PROPERTIES LABELS unit)
 
-# Hostile input (issue 21): an integer out of its range is refused with exit 2, the accepted
-# range, and nothing written. ARGS separated by '|'.
+# Hostile input (issue 21): an integer out of its range, a TOML file nested too deep or too
+# large, are refused with exit 2, the accepted range or the line, and nothing written.
+# ARGS separated by '|'; DEEP makes FILE first (check_refused.cmake), 50000 levels deep.
 set(hostile ${CMAKE_CURRENT_BINARY_DIR}/hostile)
 function(hydroarc_refused name expect args)
-  cmake_parse_arguments(R "" "NEVER" "" ${ARGN})
+  cmake_parse_arguments(R "" "DEEP;FILE;NEVER" "" ${ARGN})
   add_test(NAME cli_refused_${name} COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hydroarc> "-DARGS=${args}"
-    "-DEXPECT=${expect}" -DNEVER=${R_NEVER}
+    "-DEXPECT=${expect}" -DDEEP=${R_DEEP} -DLEVELS=50000 -DFILE=${R_FILE} -DNEVER=${R_NEVER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/check_refused.cmake)
 endfunction()
 set(int64 "9223372036854775807")
@@ -206,6 +207,21 @@ hydroarc_refused(study_threads "--threads: '4294967296' is not an integer in \\[
   "study|--threads|4294967296|--out|${hostile}/never_study" NEVER ${hostile}/never_study)
 hydroarc_refused(sweep_plants "--sweep-plants: '1.5' is not an integer in \\[0, ${int64}\\]"
   "reproduce|--sweep-plants|1.5|--out|${hostile}/never_reproduce" NEVER ${hostile}/never_reproduce)
+foreach(deep header dotted inline)
+  hydroarc_refused(config_deep_${deep} "deep_${deep}.toml: line 1: nested deeper than 128 levels"
+    "config|--config|${hostile}/deep_${deep}.toml" DEEP ${deep} FILE ${hostile}/deep_${deep}.toml)
+endforeach()
+hydroarc_refused(ranges_deep "ranges_deep.toml: line 1: nested deeper than 128 levels"
+  "sweep|--plants|1|--ranges|${hostile}/ranges_deep.toml|--out|${hostile}/never_ranges"
+  DEEP dotted FILE ${hostile}/ranges_deep.toml NEVER ${hostile}/never_ranges)
+hydroarc_refused(identified_deep "identified_deep.toml: line 1: nested deeper than 128 levels"
+  "run|--set|1|--controller|pid|--identified|${hostile}/identified_deep.toml"
+  DEEP header FILE ${hostile}/identified_deep.toml)
+hydroarc_refused(sweep_toml_deep "sweep.toml: line 1: nested deeper than 128 levels"
+  "run|--sweep|${hostile}/deep_sweep|--plant|0|--set|1|--controller|arc"
+  DEEP header FILE ${hostile}/deep_sweep/sweep.toml)
+hydroarc_refused(config_too_big "big.toml: more than the 16 MiB a TOML file may have"
+  "config|--config|${hostile}/big.toml" DEEP big FILE ${hostile}/big.toml)
 if(TARGET hydroarc_mpi)  # its option definitions are those of hydroarc (CLI11's own exit code on rank 0)
   add_test(NAME cli_refused_mpi_plants COMMAND $<TARGET_FILE:hydroarc_mpi> sweep --plants 18446744073709551616
     --out ${hostile}/never_mpi)

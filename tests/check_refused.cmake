@@ -1,5 +1,27 @@
 # A command refused as bad input: exit code 2, a message on stderr matching EXPECT, and
 # nothing left at NEVER (the output it names). ARGS: its arguments, separated by '|'.
+# With DEEP (header, dotted, inline or big), FILE is written first: a TOML text nested LEVELS
+# deep as a [header], a dotted key or inline tables, or one of 17 MiB (made here, not kept in
+# the tree).
+if(DEEP)
+  if(DEEP STREQUAL "big")
+    string(REPEAT "# padding\n" 1782580 text)  # 17825800 bytes
+  else()
+    string(REPEAT "a." ${LEVELS} path)
+    if(DEEP STREQUAL "header")
+      set(text "[${path}a]\n")
+    elseif(DEEP STREQUAL "dotted")
+      set(text "${path}a = 1\n")
+    elseif(DEEP STREQUAL "inline")
+      string(REPEAT "{a = " ${LEVELS} open)
+      string(REPEAT "}" ${LEVELS} close)
+      set(text "x = ${open}1${close}\n")
+    else()
+      message(FATAL_ERROR "DEEP: '${DEEP}' is not header, dotted, inline or big")
+    endif()
+  endif()
+  file(WRITE ${FILE} "${text}")
+endif()
 if(NEVER)
   file(REMOVE_RECURSE ${NEVER})
 endif()

@@ -1,7 +1,11 @@
 // Configuration: every error names the file, the key and the reason; nothing half-applied.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -10,6 +14,7 @@
 #include "hydroarc/bench/integers.hpp"
 #include "hydroarc/bench/study_config.hpp"
 #include "hydroarc/bench/sweep.hpp"
+#include "hydroarc/bench/sweep_ranges.hpp"
 
 namespace hydroarc {
 namespace {
@@ -99,6 +104,101 @@ TEST(ModelTable, InconsistentModelIsRejectedWithItsKey) {
   EXPECT_NE(ErrorOf("[model]\nrod_m = 0.05\n").find("my.toml: key 'model.rod_m': the rod must be narrower"),
             std::string::npos)
       << ErrorOf("[model]\nrod_m = 0.05\n");
+}
+
+// Hostile TOML (issue 21): nested tens of thousands deep, toml++ overflowed its stack (SIGSEGV).
+// Every file goes through ParseTomlFile, every text through ParseToml: both check first.
+
+std::string Repeat(const std::string& piece, int n, const std::string& between = "") {
+  std::string s;
+  for (int i = 0; i < n; ++i) s += (i ? between : "") + piece;
+  return s;
+}
+constexpr int kDeep = 50000;  // levels: the parser crashed at these
+
+// The message ParseToml gives `text`, or "" when it parses.
+std::string TomlError(const std::string& text) {
+  try {
+    ParseToml(text, "deep.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return {};
+}
+
+TEST(TomlLimits, ADeepHeaderIsRefusedBeforeTheParserWithTheLine) {
+  const std::string path = (std::filesystem::temp_directory_path() / fmt::format("deep_{}.toml", getpid())).string();
+  std::ofstream(path) << "# a header nested " << kDeep << " deep\n[" << Repeat("a", kDeep, ".") << "]\nx = 1\n";
+  try {
+    LoadStudyConfig(path);  // --config and Config.load
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": line 2: nested deeper than 128 levels");
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(TomlLimits, DeepDottedKeysAndInlineTablesAreRefusedForTheRangesToo) {
+  const std::string dotted = "\n" + Repeat("a", kDeep, ".") + " = 1\n";
+  const std::string inline_tables = "x = " + Repeat("{a=", kDeep) + "1" + Repeat("}", kDeep) + "\n";
+  // Few braces (toml++ stops at 256 of them), each under a long dotted key: 40000 levels.
+  const std::string dotted_in_inline = "x = " + Repeat("{" + Repeat("a", 200, ".") + "=", 200) + "1" + Repeat("}", 200);
+  for (const std::string& text : {dotted, inline_tables, dotted_in_inline}) {
+    try {
+      ParseSweepRanges(text, "deep.toml");  // --ranges and sweep(ranges=)
+      ADD_FAILURE() << "accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(std::string(e.what()), text == dotted ? "deep.toml: line 2: nested deeper than 128 levels"
+                                                      : "deep.toml: line 1: nested deeper than 128 levels");
+    }
+  }
+}
+
+TEST(TomlLimits, TheLimitIs128LevelsHoweverTheyAreWritten) {
+  for (const auto& [deep, shallow] : std::vector<std::pair<std::string, std::string>>{
+           {"[" + Repeat("a", 129, ".") + "]\n", "[" + Repeat("a", 128, ".") + "]\n"},
+           {Repeat("a", 130, ".") + " = 1\n", Repeat("a", 129, ".") + " = 1\n"},  // the key's last part is a value
+           {"x = " + Repeat("[", 129) + Repeat("]", 129), "x = " + Repeat("[", 128) + Repeat("]", 128)},
+           // the dotted keys of nested inline tables add up: 3 x (1 + 42) levels
+           {"x = " + Repeat("{" + Repeat("a", 43, ".") + " = ", 3) + "1" + Repeat("}", 3),
+            "x = " + Repeat("{" + Repeat("a", 42, ".") + " = ", 3) + "1" + Repeat("}", 3)},
+           // and so do a header's levels and the keys under it
+           {"[" + Repeat("a", 64, ".") + "]\n" + Repeat("b", 66, ".") + " = 1\n",
+            "[" + Repeat("a", 64, ".") + "]\n" + Repeat("b", 65, ".") + " = 1\n"},
+       }) {
+    EXPECT_NE(TomlError(deep).find("nested deeper than 128 levels"), std::string::npos) << deep.substr(0, 40);
+    EXPECT_EQ(TomlError(shallow), "") << shallow.substr(0, 40);
+  }
+}
+
+TEST(TomlLimits, DotsAndBracketsInStringsAndCommentsDoNotCount) {
+  const std::string many = Repeat("a.[{", 1000);
+  EXPECT_EQ(TomlError("x = \"" + many + "\"\ny = '" + many + "' # " + many + "\n"), "");
+  EXPECT_EQ(TomlError("x = \"\"\"\n" + many + "\\\"\n" + many + "\"\"\"\"\ny = '''" + many + "\n'''\n"), "");
+  EXPECT_EQ(TomlError("[\"" + many + "\".b]\nx = [1.5, 2.5, {a.b = 1}]\n"), "");
+  // the lines counted through a multi-line string: the deep header is on line 4
+  EXPECT_EQ(TomlError("x = \"\"\"\n\n\"\"\"\n[" + Repeat("a", 200, ".") + "]\n"),
+            "deep.toml: line 4: nested deeper than 128 levels");
+}
+
+TEST(TomlLimits, ATextOrFileAbove16MiBIsRefused) {
+  const std::string big(kTomlMaxBytes + 1, '\n');
+  EXPECT_EQ(TomlError(big), "deep.toml: 16777217 bytes, more than the 16 MiB a TOML file may have");
+  const std::string path = (std::filesystem::temp_directory_path() / fmt::format("big_{}.toml", getpid())).string();
+  std::ofstream(path) << big;
+  try {
+    ParseTomlFile(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": more than the 16 MiB a TOML file may have");
+  }
+  std::filesystem::remove(path);
+  EXPECT_EQ(TomlError(std::string(kTomlMaxBytes, '\n')), "");
+}
+
+TEST(TomlLimits, TheShippedConfigsPass) {
+  EXPECT_NO_THROW(ParseSweepRanges(DefaultSweepRanges(), "sweep_ranges.toml"));
+  EXPECT_EQ(TomlError(ToToml(StudyConfig{})), "");
 }
 
 // Integers a user types (issue 21): CLI11 saturated 2^64 to 2^64 - 1 and ran it.

@@ -359,16 +359,18 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   // tune`); the config's own gains, the grid tuned on the nominal plant alone, are a study of
   // their own, so that the overfit stays in view.
   const StudyConfig nominal_tuned = cfg;
-  const toml::table population_tuned = toml::parse(k_population_tuned_toml);
+  const toml::table population_tuned = ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
   ApplyConfigToml(population_tuned, "bench/configs/population_tuned.toml", cfg);
   StudyConfig paper = cfg;
-  ApplyConfigToml(toml::parse(PaperGainsToml()), "bench/configs/paper_gains.toml", paper);
+  ApplyConfigToml(ParseToml(PaperGainsToml(), "bench/configs/paper_gains.toml"), "bench/configs/paper_gains.toml",
+                  paper);
   StudyConfig ideal = cfg;
-  ApplyConfigToml(toml::parse(k_ideal_profile_toml), "bench/configs/ideal_profile.toml", ideal);
+  ApplyConfigToml(ParseToml(k_ideal_profile_toml, "bench/configs/ideal_profile.toml"), "bench/configs/ideal_profile.toml", ideal);
   const Seed ideal_seed = SeedFromIdentification(ideal);  // the ideal plant's own seed
   ideal.controllers.Get<ArcParams>("arc").theta0 = ideal_seed.theta0;
   StudyConfig first = cfg;
-  ApplyConfigToml(toml::parse(k_ideal_first_study_toml), "bench/configs/ideal_first_study.toml", first);
+  ApplyConfigToml(ParseToml(k_ideal_first_study_toml, "bench/configs/ideal_first_study.toml"),
+                  "bench/configs/ideal_first_study.toml", first);
   // As that study seeded: the paper's three columns, from the same ideal plant's record.
   first.controllers.Get<ArcParams>("arc").theta0 = SeedFromIdentification(first, ideal_seed.record, "paper").theta0;
   struct Planned {

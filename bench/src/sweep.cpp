@@ -54,12 +54,7 @@ std::string Digest(const SweepSpec& s) {
 }
 
 StudyConfig ParseBase(const std::string& text, const std::string& file) {
-  toml::table t;
-  try {
-    t = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(fmt::format("{}: {} (line {})", file, e.description(), e.source().begin.line));
-  }
+  const toml::table t = ParseToml(text, file);
   StudyConfig c;
   ApplyConfigToml(t, file, c);
   CheckStudyConfig(c, file);
@@ -167,16 +162,16 @@ SweepSpec MakeSweepSpecFromFile(const StudyConfig& base, const std::string& rang
                                 std::size_t plants) {
   return ranges_path.empty()
              ? MakeSweepSpec(base, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)", seed, plants)
-             : MakeSweepSpec(base, ReadTextFile(ranges_path), ranges_path, seed, plants);
+             : MakeSweepSpec(base, ReadTomlText(ranges_path), ranges_path, seed, plants);
 }
 
 SweepSpec ReadSweepSpec(const fs::path& dir) {
   const fs::path spec_path = dir / "sweep.toml";
   toml::table t;
   try {
-    t = toml::parse_file(spec_path.string());
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(fmt::format("{}: {} (is {} a sweep's directory?)", spec_path.string(), e.description(), dir.string()));
+    t = ParseTomlFile(spec_path.string());
+  } catch (const ConfigError& e) {
+    throw ConfigError(fmt::format("{} (is {} a sweep's directory?)", e.what(), dir.string()));
   }
   SweepSpec s;
   const auto seed = t["seed"].value<std::int64_t>();
@@ -325,9 +320,9 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
                                            p.string()));
     toml::table shard;
     try {
-      shard = toml::parse_file((p / "shard.toml").string());
-    } catch (const toml::parse_error& e) {
-      throw std::runtime_error(fmt::format("sweep-merge: {}: {}", (p / "shard.toml").string(), e.description()));
+      shard = ParseTomlFile((p / "shard.toml").string());
+    } catch (const ConfigError& e) {
+      throw std::runtime_error(fmt::format("sweep-merge: {}", e.what()));
     }
     const auto index = shard["index"].value<std::int64_t>(), n = shard["count"].value<std::int64_t>();
     if (!index || !n || *index < 0 || *n <= 0 || *index >= *n)

@@ -121,13 +121,7 @@ int PlantNoiseSeed(std::uint64_t sweep_seed, std::uint64_t plant) {
 }
 
 SweepRanges ParseSweepRanges(const std::string& text, const std::string& file) {
-  toml::table t;
-  try {
-    t = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(fmt::format("{}: {} (line {}, column {})", file, e.description(), e.source().begin.line,
-                                  e.source().begin.column));
-  }
+  const toml::table t = ParseToml(text, file);
   SweepRanges r;
   r.file = file;
   Collect(t, "", file, r.parameters);

@@ -3,10 +3,13 @@
 // Every error names the file, the key and the reason; nothing is half-applied: a config is
 // read into a copy and only returned whole.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <span>
 #include <sstream>
@@ -284,18 +287,116 @@ template <class P> void ApplyToml(const toml::table& table, const std::string& f
   params = copy;
 }
 
-inline toml::table ParseTomlFile(const std::string& path) {
-  if (std::FILE* f = std::fopen(path.c_str(), "rb")) std::fclose(f);
-  else throw ConfigError(fmt::format("{}: cannot open the file", path));
-  try {
-    return toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << path << ": " << e.description() << " (line " << e.source().begin.line << ", column "
-       << e.source().begin.column << ")";
-    throw ConfigError(os.str());
+/// The limits of a TOML text, checked before toml++ reads it: toml++ recurses once per level of
+/// a [table.header] or a dotted.key with no limit of its own (inline tables and arrays stop at
+/// 256), so a file nested tens of thousands deep overflowed the stack (SIGSEGV). Our configs
+/// nest 3 levels; the limits are generous.
+inline constexpr int kTomlMaxDepth = 128;
+inline constexpr std::size_t kTomlMaxBytes = std::size_t{16} << 20;
+
+/// Throws ConfigError "FILE: line N: nested deeper than 128 levels" (or "FILE: N bytes, ...").
+/// The depth counted bounds the parser's from the text alone, in one pass: brackets and braces
+/// outside strings and comments, each with the dots of the key it belongs to, plus the dots of
+/// the key or value being read (a value's dots, one per float or time, make a count a level or
+/// two high: harmless) and the levels of the header the line lies under.
+inline void CheckTomlNesting(std::string_view text, const std::string& file) {
+  if (text.size() > kTomlMaxBytes)
+    throw ConfigError(fmt::format("{}: {} bytes, more than the {} MiB a TOML file may have", file, text.size(),
+                                  kTomlMaxBytes >> 20));
+  std::size_t line = 1;
+  std::vector<int> open;      // the levels each open [ or { adds: 1 and the dots of its key
+  int levels = 0;             // their sum
+  int header = 0;             // the levels of the current [header], under which every key lies
+  int header_peak = -1;       // >= 0 while a header is read
+  int key_dots = 0, dots = 0; // dots of the key before its '=', dots since
+  bool line_start = true;     // nothing but blanks yet on this line
+  auto deeper = [&] {
+    const int depth = header + levels + key_dots + dots;
+    if (header_peak >= 0) header_peak = std::max(header_peak, depth);
+    if (depth > kTomlMaxDepth)
+      throw ConfigError(fmt::format("{}: line {}: nested deeper than {} levels", file, line, kTomlMaxDepth));
+  };
+  auto skip_string = [&](std::size_t& i) {  // text[i] opens a string; i ends on its last character
+    const char quote = text[i];
+    const bool multiline = text.substr(i, 3) == std::string_view(quote == '"' ? "\"\"\"" : "'''");
+    const std::string_view close = multiline ? text.substr(i, 3) : text.substr(i, 1);
+    for (i += close.size(); i < text.size(); ++i) {
+      if (text[i] == '\n' && !multiline) {  // a broken string (toml++ says where): the line ends it
+        --i;
+        return;
+      }
+      if (text[i] == '\n') {
+        ++line;
+      } else if (quote == '"' && text[i] == '\\') {
+        if (i + 1 < text.size() && text[i + 1] == '\n') ++line;
+        ++i;
+      } else if (text.substr(i, close.size()) == close) {
+        i += close.size() - 1;
+        while (multiline && i + 1 < text.size() && text[i + 1] == quote) ++i;  // """a"""" ends in a quote
+        return;
+      }
+    }
+  };
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    const bool first = line_start;
+    line_start = false;
+    switch (c) {
+      case '\n': ++line, line_start = true, key_dots = dots = 0; break;
+      case '#': i = std::min(text.find('\n', i), text.size()) - 1; break;
+      case '"': case '\'': skip_string(i); break;
+      case '.': ++dots, deeper(); break;
+      case '=': key_dots += dots, dots = 0; break;
+      case ',': key_dots = dots = 0; break;
+      case '[': case '{':
+        if (c == '[' && first && open.empty()) header = 0, header_peak = 0;  // a new header replaces the last
+        open.push_back(1 + key_dots + dots), levels += open.back(), key_dots = dots = 0;
+        deeper();
+        break;
+      case ']': case '}':
+        if (open.empty()) break;  // unbalanced: toml++ says where
+        levels -= open.back(), open.pop_back();
+        if (open.empty() && header_peak >= 0) header = header_peak, header_peak = -1;
+        key_dots = dots = 0;
+        break;
+      default: break;
+    }
   }
 }
+
+/// `text` parsed as TOML once it passed CheckTomlNesting; every error is a ConfigError naming
+/// `file`, the line and the column.
+inline toml::table ParseToml(std::string_view text, const std::string& file) {
+  CheckTomlNesting(text, file);
+  try {
+    return toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(fmt::format("{}: {} (line {}, column {})", file, e.description(), e.source().begin.line,
+                                  e.source().begin.column));
+  }
+}
+
+/// The text of a TOML file, read no further than kTomlMaxBytes; throws ConfigError naming it
+/// when it is a directory, cannot be read or is larger.
+inline std::string ReadTomlText(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(fmt::format("{}: a directory, not a TOML file", path));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(fmt::format("{}: cannot open the file", path));
+  std::string text;
+  std::array<char, 65536> chunk;
+  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
+    text.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kTomlMaxBytes)
+      throw ConfigError(fmt::format("{}: more than the {} MiB a TOML file may have", path, kTomlMaxBytes >> 20));
+  }
+  if (in.bad()) throw ConfigError(fmt::format("{}: cannot read the file", path));
+  return text;
+}
+
+/// Every TOML file the programs and the Python module read comes through here (or ParseToml).
+inline toml::table ParseTomlFile(const std::string& path) { return ParseToml(ReadTomlText(path), path); }
 
 template <class P> std::string ToToml(P params, bool comments = true) {
   std::ostringstream os;
