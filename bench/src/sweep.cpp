@@ -18,6 +18,7 @@
 #include "hydroarc/bench/config_io.hpp"
 #include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/identify.hpp"
+#include "hydroarc/bench/integers.hpp"
 #include "hydroarc/bench/outputs.hpp"
 #include "hydroarc/bench/plugins.hpp"
 #include "hydroarc/reports/sweep.hpp"
@@ -53,12 +54,7 @@ std::string Digest(const SweepSpec& s) {
 }
 
 StudyConfig ParseBase(const std::string& text, const std::string& file) {
-  toml::table t;
-  try {
-    t = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(fmt::format("{}: {} (line {})", file, e.description(), e.source().begin.line));
-  }
+  const toml::table t = ParseToml(text, file);
   StudyConfig c;
   ApplyConfigToml(t, file, c);
   CheckStudyConfig(c, file);
@@ -166,16 +162,16 @@ SweepSpec MakeSweepSpecFromFile(const StudyConfig& base, const std::string& rang
                                 std::size_t plants) {
   return ranges_path.empty()
              ? MakeSweepSpec(base, DefaultSweepRanges(), "bench/configs/sweep_ranges.toml (built in)", seed, plants)
-             : MakeSweepSpec(base, ReadTextFile(ranges_path), ranges_path, seed, plants);
+             : MakeSweepSpec(base, ReadTomlText(ranges_path), ranges_path, seed, plants);
 }
 
 SweepSpec ReadSweepSpec(const fs::path& dir) {
   const fs::path spec_path = dir / "sweep.toml";
   toml::table t;
   try {
-    t = toml::parse_file(spec_path.string());
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(fmt::format("{}: {} (is {} a sweep's directory?)", spec_path.string(), e.description(), dir.string()));
+    t = ParseTomlFile(spec_path.string());
+  } catch (const ConfigError& e) {
+    throw ConfigError(fmt::format("{} (is {} a sweep's directory?)", e.what(), dir.string()));
   }
   SweepSpec s;
   const auto seed = t["seed"].value<std::int64_t>();
@@ -213,21 +209,14 @@ SweepSpec ReadSweepSpec(const fs::path& dir) {
 
 Shard ParseShard(const std::string& text) {
   const auto slash = text.find('/');
-  Shard s;
-  try {
-    if (slash == std::string::npos) throw std::invalid_argument("no '/'");
-    std::size_t used = 0;
-    const long long k = std::stoll(text.substr(0, slash), &used);
-    if (used != slash) throw std::invalid_argument("K");
-    const std::string n_text = text.substr(slash + 1);
-    const long long n = std::stoll(n_text, &used);
-    if (used != n_text.size()) throw std::invalid_argument("N");
-    if (k < 0 || n <= 0) throw std::out_of_range("sign");
-    s.index = static_cast<std::size_t>(k);
-    s.count = static_cast<std::size_t>(n);
-  } catch (const std::exception&) {
+  if (slash == std::string::npos)
     throw std::invalid_argument(fmt::format("--shard: '{}' is not K/N with integers 0 <= K < N", text));
-  }
+  // N as shard.toml records it (an int64), K below it.
+  Shard s;
+  s.count = static_cast<std::size_t>(
+      ParseInteger(std::string_view(text).substr(slash + 1), "--shard N", std::int64_t{1}, kTomlIntegerMax));
+  s.index = static_cast<std::size_t>(
+      ParseInteger(std::string_view(text).substr(0, slash), "--shard K", std::int64_t{0}, kTomlIntegerMax));
   if (s.index >= s.count)
     throw std::invalid_argument(fmt::format("--shard: '{}': K = {} must be below N = {} (shards are numbered from 0)", text,
                                             s.index, s.count));
@@ -331,9 +320,9 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
                                            p.string()));
     toml::table shard;
     try {
-      shard = toml::parse_file((p / "shard.toml").string());
-    } catch (const toml::parse_error& e) {
-      throw std::runtime_error(fmt::format("sweep-merge: {}: {}", (p / "shard.toml").string(), e.description()));
+      shard = ParseTomlFile((p / "shard.toml").string());
+    } catch (const ConfigError& e) {
+      throw std::runtime_error(fmt::format("sweep-merge: {}", e.what()));
     }
     const auto index = shard["index"].value<std::int64_t>(), n = shard["count"].value<std::int64_t>();
     if (!index || !n || *index < 0 || *n <= 0 || *index >= *n)

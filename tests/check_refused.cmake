@@ -1,0 +1,38 @@
+# A command refused as bad input: exit code 2, a message on stderr matching EXPECT, and
+# nothing left at NEVER (the output it names). ARGS: its arguments, separated by '|'.
+# With DEEP (header, dotted, inline or big), FILE is written first: a TOML text nested LEVELS
+# deep as a [header], a dotted key or inline tables, or one of 17 MiB (made here, not kept in
+# the tree).
+if(DEEP)
+  if(DEEP STREQUAL "big")
+    string(REPEAT "# padding\n" 1782580 text)  # 17825800 bytes
+  else()
+    string(REPEAT "a." ${LEVELS} path)
+    if(DEEP STREQUAL "header")
+      set(text "[${path}a]\n")
+    elseif(DEEP STREQUAL "dotted")
+      set(text "${path}a = 1\n")
+    elseif(DEEP STREQUAL "inline")
+      string(REPEAT "{a = " ${LEVELS} open)
+      string(REPEAT "}" ${LEVELS} close)
+      set(text "x = ${open}1${close}\n")
+    else()
+      message(FATAL_ERROR "DEEP: '${DEEP}' is not header, dotted, inline or big")
+    endif()
+  endif()
+  file(WRITE ${FILE} "${text}")
+endif()
+if(NEVER)
+  file(REMOVE_RECURSE ${NEVER})
+endif()
+string(REPLACE "|" ";" args "${ARGS}")
+execute_process(COMMAND ${CLI} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc STREQUAL "2")
+  message(FATAL_ERROR "exit ${rc}, not 2\nstdout: ${out}\nstderr: ${err}")
+endif()
+if(NOT err MATCHES "${EXPECT}")
+  message(FATAL_ERROR "stderr does not match '${EXPECT}':\n${err}")
+endif()
+if(NEVER AND EXISTS ${NEVER})
+  message(FATAL_ERROR "${NEVER} was written")
+endif()
