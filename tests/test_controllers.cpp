@@ -4,6 +4,10 @@
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <stdexcept>
+#include <string>
+
 #include "test_util.hpp"
 
 #include "hydroarc/bench/runner.hpp"
@@ -145,6 +149,29 @@ TEST(VelocityFilter, TracksARampWithUnitGainAndStartsAtRest) {
   double v = 0;
   for (int k = 1; k <= 200; ++k) v = f.Update(0.3 + 0.5 * k * 1e-3);
   EXPECT_NEAR(v, 0.5, 1e-9);
+}
+
+// A zero period returned NaN on every sample and a negative bandwidth was accepted: each
+// argument that is not positive and finite is refused, naming it.
+TEST(VelocityFilter, RefusesArgumentsThatAreNotPositiveAndFinite) {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    double wn, xi, T;
+    const char* named;
+  };
+  for (const Case& c : {Case{300, 0.707, 0.0, "period_s = 0"}, Case{-300, 0.707, 1e-3, "wn_rad_s = -300"},
+                        Case{0, 0.707, 1e-3, "wn_rad_s = 0"}, Case{nan, 0.707, 1e-3, "wn_rad_s = nan"},
+                        Case{300, 0.0, 1e-3, "xi = 0"}, Case{300, -0.7, 1e-3, "xi = -0.7"},
+                        Case{300, inf, 1e-3, "xi = inf"}, Case{300, 0.707, -1e-3, "period_s = -0.001"},
+                        Case{1e200, 0.707, 1e-3, "not finite"}}) {
+    try {
+      VelocityFilter f(c.wn, c.xi, c.T);
+      ADD_FAILURE() << "accepted wn " << c.wn << ", xi " << c.xi << ", T " << c.T << "; it returns "
+                    << (f.Reset(0.0), f.Update(1e-3));
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(c.named), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(Pid, NegativeFeedbackAndConditionalAntiWindup) {

@@ -12,6 +12,8 @@ namespace hydroarc {
 
 class VelocityFilter {
  public:
+  /// Throws std::invalid_argument, naming the argument, unless all three are positive and finite
+  /// (and their discretisation is).
   VelocityFilter(double wn_rad_s, double xi, double period_s);
 
   /// Start at rest at q (no startup transient).
