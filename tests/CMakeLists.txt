@@ -126,7 +126,7 @@ add_test(NAME plant_readme_table COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hy
 # Plug-ins: an example built against the installed package, and the ones the program refuses.
 # The example's source is built in the tree too, for the Python tests. Each exports only its
 # entry points, as examples/sliding_mode/CMakeLists.txt does.
-foreach(name duplicate_name other_version not_a_plugin smc)
+foreach(name duplicate_name other_version not_a_plugin null_info smc)
   if(name STREQUAL "smc")
     add_library(test_plugin_${name} MODULE ${PROJECT_SOURCE_DIR}/examples/sliding_mode/sliding_mode.cpp)
   else()
@@ -139,7 +139,8 @@ endforeach()
 foreach(bad IN ITEMS
     "duplicate_name|controller 'pid': the name is already registered"
     "other_version|built against hydroarc 0.0.9 \\(interface 0123456789abcdef\\), this is hydroarc ${PROJECT_VERSION}"
-    "not_a_plugin|not a hydroarc plug-in")
+    "not_a_plugin|not a hydroarc plug-in"
+    "null_info|its hydroarc_plugin_info returned a null version")
   string(REPLACE "|" ";" parts "${bad}")
   list(GET parts 0 name)
   list(GET parts 1 message)
@@ -153,6 +154,9 @@ foreach(bad IN ITEMS
 endforeach()
 add_test(NAME cli_plugin_missing COMMAND ${cli} run --set 1 --controller arc --plugin ${CMAKE_CURRENT_BINARY_DIR}/no_such.so)
 set_tests_properties(cli_plugin_missing PROPERTIES PASS_REGULAR_EXPRESSION "plug-in [^ ]*no_such.so: cannot be loaded \\(")
+# A truncated copy of a real plug-in: refused before dlopen (which died of SIGBUS on it).
+add_test(NAME cli_plugin_truncated COMMAND ${CMAKE_COMMAND} -DCLI=${cli} -DPLUGIN=$<TARGET_FILE:test_plugin_smc>
+  -DDIR=${CMAKE_CURRENT_BINARY_DIR}/plugin_truncated -P ${CMAKE_CURRENT_SOURCE_DIR}/plugins/check_truncated.cmake)
 # The example of examples/sliding_mode: install this build, build the example against the
 # installed package in a fresh CMake project, load it into the installed program's reproduce.
 if(NOT HYDROARC_SANITIZE)  # the installed libraries would carry the sanitizers into a plain build
@@ -166,7 +170,7 @@ endif()
 if(TARGET hydroarc_python)
   add_test(NAME python_tests COMMAND ${HYDROARC_PYTHON} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_tests PROPERTIES LABELS unit ENVIRONMENT
-    "PYTHONPATH=${HYDROARC_PYTHON_MODULE_DIR};HYDROARC_PLUGIN_SMC=$<TARGET_FILE:test_plugin_smc>;HYDROARC_PLUGIN_DUPLICATE=$<TARGET_FILE:test_plugin_duplicate_name>")
+    "PYTHONPATH=${HYDROARC_PYTHON_MODULE_DIR};HYDROARC_PLUGIN_SMC=$<TARGET_FILE:test_plugin_smc>;HYDROARC_PLUGIN_DUPLICATE=$<TARGET_FILE:test_plugin_duplicate_name>;HYDROARC_PLUGIN_NULL_INFO=$<TARGET_FILE:test_plugin_null_info>")
 endif()
 
 # The libraries' one-way dependencies (README "Layout"), on every source's includes.
