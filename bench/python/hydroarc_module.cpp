@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <limits>
 #include <sstream>
 
@@ -72,16 +73,26 @@ py::dict RunDict(const RunResult& r) {
   return d;
 }
 
+std::string TypeName(const py::handle& o) { return py::str(py::type::of(o).attr("__name__")); }
+
+// Python's bool and numpy's: a switch's value, never a number (as a config file's `true`).
+bool IsBool(const py::handle& v) {
+  // Kept for the process (a static py::object would be released after the interpreter ends).
+  static const py::handle numpy_bool = py::object(py::module_::import("numpy").attr("bool_")).release();
+  return PyBool_Check(v.ptr()) || py::isinstance(v, numpy_bool);
+}
+
 // A controller written in Python: any object with reset(input) and step(input) -> volts.
 // Step is noexcept; an exception is kept, the command becomes NaN (the run stops as
 // diverged on the next check) and the exception is raised again when the run returns.
 class PythonController final : public Controller {
  public:
-  explicit PythonController(py::object obj) : obj_(std::move(obj)) {
+  PythonController(py::object obj, const std::string& name) : obj_(std::move(obj)) {
     for (const char* m : {"reset", "step"})
       if (!py::hasattr(obj_, m)) throw py::type_error(std::string("a controller needs a method ") + m + "(input)");
     reset_ = obj_.attr("reset");
     step_ = obj_.attr("step");
+    who_ = fmt::format("controller '{}' ({})", name, TypeName(obj_));
   }
   void Reset(const ControlInput& first) override {
     if (!error_) Call(reset_, first);
@@ -102,16 +113,24 @@ class PythonController final : public Controller {
   }
 
  private:
-  static double Volts(const py::object& r, double t) {
-    if (!py::isinstance<py::bool_>(r) && (py::isinstance<py::float_>(r) || py::isinstance<py::int_>(r) ||
-                                         py::hasattr(r, "__float__")))
-      return r.cast<double>();
-    throw py::type_error(fmt::format("controller step() at t = {} s returned {}, not a number of volts", t,
-                                     std::string(py::str(r.get_type().attr("__name__")))));
+  double Volts(const py::object& r, double t) const {
+    if (PyFloat_CheckExact(r.ptr())) return PyFloat_AS_DOUBLE(r.ptr());  // the usual case, every sample
+    const std::string what = fmt::format("{}: step() at t = {} s returned {}", who_, t, TypeName(r));
+    if (IsBool(r) || !(py::isinstance<py::int_>(r) || py::hasattr(r, "__float__")))
+      throw py::type_error(what + ", not a number of volts");
+    // float() itself, not pybind11's cast, which drops the reason (an int past a double's
+    // range, an array of many values, a __float__ that raised): raised again, chained.
+    try {
+      return py::float_(r).cast<double>();
+    } catch (py::error_already_set& e) {
+      py::raise_from(e, PyExc_TypeError, (what + " that float() refused: " + e.what()).c_str());
+      throw py::error_already_set();
+    }
   }
   // A copy: the loop's input lives for one sample, and a controller may keep what it was given.
   py::object Call(const py::object& f, const ControlInput& in) { return f(py::cast(in, py::return_value_policy::copy)); }
   py::object obj_, reset_, step_;
+  std::string who_;
   std::exception_ptr error_;
 };
 
@@ -137,10 +156,51 @@ template <class F> auto Checked(F&& f) {  // hydroarc's errors as Python's Value
   }
 }
 
-double* RealField(StudyConfig& c, const std::string& key) {
-  FieldFinder finder(key);
+// A config's field by its dotted key, of any kind (FieldFinder returns only a real number's).
+struct Field {
+  double* real = nullptr;
+  int* integer = nullptr;
+  bool* flag = nullptr;
+  std::string kind;  // "" for no such key
+};
+class AnyFieldFinder {
+ public:
+  explicit AnyFieldFinder(std::string key, std::string prefix = {}) : key_(std::move(key)), prefix_(std::move(prefix)) {}
+  template <class T> void section(std::string_view key, T& sub) {
+    const std::string path = prefix_ + std::string(key) + ".";
+    if (key_.compare(0, path.size(), path) != 0) return;
+    AnyFieldFinder inner(key_, path);
+    sub.visit(inner);
+    if (!inner.field.kind.empty()) field = inner.field;
+  }
+  void operator()(std::string_view key, double& v, const ParamMeta&) {
+    if (Is(key)) field = {&v, nullptr, nullptr, "a real number"};
+  }
+  void operator()(std::string_view key, int& v, const ParamMeta&) {
+    if (Is(key)) field = {nullptr, &v, nullptr, "an integer"};
+  }
+  void operator()(std::string_view key, bool& v, const ParamMeta&) {
+    if (Is(key)) field = {nullptr, nullptr, &v, "a switch (true/false)"};
+  }
+  void operator()(std::string_view key, std::string&, const ParamMeta&) {
+    if (Is(key)) field = {nullptr, nullptr, nullptr, "a string"};
+  }
+  void operator()(std::string_view key, std::span<double>, const ParamMeta&) {
+    if (Is(key)) field = {nullptr, nullptr, nullptr, "an array"};
+  }
+  Field field;
+
+ private:
+  bool Is(std::string_view key) const { return key_ == prefix_ + std::string(key); }
+  std::string key_, prefix_;
+};
+
+// A real number, an integer or a switch of the config, or KeyError naming the key.
+Field FindField(StudyConfig& c, const std::string& key) {
+  AnyFieldFinder finder(key);
   c.visit(finder);
-  if (!finder.number()) {
+  const Field& f = finder.field;
+  if (f.kind.empty()) {
     std::string hint;
     if (key.rfind("controllers.", 0) == 0) {
       const std::string table = key.substr(12, key.find('.', 12) - 12);
@@ -148,10 +208,58 @@ double* RealField(StudyConfig& c, const std::string& key) {
         hint = " (no registered controller reads [controllers." + table +
                "]: a plug-in's table exists in a Config made after its load_plugin)";
     }
-    throw py::key_error(finder.kind().empty() ? "no key '" + key + "' in the config" + hint
-                                              : "key '" + key + "' is " + finder.kind() + ", not a real number");
+    throw py::key_error("no key '" + key + "' in the config" + hint);
   }
-  return finder.number();
+  if (!f.real && !f.integer && !f.flag)
+    throw py::key_error("key '" + key + "' is " + f.kind + ", not a real number, an integer or a switch");
+  return f;
+}
+
+// Writes `value` into the field as a config file's value of that kind would be read: a
+// number for a real key, an integer for an integer key, True/False for a switch.
+void SetField(const Field& f, const std::string& key, const py::object& value) {
+  const std::string give = fmt::format("set('{}'): the key is {}: give ", key, f.kind), type = TypeName(value);
+  if (f.flag) {
+    if (!IsBool(value)) throw py::type_error(give + "True or False, not " + type + " (as a config file's 1 is refused)");
+    *f.flag = PyObject_IsTrue(value.ptr()) == 1;
+    return;
+  }
+  if (IsBool(value)) throw py::type_error(give + "a number, not " + type + " (as a config file's true is refused)");
+  if (f.integer) {
+    if (!PyIndex_Check(value.ptr()))
+      throw py::type_error(give + "an int, not " + type + " (as a config file's 16.0 is refused for an integer)");
+    int overflow = 0;
+    const long long i = PyLong_AsLongLongAndOverflow(py::int_(value).ptr(), &overflow);
+    if (overflow || i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max())
+      throw py::value_error(fmt::format("set('{}'): {} is out of an integer's range", key, std::string(py::str(value))));
+    *f.integer = static_cast<int>(i);
+    return;
+  }
+  if (!(PyFloat_Check(value.ptr()) || PyLong_Check(value.ptr()) || py::hasattr(value, "__float__")))
+    throw py::type_error(give + "a number, not " + type);
+  try {
+    *f.real = py::float_(value).cast<double>();
+  } catch (py::error_already_set& e) {  // an int past a double's range, a __float__ that raised
+    py::raise_from(e, PyExc_TypeError, (give + "a number (float() of this " + type + " raised " + e.what() + ")").c_str());
+    throw py::error_already_set();
+  }
+}
+
+py::object GetField(const Field& f) {
+  if (f.flag) return py::bool_(*f.flag);
+  if (f.integer) return py::int_(*f.integer);
+  return py::float_(*f.real);
+}
+
+// A config or ranges file named to Python: a directory would read as an empty file, and so
+// give the defaults, and a FIFO would block. (A missing file: the parser says so.)
+void RequireRegularFile(const std::string& path, const char* what) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (path.empty()) throw py::value_error(std::string(what) + ": an empty path");
+  if (std::filesystem::is_directory(st)) throw py::value_error(path + ": a directory, not a TOML file");
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+    throw py::value_error(path + ": not a regular file");
 }
 
 Posture ParsePosture(const std::string& s) {
@@ -167,21 +275,27 @@ PYBIND11_MODULE(hydroarc, m) {
 
   py::class_<StudyConfig>(m, "Config", "a study's whole configuration (the defaults, or a TOML file over them)")
       .def(py::init<>())
-      .def_static("load", [](const std::string& path) { return Checked([&] { return LoadStudyConfig(path); }); },
+      .def_static("load",
+                  [](const std::string& path) {
+                    RequireRegularFile(path, "Config.load");
+                    return Checked([&] { return LoadStudyConfig(path); });
+                  },
                   py::arg("path"), "the defaults overridden by a TOML file; ValueError names the file, key and reason")
       .def("toml", [](const StudyConfig& c, bool comments) { return ToToml(c, comments); }, py::arg("comments") = true,
            "the effective config as TOML, each value with its unit, meaning and source")
       .def("__str__", [](const StudyConfig& c) { return ToToml(c); })
-      .def("get", [](StudyConfig& c, const std::string& key) { return *RealField(c, key); }, py::arg("key"),
-           "a real number by its dotted key, e.g. 'plant.valve.natural_frequency_Hz'")
+      .def("get", [](StudyConfig& c, const std::string& key) { return GetField(FindField(c, key)); }, py::arg("key"),
+           "a real number, an integer or a switch by its dotted key, e.g. 'plant.valve.natural_frequency_Hz'")
       .def("set",
-           [](StudyConfig& c, const std::string& key, double value) {
+           [](StudyConfig& c, const std::string& key, const py::object& value) {
              StudyConfig copy = c;
-             *RealField(copy, key) = value;
+             SetField(FindField(copy, key), key, value);
              Checked([&] { CheckStudyConfig(copy, "set('" + key + "')"); return 0; });
              c = copy;
            },
-           py::arg("key"), py::arg("value"), "sets a real number, checked like a config file (all or nothing)")
+           py::arg("key"), py::arg("value"),
+           "sets a real number, an integer or a switch, checked like a config file (all or nothing; a bool is no "
+           "number)")
       .def("identify",
            [](StudyConfig& c) {
              const Seed seed = SeedFromIdentification(c);
@@ -277,7 +391,7 @@ PYBIND11_MODULE(hydroarc, m) {
             }
             return RunDict(r);
           }
-          PythonController ctrl(controller);
+          PythonController ctrl(controller, name);
           const RunResult r = RunClosedLoop(c, set, name, ctrl, trace);
           ctrl.RaiseIfFailed();
           return RunDict(r);
@@ -306,6 +420,7 @@ PYBIND11_MODULE(hydroarc, m) {
         [](std::size_t plants, std::uint64_t seed, const std::string& out, std::optional<StudyConfig> base,
            std::optional<std::string> ranges, unsigned threads) {
           const StudyConfig b = base ? *base : StudyConfig{};
+          if (ranges) RequireRegularFile(*ranges, "sweep(ranges=)");
           {
             InFlight in_flight;
             py::gil_scoped_release release;
