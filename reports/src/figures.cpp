@@ -21,24 +21,18 @@ std::string Header(const std::string& name, int width, int height) {
       width, height, name);
 }
 
-void WriteText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream os(path);
-  os << text;
-  if (!os) throw std::runtime_error(fmt::format("{}: write failed", path.string()));
-}
-
 }  // namespace
 
 void Plot(const std::filesystem::path& dir, const std::string& name, const std::string& csv_text,
           const std::string& script_body) {
   std::filesystem::create_directories(dir);
-  WriteText(dir / (name + ".csv"), csv_text);
+  WriteTextAtomically(dir / (name + ".csv"), csv_text);
   const std::string script = Header(name, 1100, 700) + script_body +
                              fmt::format("\nset terminal svg size 1100,700 font 'DejaVu Sans,11' noenhanced\n"
                                          "set output '{}.svg'\nreplot\nunset output\n", name);
   // A multiplot cannot be replayed with replot: such scripts state both outputs themselves.
   const bool multiplot = script_body.find("multiplot") != std::string::npos;
-  WriteText(dir / (name + ".gp"), multiplot ? Header(name, 1100, 800) + script_body +
+  WriteTextAtomically(dir / (name + ".gp"), multiplot ? Header(name, 1100, 800) + script_body +
                                                   fmt::format("\nset terminal svg size 1100,800 font 'DejaVu Sans,11' noenhanced\n"
                                                               "set output '{}.svg'\n", name) + script_body + "\nunset output\n"
                                             : script);

@@ -8,16 +8,14 @@
 
 #include <fmt/format.h>
 
+#include "hydroarc/reports/atomic_file.hpp"
+
 namespace hydroarc::reports {
 
 void WriteTextAtomically(const std::filesystem::path& path, const std::string& text) {
-  const auto tmp = std::filesystem::path(path.string() + ".partial");
-  {
-    std::ofstream os(tmp);
-    os << text;
-    if (!os) throw std::runtime_error(fmt::format("{}: write failed", path.string()));
-  }
-  std::filesystem::rename(tmp, path);
+  AtomicFile file(path);
+  file.Write(text);
+  file.Commit();
 }
 
 std::vector<std::string> SplitCsv(const std::string& line) {
