@@ -1,10 +1,20 @@
 #include "hydroarc/bench/files.hpp"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fmt/format.h>
+
+#include "hydroarc/reports/atomic_file.hpp"
 
 namespace hydroarc {
 
@@ -23,19 +33,57 @@ std::string ReadTextFile(const std::filesystem::path& path) {
 }
 
 void WriteFileAtomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  const std::filesystem::path tmp = path.string() + ".partial";
-  {
-    std::ofstream os(tmp);
-    if (!os) throw std::runtime_error(fmt::format("{}: cannot open for writing", path.string()));
-    write(os);
-    os.flush();
-    if (!os) {
-      std::filesystem::remove(tmp);
-      throw std::runtime_error(fmt::format("{}: write failed", path.string()));
+  reports::AtomicFile file(path);
+  write(file.Stream());
+  file.Commit();  // throws the first failed write, flush or close; the partial goes with `file`
+}
+
+void CheckOutputFile(const std::filesystem::path& path) { reports::OutputFileTarget(path); }
+
+void CheckOutputDirectory(const std::filesystem::path& path) { reports::CheckOutputDirectory(path); }
+
+OutputLock::OutputLock(const std::filesystem::path& dir) : dir_(dir), file_(dir / ".hydroarc.lock") {
+  reports::CheckOutputDirectory(dir);
+  std::error_code ec;
+  created_ = std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot create the directory: {}", dir.string(), ec.message()));
+  auto fail = [&](const std::string& why) {
+    if (fd_ >= 0) ::close(fd_);
+    if (created_) std::filesystem::remove(dir_, ec);  // only if still empty
+    throw std::runtime_error(why);
+  };
+  for (;;) {
+    fd_ = ::open(file_.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd_ < 0) fail(fmt::format("{}: cannot create its lock file: {}", file_.string(), std::strerror(errno)));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      if (errno != EWOULDBLOCK) fail(fmt::format("{}: cannot lock: {}", file_.string(), std::strerror(errno)));
+      char text[32] = {};
+      const ssize_t n = ::pread(fd_, text, sizeof text - 1, 0);
+      const long pid = n > 0 ? std::strtol(text, nullptr, 10) : 0;
+      fail(fmt::format("{} is being written by another hydroarc (pid {})", dir.string(),
+                       pid > 0 ? std::to_string(pid) : "not written yet"));
     }
+    // The holder before us removes the file as it lets go: if that happened after our open, the
+    // lock we hold is on a file no one else will see; take the one that is there now.
+    struct stat held {}, there {};
+    if (::fstat(fd_, &held) == 0 && ::stat(file_.c_str(), &there) == 0 && held.st_dev == there.st_dev &&
+        held.st_ino == there.st_ino)
+      break;
+    ::close(fd_);
   }
-  std::filesystem::rename(tmp, path);
+  const std::string pid = fmt::format("{}\n", ::getpid());
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
+    const std::string why = fmt::format("{}: cannot write: {}", file_.string(), std::strerror(errno));
+    ::unlink(file_.c_str());  // ours: held
+    fail(why);
+  }
+}
+
+OutputLock::~OutputLock() {
+  ::unlink(file_.c_str());  // before the lock goes: see the constructor
+  ::close(fd_);
+  std::error_code ignored;
+  if (created_) std::filesystem::remove(dir_, ignored);  // only if still empty
 }
 
 std::vector<double> ReadVoltageCsv(const std::string& path, double period) {

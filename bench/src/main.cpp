@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -194,6 +195,14 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   }
 
   try {
+    // The outputs before any work: a target that is not a file (a device, a FIFO) is refused,
+    // and so is a directory another hydroarc is writing (sweep and sweep-merge hold theirs).
+    for (const std::string* file : {&out, &record_out, &identified_out})
+      if (!file->empty()) CheckOutputFile(*file);
+    std::optional<OutputLock> held;
+    if (study->parsed()) held.emplace(out_dir);
+    if (reproduce->parsed()) held.emplace(reproduce_out);
+    if (tune->parsed() && !tune_out.empty()) held.emplace(tune_out);
     LoadPlugins(plugins);  // before any config is read: a config may set a plug-in's table
     if (reproduce->parsed()) return Reproduce(config_path, reproduce_out, check, threads, reproduce_plants);
     if (sweep->parsed()) {

@@ -20,6 +20,7 @@
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/outputs.hpp"
 #include "hydroarc/bench/plugins.hpp"
+#include "hydroarc/reports/atomic_file.hpp"
 #include "hydroarc/reports/sweep.hpp"
 #include "configs_toml.hpp"
 
@@ -251,7 +252,7 @@ StudyConfig SweepPlant(const SweepSpec& spec, std::size_t k, std::vector<double>
 
 std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::path& dir) {
   const std::size_t first = o.shard.first(spec.plants), end = o.shard.end(spec.plants);
-  fs::create_directories(dir);
+  const OutputLock lock(dir);  // a second sweep into `dir` is refused while this one runs
   // A previous sweep's files go first: a failure below must not leave its rows beside this spec.
   for (const char* stale : {"plants.csv", "runs.csv", "summary.csv", "claims.csv", "sensitivities.csv", "shard.toml"})
     fs::remove(dir / stale);
@@ -259,18 +260,10 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
   WriteWhole(dir / "base.toml", spec.base_toml);
   WriteWhole(dir / "ranges.toml", spec.ranges_toml);
   WriteWhole(dir / "controllers.csv", ControllersCsv(spec.controllers));
-  const fs::path plants_tmp = dir / "plants.csv.partial", runs_tmp = dir / "runs.csv.partial";
-  std::ofstream plants(plants_tmp), runs(runs_tmp);
-  // A failure leaves no partial file behind.
-  auto discard = [&](const std::string& why) {
-    plants.close();
-    runs.close();
-    fs::remove(plants_tmp);
-    fs::remove(runs_tmp);
-    throw std::runtime_error(why);
-  };
-  plants << PlantsHeader(spec);
-  runs << kRunsHeader;
+  // Streamed, block by block; a failure (a plant's, a full disk's) removes both partial files.
+  reports::AtomicFile plants(dir / "plants.csv"), runs(dir / "runs.csv");
+  plants.Write(PlantsHeader(spec));
+  runs.Write(kRunsHeader);
   const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
   // Rows in memory: a block of plants (~2.5 kB each). Long enough that the threads rarely
   // wait for the block's slowest plant, short enough that memory stays flat in N.
@@ -287,17 +280,16 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
       }
     });
     for (const PlantRows& r : rows) {
-      if (!r.error.empty()) discard(r.error);
-      plants << r.plants;
-      runs << r.runs;
+      if (!r.error.empty()) throw std::runtime_error(r.error);
+      plants.Write(r.plants);  // throws the first failed write (a full disk), naming the file
+      runs.Write(r.runs);
     }
-    if (!plants || !runs) discard(fmt::format("{}: write failed (disk full?)", dir.string()));
     progress.Update(b + n - first);
   }
-  plants.close();
-  runs.close();
-  fs::rename(plants_tmp, dir / "plants.csv");
-  fs::rename(runs_tmp, dir / "runs.csv");
+  plants.Flush();  // both whole before either is final
+  runs.Flush();
+  plants.Commit();
+  runs.Commit();
   if (o.shard.count > 1)
     WriteWhole(dir / "shard.toml", fmt::format("# part of the sweep in sweep.toml: plants [{}, {})\nindex = {}\ncount = {}\n",
                                                first, end, o.shard.index, o.shard.count));
@@ -357,7 +349,7 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
   }
   for (std::size_t i = 0; i < count; ++i)
     if (by_index[i].empty()) throw std::runtime_error(fmt::format("sweep-merge: shard {} of {} is missing", i, count));
-  fs::create_directories(dir);
+  const OutputLock lock(dir);
   for (const char* f : {"sweep.toml", "base.toml", "ranges.toml", "controllers.csv"}) WriteWhole(dir / f, ReadTextFile(by_index.front() / f));
   for (const char* f : {"plants.csv", "runs.csv"}) {
     WriteFileAtomically(dir / f, [&](std::ostream& os) {

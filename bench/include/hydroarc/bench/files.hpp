@@ -1,6 +1,7 @@
 #pragma once
-// File output that is all or nothing: written to a temporary beside the target, then
-// renamed over it, so a failed run never leaves a half-written CSV behind.
+// File output that is all or nothing: written to a temporary beside the target, every write
+// and the close checked, then renamed over it, so a failed run (a full disk, a kill) never
+// leaves a half-written or empty CSV behind; and never over a device or a FIFO.
 
 #include <filesystem>
 #include <fstream>
@@ -12,9 +13,40 @@
 
 namespace hydroarc {
 
-/// Calls `write` on a stream to a temporary file and renames it to `path` when it returns.
-/// Throws std::runtime_error (naming the path) if the file cannot be written.
+/// Calls `write` on a stream to PATH.partial and renames it over `path` once it returned and
+/// every byte reached the file. Throws std::runtime_error naming the path and the reason
+/// ("No space left on device") if it cannot be written; the partial file is removed then.
+/// The one writer of bench's outputs (reports::AtomicFile, which the reports use too).
 void WriteFileAtomically(const std::filesystem::path& path, const std::function<void(std::ostream&)>& write);
+
+/// An output file's target checked before the work whose result goes there: absent or a
+/// regular file, else refused naming it and its kind (a device, a FIFO, a socket, a directory,
+/// a link to nothing): the rename that makes it whole would replace it. A symbolic link to a
+/// file is written through (the file replaced, the link kept). Throws std::runtime_error.
+void CheckOutputFile(const std::filesystem::path& path);
+/// An output directory's: absent (it will be created) or a directory.
+void CheckOutputDirectory(const std::filesystem::path& path);
+
+/// An output directory held by this process while it writes there: DIR/.hydroarc.lock, locked
+/// with flock(2) and holding the pid, so that a second hydroarc writing DIR at once is refused
+/// ("DIR is being written by another hydroarc (pid N)") instead of mixing its files with the
+/// first's. The kernel drops the lock when its holder dies, SIGKILL included (the file left
+/// then is taken over by the next writer); released, the file goes. Creates DIR, and removes
+/// it again if it is still empty when released (a command that failed leaves nothing). One
+/// lock per directory and process: a second OutputLock on a directory this process holds is
+/// refused like another process's.
+class OutputLock {
+ public:
+  explicit OutputLock(const std::filesystem::path& dir);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  std::filesystem::path dir_, file_;
+  int fd_ = -1;
+  bool created_ = false;
+};
 
 /// A text field of our own CSVs: in double quotes, with no quote or line break inside (each
 /// becomes '); the reports' reader takes no escapes.
