@@ -172,3 +172,13 @@ endif()
 # The libraries' one-way dependencies (README "Layout"), on every source's includes.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 set_tests_properties(layering PROPERTIES LABELS unit)
+
+# How outputs are written (issue 21): a device node or a FIFO as --out is refused and kept, a
+# directory held by another hydroarc is refused, a full disk leaves nothing empty or partial.
+hydroarc_test(test_outputs hydroarc_bench hydroarc_reports)
+add_test(NAME cli_outputs_refused COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hydroarc>
+  -DDIR=${CMAKE_CURRENT_BINARY_DIR}/outputs_refused -P ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.cmake)
+add_test(NAME cli_sweep_full_disk COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hydroarc>
+  -DDIR=${CMAKE_CURRENT_BINARY_DIR}/full_disk -P ${CMAKE_CURRENT_SOURCE_DIR}/check_full_disk.cmake)
+# A sweep per page of the disk: long in a Debug or sanitized build (about 10 s in Release).
+set_tests_properties(cli_sweep_full_disk PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: " LABELS study TIMEOUT 900)

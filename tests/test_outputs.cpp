@@ -1,0 +1,215 @@
+// How hydroarc writes its outputs: whole or not at all (a full disk included), never over a
+// device or a FIFO, and one writer per output directory at a time.
+
+#include <cerrno>
+#include <csignal>
+#include <fstream>
+#include <string>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "hydroarc/bench/files.hpp"
+#include "hydroarc/bench/sweep.hpp"
+#include "hydroarc/reports/atomic_file.hpp"
+#include "hydroarc/reports/study_data.hpp"
+
+namespace fs = std::filesystem;
+using namespace hydroarc;
+
+namespace {
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path dir = fs::path(testing::TempDir()) / ("hydroarc_outputs_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string Read(const fs::path& p) { return ReadTextFile(p); }
+
+std::string ThrownBy(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+// Files may not grow past `bytes` while it lives: writes beyond fail with EFBIG, as they would
+// with ENOSPC on a full disk, on any path and without privileges.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    std::signal(SIGXFSZ, SIG_IGN);  // else the kernel kills the process at the limit
+    getrlimit(RLIMIT_FSIZE, &saved_);
+    rlimit l = saved_;
+    l.rlim_cur = bytes;
+    setrlimit(RLIMIT_FSIZE, &l);
+  }
+  ~FileSizeLimit() { setrlimit(RLIMIT_FSIZE, &saved_); }
+
+ private:
+  rlimit saved_{};
+};
+
+void WriteText(const fs::path& p, const std::string& text) { WriteFileAtomically(p, [&](std::ostream& os) { os << text; }); }
+
+}  // namespace
+
+// The empty claims.csv: a small text sat in the stream's buffer, the failed close was
+// not checked, and the empty partial was renamed into place.
+TEST(AtomicFile, AFailedWriteLeavesTheOldFileAndNoPartial) {
+  const fs::path dir = FreshDir("full"), file = dir / "claims.csv";
+  WriteText(file, "old\n");
+  std::string error;
+  {
+    const FileSizeLimit limit(10);
+    error = ThrownBy([&] { reports::WriteTextAtomically(file, "claim,holds\n1,yes\n2,yes\n"); });
+  }
+  EXPECT_NE(error.find(file.string() + ": write failed: File too large"), std::string::npos) << error;
+  EXPECT_EQ(Read(file), "old\n");
+  EXPECT_FALSE(fs::exists(dir / "claims.csv.partial"));
+}
+
+TEST(AtomicFile, BenchWritersNameTheReasonAndRemoveThePartial) {
+  const fs::path dir = FreshDir("full_bench"), file = dir / "trace.csv";
+  std::string error;
+  {
+    const FileSizeLimit limit(1000);
+    error = ThrownBy([&] { WriteText(file, std::string(200000, 'x')); });
+  }
+  EXPECT_NE(error.find(file.string() + ": write failed: File too large"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(file));
+  EXPECT_FALSE(fs::exists(dir / "trace.csv.partial"));
+}
+
+// /dev/full answers every write with ENOSPC: the disk-full error itself, through the sink.
+TEST(AtomicFile, SinkOnDevFullReportsNoSpace) {
+  const int fd = ::open("/dev/full", O_WRONLY | O_CLOEXEC);
+  if (fd < 0) GTEST_SKIP() << "no /dev/full here";
+  reports::FileSink sink(fd, "plants.csv");
+  sink.Write("small: buffered\n");  // nothing reached the device yet
+  EXPECT_EQ(ThrownBy([&] { sink.Close(); }), "plants.csv: write failed: No space left on device");
+}
+
+TEST(AtomicFile, UncommittedLeavesNothing) {
+  const fs::path dir = FreshDir("uncommitted");
+  {
+    reports::AtomicFile f(dir / "a.csv");
+    f.Write("x\n");
+    EXPECT_TRUE(fs::exists(dir / "a.csv.partial"));
+  }  // an exception between the writes and Commit
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(OutputTarget, AFifoIsRefusedAndKept) {
+  const fs::path dir = FreshDir("fifo"), fifo = dir / "out.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  const std::string error = ThrownBy([&] { WriteText(fifo, "t_s\n"); });
+  EXPECT_EQ(error, fifo.string() + ": is a FIFO, not a regular file; an output is written whole beside its target "
+                                   "and renamed over it, which would replace it");
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_FALSE(fs::exists(dir / "out.csv.partial"));
+}
+
+TEST(OutputTarget, ADeviceIsRefusedAndKept) {
+  const fs::path dir = FreshDir("device"), node = dir / "null";
+  if (::mknod(node.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0) GTEST_SKIP() << "mknod not permitted here";
+  EXPECT_NE(ThrownBy([&] { CheckOutputFile(node); }).find("null: is a character device, not a regular file"),
+            std::string::npos);
+  EXPECT_NE(ThrownBy([&] { WriteText(node, "x\n"); }).find("is a character device"), std::string::npos);
+  EXPECT_NE(ThrownBy([&] { CheckOutputDirectory(node); }).find("null: is a character device, not a directory"),
+            std::string::npos);
+  EXPECT_TRUE(fs::is_character_file(node));
+}
+
+TEST(OutputTarget, ADirectoryIsRefusedWhereAFileIsExpected) {
+  const fs::path dir = FreshDir("dir_target");
+  fs::create_directories(dir / "out.csv");
+  EXPECT_NE(ThrownBy([&] { WriteText(dir / "out.csv", "x\n"); }).find("out.csv: is a directory, not a regular file"),
+            std::string::npos);
+  EXPECT_TRUE(fs::is_directory(dir / "out.csv"));
+}
+
+// Decided: a link to a file is written through, as a shell's `>` would: the link stays.
+TEST(OutputTarget, ALinkToAFileIsWrittenThrough) {
+  const fs::path dir = FreshDir("link");
+  WriteText(dir / "real.csv", "old\n");
+  fs::create_symlink("real.csv", dir / "link.csv");
+  WriteText(dir / "link.csv", "new\n");
+  EXPECT_TRUE(fs::is_symlink(dir / "link.csv"));
+  EXPECT_EQ(Read(dir / "real.csv"), "new\n");
+  EXPECT_FALSE(fs::exists(dir / "real.csv.partial"));
+  EXPECT_FALSE(fs::exists(dir / "link.csv.partial"));
+}
+
+TEST(OutputTarget, ALinkToNothingOrToAFifoIsRefused) {
+  const fs::path dir = FreshDir("bad_links");
+  fs::create_symlink("missing.csv", dir / "dangling.csv");
+  EXPECT_NE(ThrownBy([&] { CheckOutputFile(dir / "dangling.csv"); }).find("is a symbolic link to nothing (missing.csv)"),
+            std::string::npos);
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0644), 0);
+  fs::create_symlink("fifo", dir / "to_fifo.csv");
+  EXPECT_NE(ThrownBy([&] { CheckOutputFile(dir / "to_fifo.csv"); }).find("is a symbolic link to a FIFO, not a regular file"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "missing.csv"));
+}
+
+// A partial file left in place as a link is replaced, not written through: the writer would
+// otherwise write wherever the link points.
+TEST(OutputTarget, AStalePartialLinkIsNotFollowed) {
+  const fs::path dir = FreshDir("stale_partial");
+  WriteText(dir / "victim", "keep\n");
+  fs::create_symlink("victim", dir / "out.csv.partial");
+  WriteText(dir / "out.csv", "new\n");
+  EXPECT_EQ(Read(dir / "victim"), "keep\n");
+  EXPECT_EQ(Read(dir / "out.csv"), "new\n");
+}
+
+TEST(OutputLock, ASecondWriterIsRefusedWithTheHoldersPid) {
+  const fs::path dir = FreshDir("lock") / "out";
+  {
+    const OutputLock held(dir);
+    EXPECT_EQ(Read(dir / ".hydroarc.lock"), std::to_string(::getpid()) + "\n");
+    EXPECT_EQ(ThrownBy([&] { OutputLock second(dir); }),
+              dir.string() + " is being written by another hydroarc (pid " + std::to_string(::getpid()) + ")");
+  }
+  EXPECT_FALSE(fs::exists(dir));  // created by the lock, left empty: gone with it
+  fs::create_directories(dir);
+  std::ofstream(dir / "kept.csv") << "x\n";
+  { const OutputLock again(dir); }
+  EXPECT_TRUE(fs::exists(dir / "kept.csv"));
+  EXPECT_FALSE(fs::exists(dir / ".hydroarc.lock"));
+}
+
+// A lock file a killed writer left (its flock gone with it) is taken over.
+TEST(OutputLock, AStaleLockFileIsTakenOver) {
+  const fs::path dir = FreshDir("stale_lock");
+  std::ofstream(dir / ".hydroarc.lock") << "999999\n";
+  { const OutputLock held(dir); }
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+// The sweep holds its directory: another process's lock (flock, as hydroarc's) refuses it
+// before any plant is run.
+TEST(OutputLock, ASweepIntoALockedDirectoryIsRefused) {
+  const fs::path dir = FreshDir("locked_sweep");
+  const int fd = ::open((dir / ".hydroarc.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::write(fd, "4242\n", 5), 5);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  // A lock held by this process through another descriptor conflicts as another process's would.
+  const SweepSpec spec = MakeSweepSpecFromFile(StudyConfig{}, "", 1, 1);
+  EXPECT_EQ(ThrownBy([&] { RunSweep(spec, {1, {}, false}, dir); }),
+            dir.string() + " is being written by another hydroarc (pid 4242)");
+  EXPECT_FALSE(fs::exists(dir / "sweep.toml"));
+  ::close(fd);
+}
