@@ -236,3 +236,13 @@ if(TARGET hydroarc_mpi)  # its option definitions are those of hydroarc (CLI11's
   set_tests_properties(cli_refused_mpi_budget PROPERTIES PASS_REGULAR_EXPRESSION
     "--budget: '18446744073709551616' is not an integer in \\[0, ${int64}\\]")
 endif()
+
+# How outputs are written (issue 21): a device node or a FIFO as --out is refused and kept, a
+# directory held by another hydroarc is refused, a full disk leaves nothing empty or partial.
+hydroarc_test(test_outputs hydroarc_bench hydroarc_reports)
+add_test(NAME cli_outputs_refused COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hydroarc>
+  -DDIR=${CMAKE_CURRENT_BINARY_DIR}/outputs_refused -P ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.cmake)
+add_test(NAME cli_sweep_full_disk COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hydroarc>
+  -DDIR=${CMAKE_CURRENT_BINARY_DIR}/full_disk -P ${CMAKE_CURRENT_SOURCE_DIR}/check_full_disk.cmake)
+# A sweep per page of the disk: long in a Debug or sanitized build (about 10 s in Release).
+set_tests_properties(cli_sweep_full_disk PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: " LABELS study TIMEOUT 900)
