@@ -65,6 +65,12 @@ void Collect(const toml::table& t, const std::string& prefix, const std::string&
   }
 }
 
+// A uniform or log-uniform draw at u in [0, 1).
+double DrawAt(const SweepParameter& p, double u) {
+  return p.distribution == Distribution::kLogUniform ? p.min * std::pow(p.max / p.min, u) : p.min + (p.max - p.min) * u;
+}
+constexpr double kLargestUniform = 1.0 - 0x1.0p-53;  // PlantStream::Uniform's largest value
+
 void Check(const SweepParameter& p, const std::string& file) {
   auto fail = [&](const std::string& why) { return ConfigError(fmt::format("{}: key '{}': {}", file, p.key, why)); };
   if (p.key.rfind("plant.", 0) != 0)
@@ -80,6 +86,15 @@ void Check(const SweepParameter& p, const std::string& file) {
   const ParamMeta& m = finder.meta();
   if (p.min < m.min || p.max > m.max || (m.min == kPositive && p.min <= 0))
     throw fail(fmt::format("[{}, {}] leaves the parameter's admissible range {}", p.min, p.max, RangeText(m)));
+  // Finite bounds can still draw inf or NaN: max - min or max / min overflows (a log-uniform
+  // from 5e-324 draws inf). The extreme draws are the ends of [0, 1) mapped; a truncated
+  // normal returns only values inside its bounds.
+  if (p.distribution != Distribution::kTruncatedNormal) {
+    const double lo = DrawAt(p, 0.0), hi = DrawAt(p, kLargestUniform);
+    if (!std::isfinite(lo) || !std::isfinite(hi))
+      throw fail(fmt::format("[{}, {}] draws non-finite values ({}, {}: {} overflows); narrow the bounds", p.min,
+                             p.max, lo, hi, p.distribution == Distribution::kLogUniform ? "max / min" : "max - min"));
+  }
   if (p.distribution == Distribution::kTruncatedNormal) {
     if (!(p.sd > 0)) throw fail(fmt::format("a normal needs sd > 0 (sd = {})", p.sd));
     const double mass = NormalCdf((p.max - p.mean) / p.sd) - NormalCdf((p.min - p.mean) / p.sd);
@@ -91,8 +106,8 @@ void Check(const SweepParameter& p, const std::string& file) {
 
 double Draw(const SweepParameter& p, PlantStream& s) {
   switch (p.distribution) {
-    case Distribution::kUniform: return p.min + (p.max - p.min) * s.Uniform();
-    case Distribution::kLogUniform: return p.min * std::pow(p.max / p.min, s.Uniform());
+    case Distribution::kUniform:
+    case Distribution::kLogUniform: return DrawAt(p, s.Uniform());
     case Distribution::kTruncatedNormal:
       for (;;)  // at least 1% of the mass is inside (checked on load): ~100 tries at worst
         if (const double v = p.mean + p.sd * s.Normal(); v >= p.min && v <= p.max) return v;
