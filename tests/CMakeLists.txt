@@ -172,3 +172,25 @@ endif()
 # The libraries' one-way dependencies (README "Layout"), on every source's includes.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 set_tests_properties(layering PROPERTIES LABELS unit)
+
+# Issue 21: a sweep whose draws are all refused fails with the causes and writes nothing;
+# bounds that draw inf are refused when the ranges are read; a replay with another build of
+# a plug-in than the sweep's is refused.
+add_test(NAME cli_sweep_no_valid_plant COMMAND ${cli} sweep --plants 2 --ranges ${data}/sweep_every_draw_refused.toml
+  --out ${CMAKE_CURRENT_BINARY_DIR}/never_sweep_invalid)
+set_tests_properties(cli_sweep_no_valid_plant PROPERTIES PASS_REGULAR_EXPRESSION
+  "sweep: no valid plant among 2: 2 refused: plant.sampling.delay_s \\(2\\)")
+add_test(NAME cli_sweep_no_valid_plant_exit_code COMMAND ${cli} sweep --plants 2 --ranges ${data}/sweep_every_draw_refused.toml
+  --out ${CMAKE_CURRENT_BINARY_DIR}/never_sweep_invalid)
+set_tests_properties(cli_sweep_no_valid_plant_exit_code PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_sweep_infinite_draws COMMAND ${cli} sweep --plants 2 --ranges ${data}/sweep_infinite_draws.toml
+  --out ${CMAKE_CURRENT_BINARY_DIR}/never_sweep_invalid)
+set_tests_properties(cli_sweep_infinite_draws PROPERTIES PASS_REGULAR_EXPRESSION
+  "sweep_infinite_draws.toml: key 'plant.cylinder.leakage_m3_s_Pa': \\[5e-324, 1e-12\\] draws non-finite values")
+add_test(NAME cli_sweep_no_valid_plant_wrote_nothing COMMAND ${CMAKE_COMMAND} -E rm -r ${CMAKE_CURRENT_BINARY_DIR}/never_sweep_invalid)
+set_tests_properties(cli_sweep_no_valid_plant_wrote_nothing PROPERTIES WILL_FAIL TRUE DEPENDS
+  "cli_sweep_no_valid_plant;cli_sweep_no_valid_plant_exit_code;cli_sweep_infinite_draws")
+add_test(NAME cli_sweep_replay_other_plugin_build COMMAND ${CMAKE_COMMAND} -DCLI=${cli}
+  -DPLUGIN=$<TARGET_FILE:test_plugin_smc> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_replay_plugin
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep_replay_plugin.cmake)
+set_tests_properties(cli_sweep_replay_other_plugin_build PROPERTIES TIMEOUT 300)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -53,6 +54,17 @@ TEST(SweepRanges, RefusesNonsenseWithTheFileTheKeyAndTheReason) {
                 .find("'source' is missing"),
             std::string::npos);
   EXPECT_NO_THROW(ParseSweepRanges(DefaultSweepRanges(), "shipped"));
+}
+
+TEST(SweepRanges, RefusesBoundsWhoseDrawsAreNotFinite) {
+  // Inside the admissible [0, 1e-9] and > 0, but max / min overflows: every draw but u = 0 was inf.
+  EXPECT_EQ(RefusalOf("[plant.cylinder.leakage_m3_s_Pa]\ndistribution = \"log-uniform\"\nmin = 5e-324\nmax = 1e-12\n"
+                      "source = \"s\"\n"),
+            "r.toml: key 'plant.cylinder.leakage_m3_s_Pa': [5e-324, 1e-12] draws non-finite values (5e-324, inf: max / "
+            "min overflows); narrow the bounds");
+  EXPECT_EQ(RefusalOf("[plant.cylinder.leakage_m3_s_Pa]\ndistribution = \"log-uniform\"\nmin = 1e-300\nmax = 1e-12\n"
+                      "source = \"s\"\n"),
+            "accepted");
 }
 
 TEST(SweepRanges, EachDrawStaysInItsBoundsAndDependsOnlyOnSeedPlantAndKey) {
@@ -165,6 +177,148 @@ TEST(Sweep, AnInvalidDrawIsReportedWithItsValuesAndLeftOutOfTheStatistics) {
   for (const reports::ClaimRate& c : s.claims) EXPECT_EQ(c.plants, 6 - s.invalid) << c.id;
   for (const reports::Sensitivity& x : s.sensitivities) EXPECT_TRUE(std::isfinite(x.rho)) << x.parameter;
   for (const reports::WorstPlant& w : s.worst) EXPECT_GT(w.max, 0.0);
+  fs::remove_all(root);
+}
+
+// The ranges of a sweep whose every draw the config refuses: a control period below the
+// controller's delay (2e-4 s), which the check names by the delay's key.
+const char* kEveryDrawRefused =
+    "[plant.sampling.period_s]\ndistribution = \"uniform\"\nmin = 2.0e-5\nmax = 1.0e-4\nsource = \"test\"\n";
+
+SweepSpec SmallSweepOf(const std::string& ranges, std::uint64_t seed, std::size_t plants) {
+  StudyConfig base;
+  base.identification.duration_s = 12;
+  base.trajectories.sine.periods = 2;
+  return MakeSweepSpec(base, ranges, "r.toml", seed, plants);
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Sweep, ASweepThatRanNoValidPlantFailsWithTheCausesAndLeavesNothing) {
+  const fs::path root = fs::temp_directory_path() / "hydroarc_test_sweep_none_valid";
+  fs::remove_all(root);
+  const SweepSpec spec = SmallSweepOf(kEveryDrawRefused, 1, 2);
+  const std::string e = ErrorOf([&] { RunSweep(spec, {2, {}, false}, root / "whole"); });
+  EXPECT_EQ(e, "sweep: no valid plant among 2: 2 refused: plant.sampling.delay_s (2); the first: plant 0 of the sweep: "
+               "key 'plant.sampling.delay_s': the delay must be shorter than the period");
+  EXPECT_FALSE(fs::exists(root / "whole"));
+  // Into a directory that exists: none of this sweep's files stay (the other file does).
+  fs::create_directories(root / "kept");
+  { std::ofstream(root / "kept" / "notes.txt") << "mine\n"; }
+  EXPECT_THROW(RunSweep(spec, {2, {}, false}, root / "kept"), std::runtime_error);
+  EXPECT_EQ(std::distance(fs::directory_iterator(root / "kept"), fs::directory_iterator()), 1);
+  // The parts may hold no valid plant (a part's plants may be few); their merge may not.
+  RunSweep(spec, {1, {0, 2}, false}, root / "p0");
+  RunSweep(spec, {1, {1, 2}, false}, root / "p1");
+  EXPECT_EQ(ErrorOf([&] { MergeSweeps({root / "p0", root / "p1"}, root / "merged"); })
+                .rfind("sweep-merge: no valid plant among 2: 2 refused: plant.sampling.delay_s (2)", 0),
+            0u);
+  EXPECT_FALSE(fs::exists(root / "merged"));
+  fs::remove_all(root);
+}
+
+// Rewrites one file of a copy of the parts.
+void Edit(const fs::path& file, const std::function<std::string(std::string)>& change) {
+  const std::string text = ReadTextFile(file);
+  std::ofstream(file, std::ios::trunc) << change(text);
+}
+
+std::string ReplaceFirst(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+// root/a and root/b copied afresh to root/bad.
+void CopyParts(const fs::path& root) {
+  fs::remove_all(root / "bad");
+  fs::create_directories(root / "bad");
+  for (const char* p : {"a", "b"}) fs::copy(root / p, root / "bad" / p);
+}
+
+TEST(Sweep, AMergeChecksEachPartAgainstItsManifestAndLeavesNothingWhenRefused) {
+  const fs::path root = fs::temp_directory_path() / "hydroarc_test_sweep_merge_checks";
+  fs::remove_all(root);
+  const SweepSpec spec = SmallSweep(7, 3);
+  // Directory names that sort against the shards' order: the merge goes by the recorded index.
+  RunSweep(spec, {2, {0, 2}, false}, root / "b");  // plant 0
+  RunSweep(spec, {2, {1, 2}, false}, root / "a");  // plants 1, 2
+  MergeSweeps({root / "a", root / "b"}, root / "good");
+  {
+    const reports::SweepData d = reports::ReadSweep(root / "good");
+    ASSERT_EQ(d.plants.size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(d.plants[k], k);
+  }
+  const std::string runs = ReadTextFile(root / "a" / "runs.csv");
+  const std::string second_row = runs.substr(runs.find('\n') + 1, runs.find('\n', runs.find('\n') + 1) - runs.find('\n'));
+  struct Case {
+    const char* name;
+    const char* file;
+    std::function<std::string(std::string)> change;
+    const char* reason;
+  };
+  const Case cases[] = {
+      {"empty runs", "runs.csv", [](std::string) { return std::string(); }, "the header is not the sweep's"},
+      {"header only", "runs.csv", [](std::string t) { return t.substr(0, t.find('\n') + 1); }, "has 0 runs"},
+      {"cut", "runs.csv", [](std::string t) { return t.substr(0, t.size() - 9); }, "the file was cut"},
+      {"cut at a line", "runs.csv", [](std::string t) { return t.substr(0, t.rfind('\n', t.size() - 2) + 1); },
+       "runs, its 2 valid plants"},
+      {"moved to another plant", "runs.csv", [](std::string t) { return ReplaceFirst(t, "\n1,1,", "\n2,1,"); },
+       "line 2: expected plant 1, set 1"},
+      {"set 7", "runs.csv", [](std::string t) { return ReplaceFirst(t, "\n1,1,", "\n1,7,"); }, "expected plant 1, set 1"},
+      {"unknown controller", "runs.csv", [](std::string t) { return ReplaceFirst(t, ",arc,", ",zzz,"); }, "controller arc"},
+      {"duplicated row", "runs.csv", [&](std::string t) { return ReplaceFirst(t, second_row, second_row + second_row); },
+       "runs, its 2 valid plants"},
+      {"edited number", "runs.csv", [](std::string t) { return ReplaceFirst(t, "e-0", "e-1"); },
+       "the file was changed after the sweep wrote it"},
+      {"edited plant", "plants.csv", [](std::string t) { return ReplaceFirst(t, "\n1,", "\n2,"); }, "expected plant 1"},
+      {"edited controllers", "controllers.csv", [](std::string t) { return t + "\n"; }, "controllers.csv: FNV-1a"},
+  };
+  for (const Case& c : cases) {
+    CopyParts(root);
+    Edit(root / "bad" / "a" / c.file, c.change);
+    const std::string e = ErrorOf([&] { MergeSweeps({root / "bad" / "a", root / "bad" / "b"}, root / "bad" / "out"); });
+    EXPECT_NE(e.find(c.reason), std::string::npos) << c.name << ": " << e;
+    EXPECT_FALSE(fs::exists(root / "bad" / "out")) << c.name;
+    EXPECT_EQ(std::distance(fs::directory_iterator(root / "bad"), fs::directory_iterator()), 2) << c.name;
+  }
+  // Shard files swapped: each part's rows are not its recorded plants.
+  CopyParts(root);
+  fs::copy_file(root / "a" / "shard.toml", root / "bad" / "b" / "shard.toml", fs::copy_options::overwrite_existing);
+  fs::copy_file(root / "b" / "shard.toml", root / "bad" / "a" / "shard.toml", fs::copy_options::overwrite_existing);
+  EXPECT_NE(ErrorOf([&] { MergeSweeps({root / "bad" / "a", root / "bad" / "b"}, root / "bad" / "out"); })
+                .find("plants.csv has 2 plants, shard 0 of 2 has 1"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(root / "bad" / "out"));
+  // A refused merge into an existing --out leaves it as it was; one that succeeds replaces
+  // its own files and keeps the others (hydroarc_mpi's --out holds the parts).
+  fs::create_directories(root / "out");
+  { std::ofstream(root / "out" / "notes.txt") << "mine\n"; }
+  { std::ofstream(root / "out" / "shard.toml") << "stale\n"; }
+  EXPECT_THROW(MergeSweeps({root / "bad" / "a", root / "bad" / "b"}, root / "out"), std::runtime_error);
+  EXPECT_EQ(std::distance(fs::directory_iterator(root / "out"), fs::directory_iterator()), 2);
+  EXPECT_EQ(std::distance(fs::directory_iterator(root), fs::directory_iterator()), 5);  // a, b, good, bad, out
+  MergeSweeps({root / "a", root / "b"}, root / "out");
+  EXPECT_EQ(Slurp(root / "out" / "runs.csv"), Slurp(root / "good" / "runs.csv"));
+  EXPECT_EQ(Slurp(root / "out" / "notes.txt"), "mine\n");
+  EXPECT_FALSE(fs::exists(root / "out" / "shard.toml"));
+
+  // A replay with another build of a plug-in than the sweep's: refused with both digests.
+  Edit(root / "good" / "sweep.toml", [](std::string t) {
+    return ReplaceFirst(ReplaceFirst(t, "plugins = []", "plugins = [\"build/libmine.so\"]"), "plugin_digests = []",
+                        "plugin_digests = [\"0123456789abcdef\"]");
+  });
+  EXPECT_EQ(ErrorOf([&] { ReplaySweepRun(root / "good", 0, 1, "arc", false); }),
+            (root / "good" / "sweep.toml").string() +
+                ": the sweep ran plug-in build/libmine.so with FNV-1a 0123456789abcdef; loaded here: no plug-in: another "
+                "build of a plug-in gives other numbers than the sweep's rows (replay with the file the sweep ran)");
   fs::remove_all(root);
 }
 

@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -20,6 +25,7 @@
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/outputs.hpp"
 #include "hydroarc/bench/plugins.hpp"
+#include "hydroarc/reports/study_data.hpp"
 #include "hydroarc/reports/sweep.hpp"
 #include "configs_toml.hpp"
 
@@ -30,11 +36,20 @@ namespace {
 namespace fs = std::filesystem;
 
 
+std::string Hex(std::uint64_t h) { return fmt::format("{:016x}", h); }
+
+// FNV-1a of a file's bytes: what tells one build of a plug-in from another.
+std::string FileDigest(const fs::path& path) { return Hex(Fnv1a(ReadTextFile(path))); }
+
 std::string SpecToml(const SweepSpec& s) {
-  toml::array plugins;
-  for (const std::string& p : LoadedPlugins()) plugins.push_back(p);
-  std::ostringstream plugins_toml;
+  toml::array plugins, digests;
+  for (const std::string& p : LoadedPlugins()) {
+    plugins.push_back(p);
+    digests.push_back(FileDigest(p));  // the path as loaded, from the same working directory
+  }
+  std::ostringstream plugins_toml, digests_toml;
   plugins_toml << plugins;
+  digests_toml << digests;
   return fmt::format(
       "# hydroarc sweep. Replay a run: hydroarc run --sweep DIR --plant K --set S --controller C\n"
       "# base.toml is the config every plant starts from, ranges.toml what is drawn.\n"
@@ -42,8 +57,11 @@ std::string SpecToml(const SweepSpec& s) {
       "# The build that ran it: a merge takes parts of one build only (another may differ in the last bits).\n"
       "built = \"{}\"\n"
       "# The plug-ins it loaded: a replay or a merge needs the same --plugin.\n"
-      "plugins = {}\n",
-      s.seed, s.plants, fmt::join(s.controllers, "\", \""), s.digest, BuildId(), plugins_toml.str());
+      "plugins = {}\n"
+      "# FNV-1a of each plug-in's file, in that order: a replay refuses another build of one.\n"
+      "plugin_digests = {}\n",
+      s.seed, s.plants, fmt::join(s.controllers, "\", \""), s.digest, BuildId(), plugins_toml.str(),
+      digests_toml.str());
 }
 
 std::string Digest(const SweepSpec& s) {
@@ -74,6 +92,7 @@ constexpr const char* kRunsHeader = "plant,set,controller,mu_rad,max_rad,sigma_r
 
 struct PlantRows {
   std::string plants, runs, error;
+  std::string invalid;  ///< why the draw was refused (the config's check), empty for a plant that ran
 };
 
 PlantRows RunPlant(const SweepSpec& spec, std::size_t k) {
@@ -89,6 +108,7 @@ PlantRows RunPlant(const SweepSpec& spec, std::size_t k) {
     out.plants = fmt::format("{},{}", k, noise_seed);
     for (double v : drawn) out.plants += fmt::format(",{}", v);
     out.plants += fmt::format(",invalid,nan,nan,nan,nan,{}\n", CsvField(e.what()));
+    out.invalid = e.what();
     return out;
   }
   out.plants = fmt::format("{},{}", k, noise_seed);
@@ -138,6 +158,36 @@ class Progress {
 void WriteWhole(const fs::path& path, const std::string& text) {
   WriteFileAtomically(path, [&](std::ostream& os) { os << text; });
 }
+
+// The plants whose draws the config's checks refused, counted by the key each refusal names:
+// what a sweep that ran no valid plant says.
+class Refusals {
+ public:
+  void Add(const std::string& why) {
+    std::string cause = why;
+    if (const auto a = why.find("key '"); a != std::string::npos)
+      if (const auto b = why.find('\'', a + 5); b != std::string::npos) cause = why.substr(a + 5, b - a - 5);
+    ++counts_[cause];
+    if (first_.empty()) first_ = why;
+  }
+  std::string NoValidPlant(std::size_t plants) const {
+    std::vector<std::string> causes;
+    std::size_t refused = 0;
+    for (const auto& [cause, n] : counts_) {
+      causes.push_back(fmt::format("{} ({})", cause, n));
+      refused += n;
+    }
+    return fmt::format("no valid plant among {}: {} refused: {}; the first: {}", plants, refused, fmt::join(causes, ", "),
+                       first_);
+  }
+
+ private:
+  std::map<std::string, std::size_t> counts_;
+  std::string first_;
+};
+
+// What a part's shard.toml records, and a merge checks: the files it wrote and their FNV-1a.
+constexpr const char* kPartFiles[] = {"sweep.toml", "base.toml", "ranges.toml", "controllers.csv", "plants.csv", "runs.csv"};
 
 }  // namespace
 
@@ -190,7 +240,16 @@ SweepSpec ReadSweepSpec(const fs::path& dir) {
   for (const auto& c : *controllers) s.controllers.push_back(c.value_or(std::string()));
   std::string plugins;
   if (const toml::array* p = t["plugins"].as_array())
-    for (const auto& e : *p) plugins += " --plugin " + e.value_or(std::string());
+    for (const auto& e : *p) {
+      s.plugins.push_back(e.value_or(std::string()));
+      plugins += " --plugin " + s.plugins.back();
+    }
+  if (const toml::array* d = t["plugin_digests"].as_array()) {  // absent in a sweep of an older hydroarc
+    for (const auto& e : *d) s.plugin_digests.push_back(e.value_or(std::string()));
+    if (s.plugin_digests.size() != s.plugins.size())
+      throw ConfigError(fmt::format("{}: key 'plugin_digests': {} digests for {} plug-ins", spec_path.string(),
+                                    s.plugin_digests.size(), s.plugins.size()));
+  }
   for (const std::string& c : s.controllers)  // before base.toml, which holds their tables
     if (!FindController(c))
       throw ConfigError(fmt::format("{}: key 'controllers': '{}' is not a registered controller (known: {}); a sweep "
@@ -251,24 +310,32 @@ StudyConfig SweepPlant(const SweepSpec& spec, std::size_t k, std::vector<double>
 
 std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::path& dir) {
   const std::size_t first = o.shard.first(spec.plants), end = o.shard.end(spec.plants);
-  fs::create_directories(dir);
+  const bool created = fs::create_directories(dir);
   // A previous sweep's files go first: a failure below must not leave its rows beside this spec.
   for (const char* stale : {"plants.csv", "runs.csv", "summary.csv", "claims.csv", "sensitivities.csv", "shard.toml"})
     fs::remove(dir / stale);
-  WriteWhole(dir / "sweep.toml", SpecToml(spec));
+  const std::string spec_toml = SpecToml(spec), controllers_csv = ControllersCsv(spec.controllers);
+  WriteWhole(dir / "sweep.toml", spec_toml);
   WriteWhole(dir / "base.toml", spec.base_toml);
   WriteWhole(dir / "ranges.toml", spec.ranges_toml);
-  WriteWhole(dir / "controllers.csv", ControllersCsv(spec.controllers));
+  WriteWhole(dir / "controllers.csv", controllers_csv);
   const fs::path plants_tmp = dir / "plants.csv.partial", runs_tmp = dir / "runs.csv.partial";
   std::ofstream plants(plants_tmp), runs(runs_tmp);
-  // A failure leaves no partial file behind.
+  // A failure leaves nothing of this sweep behind: neither a partial file nor its spec.
   auto discard = [&](const std::string& why) {
     plants.close();
     runs.close();
+    for (const char* f : kPartFiles) fs::remove(dir / f);
     fs::remove(plants_tmp);
     fs::remove(runs_tmp);
+    if (created) {
+      std::error_code ignored;
+      fs::remove(dir, ignored);  // only if empty
+    }
     throw std::runtime_error(why);
   };
+  // The parts' digests, as the bytes go out: a merge refuses a file edited or cut since.
+  std::uint64_t plants_digest = Fnv1a(PlantsHeader(spec)), runs_digest = Fnv1a(kRunsHeader);
   plants << PlantsHeader(spec);
   runs << kRunsHeader;
   const unsigned threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
@@ -276,6 +343,8 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
   // wait for the block's slowest plant, short enough that memory stays flat in N.
   const std::size_t block = o.block_plants ? o.block_plants : 64 * static_cast<std::size_t>(threads);
   Progress progress(end - first, o.progress);
+  Refusals refusals;
+  std::size_t valid = 0;
   for (std::size_t b = first; b < end; b += block) {
     const std::size_t n = std::min(block, end - b);
     std::vector<PlantRows> rows(n);
@@ -288,21 +357,41 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
     });
     for (const PlantRows& r : rows) {
       if (!r.error.empty()) discard(r.error);
+      if (r.invalid.empty()) ++valid;
+      else refusals.Add(r.invalid);
       plants << r.plants;
       runs << r.runs;
+      plants_digest = Fnv1a(r.plants, plants_digest);
+      runs_digest = Fnv1a(r.runs, runs_digest);
     }
     if (!plants || !runs) discard(fmt::format("{}: write failed (disk full?)", dir.string()));
     progress.Update(b + n - first);
   }
+  // A whole sweep of refused draws has nothing to summarise: say why rather than "wrote N plants".
+  // A part may hold none (its plants may be few); the merge checks the whole.
+  if (valid == 0 && o.shard.count == 1) discard(fmt::format("sweep: {}", refusals.NoValidPlant(end - first)));
   plants.close();
   runs.close();
   fs::rename(plants_tmp, dir / "plants.csv");
   fs::rename(runs_tmp, dir / "runs.csv");
-  if (o.shard.count > 1)
-    WriteWhole(dir / "shard.toml", fmt::format("# part of the sweep in sweep.toml: plants [{}, {})\nindex = {}\ncount = {}\n",
-                                               first, end, o.shard.index, o.shard.count));
-  else
+  if (o.shard.count > 1) {
+    // The part's manifest, written last (a part without it is unfinished): the plants and sets
+    // it holds, and the FNV-1a of each file it wrote.
+    const std::string written[] = {spec_toml, spec.base_toml, spec.ranges_toml, controllers_csv};
+    std::string digests;
+    for (std::size_t i = 0; i < std::size(written); ++i)
+      digests += fmt::format("\"{}\" = \"{}\"\n", kPartFiles[i], Hex(Fnv1a(written[i])));
+    digests += fmt::format("\"plants.csv\" = \"{}\"\n\"runs.csv\" = \"{}\"\n", Hex(plants_digest), Hex(runs_digest));
+    std::vector<int> sets;
+    for (int set = 1; set <= kNumSets; ++set) sets.push_back(set);
+    WriteWhole(dir / "shard.toml",
+               fmt::format("# part of the sweep in sweep.toml: plants [{}, {}), each valid one on sets x controllers\n"
+                           "index = {}\ncount = {}\nfirst = {}\nend = {}\nsets = [{}]\n"
+                           "# FNV-1a of each file of the part: sweep-merge refuses one edited or cut\n[fnv1a]\n{}",
+                           first, end, o.shard.index, o.shard.count, first, end, fmt::join(sets, ", "), digests));
+  } else {
     SummariseSweep(dir);
+  }
   return end - first;
 }
 
@@ -311,20 +400,129 @@ void SummariseSweep(const fs::path& dir) {
   reports::WriteSweepSummary(reports::Summarise(d), dir);
 }
 
+namespace {
+
+// The lines of a CSV without their '\n'; a last line without one is a cut file.
+std::vector<std::string> Lines(const std::string& text, const fs::path& file) {
+  if (!text.empty() && text.back() != '\n')
+    throw std::runtime_error(fmt::format("sweep-merge: {}: the last line has no line end: the file was cut", file.string()));
+  std::vector<std::string> lines;
+  for (std::size_t a = 0, b; a < text.size(); a = b + 1) lines.push_back(text.substr(a, (b = text.find('\n', a)) - a));
+  return lines;
+}
+
+// A part checked against its own manifest (shard.toml): the bytes of every file it wrote, the
+// plants of its shard in order, and the runs of each valid plant (sets x controllers, in the
+// sweep's order). Returns the plants that ran; the refused draws go to `refusals`.
+std::size_t CheckPart(const fs::path& p, const SweepSpec& spec, const Shard& part, const toml::table& shard,
+                      Refusals& refusals) {
+  const std::string manifest = (p / "shard.toml").string();
+  auto refuse = [&](const std::string& why) { return std::runtime_error(fmt::format("sweep-merge: {}", why)); };
+  const std::size_t first = part.first(spec.plants), end = part.end(spec.plants);
+  const auto f = shard["first"].value<std::int64_t>(), e = shard["end"].value<std::int64_t>();
+  if (!f || !e || *f != static_cast<std::int64_t>(first) || *e != static_cast<std::int64_t>(end))
+    throw refuse(fmt::format("{}: keys 'first', 'end' missing or not plants [{}, {}) of shard {} of {}", manifest, first,
+                             end, part.index, part.count));
+  std::vector<std::int64_t> sets;
+  if (const toml::array* a = shard["sets"].as_array())
+    for (const auto& x : *a) sets.push_back(x.value_or(std::int64_t{-1}));
+  std::vector<std::int64_t> all_sets;
+  for (int set = 1; set <= kNumSets; ++set) all_sets.push_back(set);
+  if (sets != all_sets)
+    throw refuse(fmt::format("{}: key 'sets': [{}], this build runs [{}]", manifest, fmt::join(sets, ", "),
+                             fmt::join(all_sets, ", ")));
+  const toml::table* digests = shard["fnv1a"].as_table();
+  if (!digests) throw refuse(fmt::format("{}: no [fnv1a] table of its files (a part of an older hydroarc: rerun it)", manifest));
+  std::map<std::string, std::string> text;
+  for (const char* name : kPartFiles) {
+    if (!fs::exists(p / name)) throw refuse(fmt::format("{} has no {} (unfinished?)", p.string(), name));
+    text[name] = ReadTextFile(p / name);
+  }
+
+  // The rows first, for a precise reason; the digests then catch an edit that keeps the shape.
+  const fs::path plants_file = p / "plants.csv", runs_file = p / "runs.csv";
+  const std::vector<std::string> plants = Lines(text["plants.csv"], plants_file);
+  std::string header = PlantsHeader(spec);
+  header.pop_back();
+  if (plants.empty() || plants[0] != header)
+    throw refuse(fmt::format("{}: the header is not the sweep's ({})", plants_file.string(), header));
+  if (plants.size() - 1 != end - first)
+    throw refuse(fmt::format("{} has {} plants, shard {} of {} has {} (plants [{}, {}))", plants_file.string(),
+                             plants.size() - 1, part.index, part.count, end - first, first, end));
+  const std::size_t columns = reports::SplitCsv(header).size(), identification = 2 + spec.ranges.parameters.size();
+  std::vector<std::size_t> ran;
+  for (std::size_t i = 1; i < plants.size(); ++i) {
+    const std::vector<std::string> row = reports::SplitCsv(plants[i]);
+    const std::size_t k = first + i - 1;
+    if (row.size() != columns || row[0] != fmt::format("{}", k))
+      throw refuse(fmt::format("{}: line {}: expected plant {} with {} fields: {}", plants_file.string(), i + 1, k,
+                               columns, plants[i]));
+    if (row[identification] == "invalid") refusals.Add(row.back());
+    else ran.push_back(k);
+  }
+  const std::vector<std::string> runs = Lines(text["runs.csv"], runs_file);
+  std::string runs_header = kRunsHeader;
+  runs_header.pop_back();
+  if (runs.empty() || runs[0] != runs_header)
+    throw refuse(fmt::format("{}: the header is not the sweep's ({})", runs_file.string(), runs_header));
+  const std::size_t per_plant = static_cast<std::size_t>(kNumSets) * spec.controllers.size();
+  if (runs.size() - 1 != ran.size() * per_plant)
+    throw refuse(fmt::format("{} has {} runs, its {} valid plants x {} sets x {} controllers are {}", runs_file.string(),
+                             runs.size() - 1, ran.size(), kNumSets, spec.controllers.size(), ran.size() * per_plant));
+  const std::size_t run_columns = reports::SplitCsv(runs_header).size();
+  std::size_t line = 1;
+  for (const std::size_t k : ran)
+    for (int set = 1; set <= kNumSets; ++set)
+      for (const std::string& c : spec.controllers) {
+        const std::vector<std::string> row = reports::SplitCsv(runs[line]);
+        if (row.size() != run_columns || row[0] != fmt::format("{}", k) || row[1] != fmt::format("{}", set) || row[2] != c)
+          throw refuse(fmt::format("{}: line {}: expected plant {}, set {}, controller {} with {} fields: {}",
+                                   runs_file.string(), line + 1, k, set, c, run_columns, runs[line]));
+        ++line;
+      }
+
+  for (const char* name : kPartFiles) {
+    const auto want = (*digests)[name].value<std::string>();
+    const std::string got = Hex(Fnv1a(text[name]));
+    if (!want) throw refuse(fmt::format("{}: key 'fnv1a.\"{}\"': missing", manifest, name));
+    if (*want != got)
+      throw refuse(fmt::format("{}/{}: FNV-1a {}, the part recorded {} in shard.toml: the file was changed after the "
+                               "sweep wrote it",
+                               p.string(), name, got, *want));
+  }
+  return ran.size();
+}
+
+// The ancestors of `dir` that do not exist yet, deepest first: what a refused merge removes.
+std::vector<fs::path> MissingAncestors(const fs::path& dir) {
+  std::vector<fs::path> missing;
+  for (fs::path a = fs::absolute(dir).parent_path(); !a.empty() && !fs::exists(a); a = a.parent_path()) {
+    missing.push_back(a);
+    if (a == a.parent_path()) break;
+  }
+  return missing;
+}
+
+}  // namespace
+
 void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
   if (parts.empty()) throw std::invalid_argument("sweep-merge: no part given");
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw std::invalid_argument(fmt::format("sweep-merge: --out {} exists and is not a directory", dir.string()));
   std::string spec_text;
-  std::size_t count = 0;
-  std::vector<fs::path> by_index;
+  std::size_t count = 0, valid = 0;
+  std::optional<SweepSpec> spec;
+  Refusals refusals;
+  std::vector<fs::path> by_index;  // the parts in the order of their recorded shard index
   for (const fs::path& p : parts) {
     if (fs::exists(dir) && fs::exists(p) && fs::equivalent(p, dir))
       throw std::invalid_argument(fmt::format("sweep-merge: --out {} is one of the parts", dir.string()));
-    const SweepSpec spec = ReadSweepSpec(p);  // checks the part's own digest
+    spec = ReadSweepSpec(p);  // checks the part's own digest
     const std::string text = ReadTextFile(p / "sweep.toml");
     if (spec_text.empty()) spec_text = text;
     else if (text != spec_text)
       throw std::runtime_error(fmt::format("sweep-merge: {} is a part of another sweep (sweep.toml differs from {}'s: seed, "
-                                           "plants, controllers or the ranges/config digest)",
+                                           "plants, controllers, plug-ins or the ranges/config digest)",
                                            p.string(), parts.front().string()));
     if (!fs::exists(p / "shard.toml"))
       throw std::runtime_error(fmt::format("sweep-merge: {} has no shard.toml: not a part (a whole sweep, or unfinished)",
@@ -344,33 +542,51 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
     if (!by_index[static_cast<std::size_t>(*index)].empty())
       throw std::runtime_error(fmt::format("sweep-merge: shard {} given twice ({} and {})", *index,
                                            by_index[static_cast<std::size_t>(*index)].string(), p.string()));
-    for (const char* f : {"plants.csv", "runs.csv"})
-      if (!fs::exists(p / f)) throw std::runtime_error(fmt::format("sweep-merge: {} has no {} (unfinished?)", p.string(), f));
-    const Shard part{static_cast<std::size_t>(*index), count};
-    const std::size_t expected = part.end(spec.plants) - part.first(spec.plants);
-    std::ifstream rows(p / "plants.csv");
-    const auto lines = static_cast<std::size_t>(std::count(std::istreambuf_iterator<char>(rows), std::istreambuf_iterator<char>(), '\n'));
-    if (lines != expected + 1)
-      throw std::runtime_error(fmt::format("sweep-merge: {}/plants.csv has {} plants, shard {} of {} has {}", p.string(),
-                                           lines - 1, *index, count, expected));
+    valid += CheckPart(p, *spec, {static_cast<std::size_t>(*index), count}, shard, refusals);
     by_index[static_cast<std::size_t>(*index)] = p;
   }
   for (std::size_t i = 0; i < count; ++i)
     if (by_index[i].empty()) throw std::runtime_error(fmt::format("sweep-merge: shard {} of {} is missing", i, count));
-  fs::create_directories(dir);
-  for (const char* f : {"sweep.toml", "base.toml", "ranges.toml", "controllers.csv"}) WriteWhole(dir / f, ReadTextFile(by_index.front() / f));
-  for (const char* f : {"plants.csv", "runs.csv"}) {
-    WriteFileAtomically(dir / f, [&](std::ostream& os) {
-      for (std::size_t i = 0; i < count; ++i) {
-        std::ifstream in(by_index[i] / f);
-        std::string line;
-        for (bool header = true; std::getline(in, line); header = false)
-          if (!header || i == 0) os << line << '\n';
-      }
-    });
+  if (valid == 0) throw std::runtime_error(fmt::format("sweep-merge: {}", refusals.NoValidPlant(spec->plants)));
+
+  // Written beside --out and renamed whole: a refusal (or a crash) leaves nothing in --out.
+  const std::vector<fs::path> missing = MissingAncestors(dir);
+  const fs::path parent = fs::absolute(dir).parent_path();
+  fs::create_directories(parent);
+  std::string tmp_name = (parent / fmt::format(".{}.merge-XXXXXX", fs::absolute(dir).filename().string())).string();
+  if (!mkdtemp(tmp_name.data()))
+    throw std::runtime_error(fmt::format("sweep-merge: cannot create a directory beside {}: {}", dir.string(),
+                                         std::strerror(errno)));
+  const fs::path tmp = tmp_name;
+  try {
+    for (const char* f : {"sweep.toml", "base.toml", "ranges.toml", "controllers.csv"})
+      WriteWhole(tmp / f, ReadTextFile(by_index.front() / f));
+    for (const char* f : {"plants.csv", "runs.csv"}) {
+      WriteFileAtomically(tmp / f, [&](std::ostream& os) {
+        for (std::size_t i = 0; i < count; ++i) {
+          std::ifstream in(by_index[i] / f);
+          std::string line;
+          for (bool header = true; std::getline(in, line); header = false)
+            if (!header || i == 0) os << line << '\n';
+        }
+      });
+    }
+    SummariseSweep(tmp);
+    if (!fs::exists(dir)) {
+      fs::rename(tmp, dir);
+    } else {
+      // An existing --out (hydroarc_mpi's holds the parts): as before, the merge's files
+      // replace their namesakes, each whole, and the rest of the directory stays.
+      for (const auto& e : fs::directory_iterator(tmp)) fs::rename(e.path(), dir / e.path().filename());
+      fs::remove(dir / "shard.toml");
+      fs::remove(tmp);
+    }
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(tmp, ignored);
+    for (const fs::path& a : missing) fs::remove(a, ignored);  // only the empty ones this merge made
+    throw;
   }
-  fs::remove(dir / "shard.toml");
-  SummariseSweep(dir);
 }
 
 RunResult ReplaySweepRun(const fs::path& dir, std::size_t plant, int set, const std::string& controller, bool keep_trace) {
@@ -380,6 +596,19 @@ RunResult ReplaySweepRun(const fs::path& dir, std::size_t plant, int set, const 
   if (std::find(spec.controllers.begin(), spec.controllers.end(), controller) == spec.controllers.end())
     throw std::invalid_argument(fmt::format("--controller: '{}' was not in the sweep (it ran: {})", controller,
                                             fmt::join(spec.controllers, ", ")));
+  // Another build of a plug-in is other code under the same names: its numbers are not the
+  // row's, and nothing in the replay would show it. Refused, naming both files' digests.
+  std::vector<std::string> loaded, digests;
+  for (const std::string& p : LoadedPlugins()) {
+    digests.push_back(FileDigest(p));
+    loaded.push_back(fmt::format("{} with FNV-1a {}", p, digests.back()));
+  }
+  for (std::size_t i = 0; i < spec.plugin_digests.size(); ++i)
+    if (std::find(digests.begin(), digests.end(), spec.plugin_digests[i]) == digests.end())
+      throw ConfigError(fmt::format("{}: the sweep ran plug-in {} with FNV-1a {}; loaded here: {}: another build of a "
+                                    "plug-in gives other numbers than the sweep's rows (replay with the file the sweep ran)",
+                                    (dir / "sweep.toml").string(), spec.plugins[i], spec.plugin_digests[i],
+                                    loaded.empty() ? "no plug-in" : fmt::format("{}", fmt::join(loaded, ", "))));
   return RunClosedLoop(SweepPlant(spec, plant), set, controller, keep_trace);
 }
 

@@ -27,6 +27,8 @@ struct SweepSpec {
   std::vector<std::string> controllers;
   std::string digest;            ///< FNV-1a of all of the above, hex
   std::string built;             ///< the build that ran it (commit, -march), as read back from sweep.toml
+  std::vector<std::string> plugins;         ///< the plug-ins it loaded, as read back from sweep.toml
+  std::vector<std::string> plugin_digests;  ///< FNV-1a of each one's file (empty for an older sweep)
 };
 
 /// This program's build: the commit and the instruction set it was compiled for.
@@ -65,14 +67,21 @@ struct SweepOptions {
 };
 
 /// Runs the plants of `options.shard` and writes DIR (created; files appear whole, by rename).
-/// An unsharded run (1 part) also writes the summary. Returns the plants run.
+/// An unsharded run (1 part) also writes the summary; a part writes shard.toml last, its
+/// manifest (plants, sets, the FNV-1a of each file). Returns the plants run. An unsharded run
+/// in which no plant's draw was valid throws std::runtime_error with the refusals counted by
+/// key, and leaves none of its files.
 std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& options, const std::filesystem::path& dir);
 
-/// Joins the parts of one sweep (same digest, each shard once) into DIR, with the summary.
-/// Throws std::runtime_error naming the part and the reason.
+/// Joins the parts of one sweep (same digest, each shard once, in the order of their recorded
+/// index) into DIR, with the summary. Each part is checked against its shard.toml: its plants,
+/// the runs of each valid plant (sets x controllers, in order), the digest of each file.
+/// Throws std::runtime_error naming the part and the reason, and then leaves DIR as it was:
+/// the merge is built beside DIR and renamed whole (into an existing DIR, file by file).
 void MergeSweeps(const std::vector<std::filesystem::path>& parts, const std::filesystem::path& dir);
 
-/// One run of a sweep, replayed from DIR: plant k's config, seed, set and controller.
+/// One run of a sweep, replayed from DIR: plant k's config, seed, set and controller. Throws
+/// ConfigError if a plug-in the sweep ran (by its recorded FNV-1a) is not among the loaded ones.
 RunResult ReplaySweepRun(const std::filesystem::path& dir, std::size_t plant, int set, const std::string& controller,
                          bool keep_trace);
 
