@@ -13,7 +13,7 @@ hydroarc_test(test_plant_physics hydroarc_plant)
 hydroarc_test(test_rig_effects hydroarc_plant)
 hydroarc_test(test_sensors hydroarc_plant)
 hydroarc_test(test_trajectories hydroarc_trajectories)
-hydroarc_test(test_config hydroarc_bench)
+hydroarc_test(test_config hydroarc_bench CLI11::CLI11)
 hydroarc_test(test_integration hydroarc_bench)
 hydroarc_test(test_controllers hydroarc_bench Ceres::ceres)
 hydroarc_test(test_identification hydroarc_bench)
@@ -250,20 +250,13 @@ set_tests_properties(cli_sweep_full_disk PROPERTIES SKIP_REGULAR_EXPRESSION "SKI
 # Issue 21: a sweep whose draws are all refused fails with the causes and writes nothing;
 # bounds that draw inf are refused when the ranges are read; a replay with another build of
 # a plug-in than the sweep's is refused.
-add_test(NAME cli_sweep_no_valid_plant COMMAND ${cli} sweep --plants 2 --ranges ${data}/sweep_every_draw_refused.toml
-  --out ${CMAKE_CURRENT_BINARY_DIR}/never_sweep_invalid)
-set_tests_properties(cli_sweep_no_valid_plant PROPERTIES PASS_REGULAR_EXPRESSION
-  "sweep: no valid plant among 2: 2 refused: plant.sampling.delay_s \\(2\\)")
-add_test(NAME cli_sweep_no_valid_plant_exit_code COMMAND ${cli} sweep --plants 2 --ranges ${data}/sweep_every_draw_refused.toml
-  --out ${CMAKE_CURRENT_BINARY_DIR}/never_sweep_invalid)
-set_tests_properties(cli_sweep_no_valid_plant_exit_code PROPERTIES WILL_FAIL TRUE)
-add_test(NAME cli_sweep_infinite_draws COMMAND ${cli} sweep --plants 2 --ranges ${data}/sweep_infinite_draws.toml
-  --out ${CMAKE_CURRENT_BINARY_DIR}/never_sweep_invalid)
-set_tests_properties(cli_sweep_infinite_draws PROPERTIES PASS_REGULAR_EXPRESSION
-  "sweep_infinite_draws.toml: key 'plant.cylinder.leakage_m3_s_Pa': \\[5e-324, 1e-12\\] draws non-finite values")
-add_test(NAME cli_sweep_no_valid_plant_wrote_nothing COMMAND ${CMAKE_COMMAND} -E rm -r ${CMAKE_CURRENT_BINARY_DIR}/never_sweep_invalid)
-set_tests_properties(cli_sweep_no_valid_plant_wrote_nothing PROPERTIES WILL_FAIL TRUE DEPENDS
-  "cli_sweep_no_valid_plant;cli_sweep_no_valid_plant_exit_code;cli_sweep_infinite_draws")
+hydroarc_refused(sweep_no_valid_plant "sweep: no valid plant among 2: 2 refused: plant.sampling.delay_s \\(2\\)"
+  "sweep|--plants|2|--ranges|${data}/sweep_every_draw_refused.toml|--out|${hostile}/never_sweep_invalid"
+  NEVER ${hostile}/never_sweep_invalid)
+hydroarc_refused(sweep_infinite_draws
+  "sweep_infinite_draws.toml: key 'plant.cylinder.leakage_m3_s_Pa': \\[5e-324, 1e-12\\] draws non-finite values"
+  "sweep|--plants|2|--ranges|${data}/sweep_infinite_draws.toml|--out|${hostile}/never_sweep_infinite"
+  NEVER ${hostile}/never_sweep_infinite)
 add_test(NAME cli_sweep_replay_other_plugin_build COMMAND ${CMAKE_COMMAND} -DCLI=${cli}
   -DPLUGIN=$<TARGET_FILE:test_plugin_smc> -DDIR=${CMAKE_CURRENT_BINARY_DIR}/sweep_replay_plugin
   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep_replay_plugin.cmake)

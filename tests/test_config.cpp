@@ -15,6 +15,7 @@
 #include "hydroarc/bench/study_config.hpp"
 #include "hydroarc/bench/sweep.hpp"
 #include "hydroarc/bench/sweep_ranges.hpp"
+#include "../bench/src/sweep_cli.hpp"  // the programs' option checks (private to them)
 
 namespace hydroarc {
 namespace {
@@ -199,6 +200,13 @@ TEST(TomlLimits, ATextOrFileAbove16MiBIsRefused) {
 TEST(TomlLimits, TheShippedConfigsPass) {
   EXPECT_NO_THROW(ParseSweepRanges(DefaultSweepRanges(), "sweep_ranges.toml"));
   EXPECT_EQ(TomlError(ToToml(StudyConfig{})), "");
+  int checked = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(HYDROARC_SOURCE_DIR) / "bench/configs"))
+    if (e.path().extension() == ".toml") {
+      EXPECT_NO_THROW(ParseTomlFile(e.path().string())) << e.path();
+      ++checked;
+    }
+  EXPECT_GE(checked, 5);  // sweep_ranges, paper_gains, population_tuned, ideal_profile, ideal_first_study
 }
 
 // Integers a user types (issue 21): CLI11 saturated 2^64 to 2^64 - 1 and ran it.
@@ -218,6 +226,18 @@ TEST(Integers, TheWholeTextInDecimalWithinTheRange) {
   }
   EXPECT_THROW(ParseInteger<std::int64_t>("9223372036854775808", "--seed", 0, kTomlIntegerMax), std::invalid_argument);
   EXPECT_THROW(ParseInteger<int>("6", "x", -5, 5), std::invalid_argument);
+}
+
+// The options' check runs as a transform: CLI11 converts with base 0, so "010" would be 8.
+TEST(Integers, AnOptionWithALeadingZeroIsDecimalNotOctal) {
+  CLI::App app;
+  std::uint64_t seed = 0;
+  std::size_t plants = 0;
+  app.add_option("--seed", seed)->transform(SeedRange());
+  app.add_option("--plants", plants)->transform(CountRange(1));
+  app.parse("--seed 010 --plants 08", false);
+  EXPECT_EQ(seed, 10u);
+  EXPECT_EQ(plants, 8u);
 }
 
 TEST(Integers, AShardOutOfRangeIsRefusedWithTheRange) {

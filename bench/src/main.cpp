@@ -79,7 +79,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   int set = 0;
   std::string controller;
   run->add_option("--set", set, "experiment set 1..4 (1: P2P/A, 2: P2P/B, 3: sine/A, 4: sine/B)")
-      ->required()->check(IntegerIn(1, 4));
+      ->required()->transform(IntegerIn(1, 4));
   run->add_option("--controller", controller, "controller name: " + ControllerNames() + " or a plug-in's")->required();
   run->add_option("--config", config_path, "TOML config")->check(CLI::ExistingFile);
   run->add_option("--out", out, "write the trace CSV here");
@@ -94,7 +94,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   std::size_t replay_plant = 0;
   auto* from_sweep = run->add_option("--sweep", replay_sweep, "replay a run of this sweep directory (with --plant)")
                          ->check(CLI::ExistingDirectory);
-  run->add_option("--plant", replay_plant, "plant K of the sweep")->check(CountRange())->needs(from_sweep);
+  run->add_option("--plant", replay_plant, "plant K of the sweep")->transform(CountRange())->needs(from_sweep);
   from_sweep->excludes("--config")->excludes("--identified")->excludes("--no-identify");
 
   auto* sweep = app.add_subcommand("sweep", "the pipeline on N plants drawn from a ranges file: plants.csv, runs.csv, summary");
@@ -114,7 +114,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   study->add_option("--traces", study_traces, "all: one trace CSV per run (the default, ~57 MB); none: metrics.csv only")
       ->check(CLI::IsMember({"all", "none"}));
   study->add_option("--config", config_path, "TOML config")->check(CLI::ExistingFile);
-  study->add_option("--threads", threads, "worker threads (0: all cores)")->check(ThreadsRange());
+  study->add_option("--threads", threads, "worker threads (0: all cores)")->transform(ThreadsRange());
   study->add_option("--identified", identified, "θ̂(0) overlay written by 'hydroarc identify' (default: identify first)")
       ->check(CLI::ExistingFile);
   study->add_flag("--no-identify", no_identify, "use the config's θ̂(0) as it is (the paper's values by default)");
@@ -136,7 +136,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   tune->add_option("--controller", tune_controller, "a controller that declares a grid (built in: arc, shared by drc; pid; ffpid)")
       ->required();
   tune->add_option("--config", config_path, "TOML config")->check(CLI::ExistingFile);
-  tune->add_option("--threads", threads, "worker threads (0: all cores)")->check(ThreadsRange());
+  tune->add_option("--threads", threads, "worker threads (0: all cores)")->transform(ThreadsRange());
   tune->add_option("--identified", identified, "θ̂(0) overlay (default: identify first, as the study does)")
       ->check(CLI::ExistingFile);
   tune->add_flag("--no-identify", no_identify, "use the config's θ̂(0) as it is");
@@ -147,15 +147,15 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
       tune->add_option("--population", population.population,
                        "tune over N training plants drawn from the ranges (plants 0..N-1 of --seed, as hydroarc sweep "
                        "draws them) with a robust objective; without it, the grid on the nominal plant")
-          ->check(PopulationRange());
-  tune->add_option("--seed", population.seed, "the training plants' seed")->check(SeedRange())->needs(tune_population);
+          ->transform(PopulationRange());
+  tune->add_option("--seed", population.seed, "the training plants' seed")->transform(SeedRange())->needs(tune_population);
   tune->add_option("--method", population.method,
                    "cmaes (pagmo2's CMA-ES), sbplx (NLopt's local Subplex from the config's gains) or grid")
       ->check(CLI::IsMember({"cmaes", "sbplx", "grid"}))
       ->needs(tune_population);
   tune->add_option("--budget", population.budget,
                    fmt::format("objective evaluations for cmaes, in whole generations (default {})", kDefaultBudget))
-      ->check(CountRange())
+      ->transform(CountRange())
       ->needs(tune_population);
   tune->add_option("--ranges", population.ranges_path, "the ranges file (default: the shipped sweep_ranges.toml)")
       ->check(CLI::ExistingFile)
@@ -169,10 +169,10 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   bool check = false;
   reproduce->add_option("--out", reproduce_out, "output directory (REPORT.md, figures/, study/, ...)");
   reproduce->add_option("--config", config_path, "TOML config")->check(CLI::ExistingFile);
-  reproduce->add_option("--threads", threads, "worker threads (0: all cores)")->check(ThreadsRange());
+  reproduce->add_option("--threads", threads, "worker threads (0: all cores)")->transform(ThreadsRange());
   reproduce->add_flag("--check", check, "exit non-zero when a gating claim of the paper fails");
   std::size_t reproduce_plants = 64;
-  reproduce->add_option("--sweep-plants", reproduce_plants, "plants of the report's sweep (0: none)")->check(CountRange());
+  reproduce->add_option("--sweep-plants", reproduce_plants, "plants of the report's sweep (0: none)")->transform(CountRange());
 
   // Plug-ins for every subcommand that makes controllers (the sweep's own option is in sweep_cli.hpp).
   std::vector<std::string> plugins;

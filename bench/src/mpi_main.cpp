@@ -8,6 +8,7 @@
 // rank that ran it, so the gains are those of one process, bit for bit.
 #include <climits>
 #include <filesystem>
+#include <optional>
 #include <system_error>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/identify.hpp"
 #include "hydroarc/bench/population_tuning.hpp"
 #include "hydroarc/bench/tuning.hpp"
@@ -162,19 +164,20 @@ int Run(int argc, char** argv, int rank, int ranks) {
   unsigned tune_threads = 1;
   bool tune_quiet = false;
   tune->add_option("--controller", tuning.controller, "a controller that declares tuning axes")->required();
-  tune->add_option("--population", tuning.population, "N training plants")->required()->check(PopulationRange());
-  tune->add_option("--seed", tuning.seed, "the training plants' seed")->check(SeedRange());
+  tune->add_option("--population", tuning.population, "N training plants")->required()->transform(PopulationRange());
+  tune->add_option("--seed", tuning.seed, "the training plants' seed")->transform(SeedRange());
   tune->add_option("--method", tuning.method, "cmaes, sbplx or grid")->check(CLI::IsMember({"cmaes", "sbplx", "grid"}));
-  tune->add_option("--budget", tuning.budget, "objective evaluations for cmaes")->check(CountRange());
+  tune->add_option("--budget", tuning.budget, "objective evaluations for cmaes")->transform(CountRange());
   tune->add_option("--ranges", tuning.ranges_path, "the ranges file")->check(CLI::ExistingFile);
   tune->add_option("--config", tune_config, "TOML config")->check(CLI::ExistingFile);
   tune->add_option("--out", tune_out, "write gains.toml, search.csv, plants.csv, convergence.png here");
-  tune->add_option("--threads", tune_threads, "worker threads per rank")->check(ThreadsRange());
+  tune->add_option("--threads", tune_threads, "worker threads per rank")->transform(ThreadsRange());
   tune->add_flag("--quiet", tune_quiet, "no progress lines");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return rank == 0 ? app.exit(e) : (e.get_exit_code() == 0 ? 0 : 2);
+    const int code = rank == 0 ? app.exit(e) : e.get_exit_code();  // rank 0 prints CLI11's message
+    return code == 0 ? 0 : 2;  // --help is no error; a refusal exits 2, as hydroarc's do
   }
   if (tune->parsed()) {
     std::string command = "hydroarc";  // as `hydroarc tune` records it: the files do not depend on the ranks
@@ -204,16 +207,37 @@ int Run(int argc, char** argv, int rank, int ranks) {
     fmt::print("wrote {} plants to {}/\n", spec.plants, out.string());
     return 0;
   }
+  // Rank 0 holds the parts' directory while the ranks write it: a second job into the same
+  // --out is refused before it runs, and never removes the first one's parts.
+  std::optional<OutputLock> parts_lock;
+  if (rank == 0) {
+    try {
+      parts_lock.emplace(parts);
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+  }
+  if (const int failed = FirstFailure(error.empty(), rank); failed >= 0) {
+    if (rank == failed) fmt::print(stderr, "hydroarc_mpi: error: {}\n", error);
+    return 2;
+  }
   try {
     RunSweep(spec, {args.threads, {static_cast<std::size_t>(rank), static_cast<std::size_t>(ranks)}, !args.quiet && rank == 0},
              parts / fmt::format("{}", rank));
   } catch (const std::exception& e) {
     error = fmt::format("rank {}: {}", rank, e.what());
   }
+  // The ranks' parts go before the lock on them does (its release removes the lock file and
+  // the directory it made): no other job's parts can be in there.
+  auto drop_parts = [&] {
+    std::error_code ignored;
+    for (int r = 0; r < ranks; ++r) fs::remove_all(parts / fmt::format("{}", r), ignored);
+    parts_lock.reset();
+    fs::remove(parts, ignored);  // if still empty (a killed job's, which the lock did not make)
+  };
   if (FirstFailure(error.empty(), rank) >= 0) {
     if (!error.empty()) fmt::print(stderr, "hydroarc_mpi: error: {}\n", error);  // every failing rank's own
-    std::error_code ignored;
-    if (rank == 0) fs::remove_all(parts, ignored);
+    if (rank == 0) drop_parts();
     return 2;
   }
   int status = 0;
@@ -222,10 +246,11 @@ int Run(int argc, char** argv, int rank, int ranks) {
       std::vector<fs::path> dirs;
       for (int r = 0; r < ranks; ++r) dirs.push_back(parts / fmt::format("{}", r));
       MergeSweeps(dirs, out);
-      fs::remove_all(parts);
+      drop_parts();
       fmt::print("wrote {} plants from {} ranks to {}/\n", spec.plants, ranks, out.string());
     } catch (const std::exception& e) {
       fmt::print(stderr, "hydroarc_mpi: error: {}\n", e.what());
+      drop_parts();  // a refused merge leaves no parts behind either
       status = 2;
     }
   }

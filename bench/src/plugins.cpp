@@ -15,6 +15,8 @@
 
 #include <fmt/format.h>
 
+#include "hydroarc/bench/config_io.hpp"
+#include "hydroarc/bench/files.hpp"
 #include "hydroarc/controllers/plugin.hpp"
 
 namespace hydroarc {
@@ -32,6 +34,7 @@ class CollectingRegistrar final : public PluginRegistrar {
 struct LoadedFile {
   std::string path, canonical;
   std::vector<std::string> names;
+  std::string digest;  ///< FNV-1a of the bytes checked before dlopen (the code that runs)
 };
 std::vector<LoadedFile>& Loaded() {
   static std::vector<LoadedFile> files;
@@ -124,6 +127,12 @@ std::vector<std::string> LoadedPlugins() {
   return paths;
 }
 
+std::vector<std::string> LoadedPluginDigests() {
+  std::vector<std::string> digests;
+  for (const LoadedFile& f : Loaded()) digests.push_back(f.digest);
+  return digests;
+}
+
 std::vector<std::string> LoadPlugin(const std::string& path) {
   auto refuse = [&](const std::string& why) {
     return std::runtime_error(fmt::format("plug-in {}: {}", path, why));
@@ -136,6 +145,9 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
     if (!ec && f.canonical == canonical) return f.names;
   if (const std::string why = CheckElfFile(name); !why.empty())
     throw refuse(fmt::format("cannot be loaded ({})", why));
+  // Read now: a sweep records it, and a file rebuilt (or a working directory changed) after
+  // this load must not change what the sweep says it ran.
+  const std::string digest = fmt::format("{:016x}", Fnv1a(ReadTextFile(name)));
   void* handle = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) {
     const char* e = dlerror();
@@ -175,7 +187,7 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
   } catch (const std::exception& e) {  // a refused entry, or a make_table that threw
     throw refuse(e.what());
   }
-  Loaded().push_back({path, ec ? std::string() : canonical, names});
+  Loaded().push_back({path, ec ? std::string() : canonical, names, digest});
   return names;
 }
 

@@ -40,15 +40,11 @@ namespace fs = std::filesystem;
 
 std::string Hex(std::uint64_t h) { return fmt::format("{:016x}", h); }
 
-// FNV-1a of a file's bytes: what tells one build of a plug-in from another.
-std::string FileDigest(const fs::path& path) { return Hex(Fnv1a(ReadTextFile(path))); }
 
 std::string SpecToml(const SweepSpec& s) {
   toml::array plugins, digests;
-  for (const std::string& p : LoadedPlugins()) {
-    plugins.push_back(p);
-    digests.push_back(FileDigest(p));  // the path as loaded, from the same working directory
-  }
+  for (const std::string& p : LoadedPlugins()) plugins.push_back(p);
+  for (const std::string& d : LoadedPluginDigests()) digests.push_back(d);  // of the bytes loaded
   std::ostringstream plugins_toml, digests_toml;
   plugins_toml << plugins;
   digests_toml << digests;
@@ -301,26 +297,27 @@ StudyConfig SweepPlant(const SweepSpec& spec, std::size_t k, std::vector<double>
 std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::path& dir) {
   const std::size_t first = o.shard.first(spec.plants), end = o.shard.end(spec.plants);
   const OutputLock lock(dir);  // a second sweep into `dir` is refused while this one runs
-  // A previous sweep's files go first: a failure below must not leave its rows beside this spec.
-  for (const char* stale : {"plants.csv", "runs.csv", "summary.csv", "claims.csv", "sensitivities.csv", "shard.toml"})
-    fs::remove(dir / stale);
-  const std::string spec_toml = SpecToml(spec), controllers_csv = ControllersCsv(spec.controllers);
-  WriteWhole(dir / "sweep.toml", spec_toml);
-  WriteWhole(dir / "base.toml", spec.base_toml);
-  WriteWhole(dir / "ranges.toml", spec.ranges_toml);
-  WriteWhole(dir / "controllers.csv", controllers_csv);
-  // A failure below (a plant's, a full disk's, no valid plant) leaves nothing of this sweep
-  // behind: the AtomicFiles remove their partials, `spec_files` the spec written above, and
-  // the lock the directory if it made it.
+  // A previous sweep's files go first, and a failure below (a plant's, a full disk's, no valid
+  // plant) leaves nothing of this one: the AtomicFiles remove their partials, `sweep_files` every
+  // file this sweep made, and the lock the directory if it made it.
+  static constexpr const char* kSweepFiles[] = {"sweep.toml", "base.toml",   "ranges.toml", "controllers.csv",
+                                                "plants.csv", "runs.csv",    "summary.csv", "claims.csv",
+                                                "sensitivities.csv", "shard.toml"};
   struct RemovedUnlessKept {
     const fs::path& dir;
     bool keep = false;
     ~RemovedUnlessKept() {
       std::error_code ignored;
       if (!keep)
-        for (const char* f : kPartFiles) fs::remove(dir / f, ignored);
+        for (const char* f : kSweepFiles) fs::remove(dir / f, ignored);
     }
-  } spec_files{dir};
+  } sweep_files{dir};
+  for (const char* stale : kSweepFiles) fs::remove(dir / stale);
+  const std::string spec_toml = SpecToml(spec), controllers_csv = ControllersCsv(spec.controllers);
+  WriteWhole(dir / "sweep.toml", spec_toml);
+  WriteWhole(dir / "base.toml", spec.base_toml);
+  WriteWhole(dir / "ranges.toml", spec.ranges_toml);
+  WriteWhole(dir / "controllers.csv", controllers_csv);
   reports::AtomicFile plants(dir / "plants.csv"), runs(dir / "runs.csv");
   // The parts' digests, as the bytes go out: a merge refuses a file edited or cut since.
   std::uint64_t plants_digest = Fnv1a(PlantsHeader(spec)), runs_digest = Fnv1a(kRunsHeader);
@@ -361,7 +358,6 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
   runs.Flush();
   plants.Commit();
   runs.Commit();
-  spec_files.keep = true;
   if (o.shard.count > 1) {
     // The part's manifest, written last (a part without it is unfinished): the plants and sets
     // it holds, and the FNV-1a of each file it wrote.
@@ -380,6 +376,7 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
   } else {
     SummariseSweep(dir);
   }
+  sweep_files.keep = true;
   return end - first;
 }
 
@@ -524,6 +521,10 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
     const auto index = shard["index"].value<std::int64_t>(), n = shard["count"].value<std::int64_t>();
     if (!index || !n || *index < 0 || *n <= 0 || *index >= *n)
       throw std::runtime_error(fmt::format("sweep-merge: {}: keys 'index', 'count' missing or out of range", (p / "shard.toml").string()));
+    if (static_cast<std::uint64_t>(*n) != parts.size())  // before any allocation by its count
+      throw std::runtime_error(fmt::format("sweep-merge: {}: shard {} of {}, but {} parts given{}",
+                                           (p / "shard.toml").string(), *index, *n, parts.size(),
+                                           static_cast<std::uint64_t>(*n) > parts.size() ? ": a part is missing" : ""));
     if (count == 0) count = static_cast<std::size_t>(*n), by_index.resize(count);
     if (static_cast<std::size_t>(*n) != count)
       throw std::runtime_error(fmt::format("sweep-merge: {} is shard {} of {}, the others of {}", p.string(), *index, *n, count));
@@ -537,17 +538,18 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
     if (by_index[i].empty()) throw std::runtime_error(fmt::format("sweep-merge: shard {} of {} is missing", i, count));
   if (valid == 0) throw std::runtime_error(fmt::format("sweep-merge: {}", refusals.NoValidPlant(spec->plants)));
 
-  // Built beside --out and moved in file by file, each rename whole, once the summary is
-  // written: a refusal (or a crash) leaves --out as it was (the lock removes it if it made it).
+  // Built in --out/.merge.partial (the same filesystem, under the lock; a killed merge's is
+  // removed by the next) and moved in file by file, each rename whole, once the summary is
+  // written: a refusal leaves --out as it was (the lock removes it if it made it). sweep.toml
+  // goes first and comes back last, so a merge killed while moving leaves no sweep.toml
+  // beside a mix of files.
   const std::vector<fs::path> missing = MissingAncestors(dir);
   try {
     const OutputLock lock(dir);
-    const fs::path parent = fs::absolute(dir).parent_path();
-    std::string tmp_name = (parent / fmt::format(".{}.merge-XXXXXX", fs::absolute(dir).filename().string())).string();
-    if (!mkdtemp(tmp_name.data()))
-      throw std::runtime_error(fmt::format("sweep-merge: cannot create a directory beside {}: {}", dir.string(),
-                                           std::strerror(errno)));
-    const fs::path tmp = tmp_name;
+    const fs::path tmp = dir / ".merge.partial";
+    std::error_code ignored;
+    fs::remove_all(tmp, ignored);
+    fs::create_directory(tmp);
     try {
       for (const char* f : {"sweep.toml", "base.toml", "ranges.toml", "controllers.csv"})
         WriteWhole(tmp / f, ReadTextFile(by_index.front() / f));
@@ -558,16 +560,20 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
             std::string line;
             for (bool header = true; std::getline(in, line); header = false)
               if (!header || i == 0) os << line << '\n';
+            if (in.bad()) throw std::runtime_error(fmt::format("sweep-merge: {}: cannot read", (by_index[i] / f).string()));
           }
         });
       }
       SummariseSweep(tmp);
-      // An existing --out (hydroarc_mpi's holds the parts) keeps its other files.
-      for (const auto& e : fs::directory_iterator(tmp)) fs::rename(e.path(), dir / e.path().filename());
-      fs::remove(dir / "shard.toml");
+      fs::remove(dir / "sweep.toml");
+      fs::remove(dir / "shard.toml");  // an existing --out (hydroarc_mpi's holds the parts) keeps its other files
+      std::vector<fs::path> files;  // listed first: not renamed out of a directory being read
+      for (const auto& e : fs::directory_iterator(tmp))
+        if (e.path().filename() != "sweep.toml") files.push_back(e.path().filename());
+      for (const fs::path& f : files) fs::rename(tmp / f, dir / f);
+      fs::rename(tmp / "sweep.toml", dir / "sweep.toml");
       fs::remove(tmp);
     } catch (...) {
-      std::error_code ignored;
       fs::remove_all(tmp, ignored);
       throw;
     }
@@ -587,11 +593,9 @@ RunResult ReplaySweepRun(const fs::path& dir, std::size_t plant, int set, const 
                                             fmt::join(spec.controllers, ", ")));
   // Another build of a plug-in is other code under the same names: its numbers are not the
   // row's, and nothing in the replay would show it. Refused, naming both files' digests.
-  std::vector<std::string> loaded, digests;
-  for (const std::string& p : LoadedPlugins()) {
-    digests.push_back(FileDigest(p));
-    loaded.push_back(fmt::format("{} with FNV-1a {}", p, digests.back()));
-  }
+  const std::vector<std::string> paths = LoadedPlugins(), digests = LoadedPluginDigests();
+  std::vector<std::string> loaded;
+  for (std::size_t i = 0; i < paths.size(); ++i) loaded.push_back(fmt::format("{} with FNV-1a {}", paths[i], digests[i]));
   for (std::size_t i = 0; i < spec.plugin_digests.size(); ++i)
     if (std::find(digests.begin(), digests.end(), spec.plugin_digests[i]) == digests.end())
       throw ConfigError(fmt::format("{}: the sweep ran plug-in {} with FNV-1a {}; loaded here: {}: another build of a "

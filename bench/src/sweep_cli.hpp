@@ -4,6 +4,7 @@
 
 #include <concepts>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,11 +26,18 @@ struct SweepArgs {
   std::vector<std::string> plugins;
 };
 
-/// Every integer option of the two programs is checked by this: the whole argument, in decimal,
-/// within [lo, hi], or refused with the range (CLI11 then converts the checked text).
+/// Every integer option of the two programs goes through this, as a transform: the whole
+/// argument, in decimal, within [lo, hi], or refused with the range. The text is rewritten to
+/// its canonical decimal before CLI11 converts it, since CLI11 reads a leading 0 as octal
+/// (`--seed 010` would run seed 8).
 template <std::integral T> CLI::Validator IntegerIn(T lo, T hi) {
   return CLI::Validator(
-      [lo, hi](std::string& text) { return ToInteger(text, lo, hi) ? std::string() : IntegerRefusal(text, lo, hi); },
+      [lo, hi](std::string& text) {
+        const std::optional<T> v = ToInteger(text, lo, hi);
+        if (!v) return IntegerRefusal(text, lo, hi);
+        text = fmt::format("{}", *v);
+        return std::string();
+      },
       fmt::format("INT in [{}, {}]", lo, hi));
 }
 /// The accepted ranges, shared by both programs. A seed or count is written to a TOML file
@@ -53,12 +61,12 @@ inline void LoadPlugins(const std::vector<std::string>& plugins) {
 
 /// `with_shard`: hydroarc_mpi shards by rank itself.
 inline void AddSweepOptions(CLI::App* app, SweepArgs& a, bool with_shard) {
-  app->add_option("--plants", a.plants, "number of plants N")->required()->check(CountRange(1));
-  app->add_option("--seed", a.seed, "the sweep's seed S: plant k is a function of (S, k)")->check(SeedRange());
+  app->add_option("--plants", a.plants, "number of plants N")->required()->transform(CountRange(1));
+  app->add_option("--seed", a.seed, "the sweep's seed S: plant k is a function of (S, k)")->transform(SeedRange());
   app->add_option("--ranges", a.ranges, "ranges file (default: the shipped bench/configs/sweep_ranges.toml)")
       ->check(CLI::ExistingFile);
   app->add_option("--config", a.config, "TOML config every plant starts from")->check(CLI::ExistingFile);
-  app->add_option("--threads", a.threads, "worker threads (0: all cores)")->check(ThreadsRange());
+  app->add_option("--threads", a.threads, "worker threads (0: all cores)")->transform(ThreadsRange());
   if (with_shard)
     app->add_option("--shard", a.shard, "run part K of N (0 <= K < N) of the plants; join the parts with sweep-merge");
   app->add_option("--out", a.out, "output directory")->required();

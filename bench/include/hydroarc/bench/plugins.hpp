@@ -20,4 +20,8 @@ std::vector<std::string> LoadPlugin(const std::string& path);
 /// The paths of the plug-ins loaded so far, in order (a replay command must name them too).
 std::vector<std::string> LoadedPlugins();
 
+/// The FNV-1a (16 hex digits) of each loaded plug-in's bytes, read when it was loaded, in the
+/// order of LoadedPlugins(): what a sweep records and a replay compares.
+std::vector<std::string> LoadedPluginDigests();
+
 }  // namespace hydroarc
