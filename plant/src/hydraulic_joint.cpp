@@ -37,6 +37,8 @@ HydraulicJoint::HydraulicJoint(const PlantParams& params, Posture posture)
   // The smallest volumes the stroke allows (each chamber at its own end): β/V at its largest.
   beta_over_min_V1_ = params.fluid.bulk_modulus_Pa / model_.Vh1;
   beta_over_min_V2_ = params.fluid.bulk_modulus_Pa / (model_.Vh2 - model_.A2 * model_.stroke);
+  // Once, not per right-hand side; the same product in the same order, so the same bits.
+  gravity_moment_Nm_ = -kGravity * std::sin(params.links.axis_tilt_rad) * load_.first_moment_kgm;
 }
 
 double HydraulicJoint::ExternalTorque(double t) const {
@@ -51,9 +53,7 @@ double HydraulicJoint::ExternalTorque(double t) const {
 double HydraulicJoint::GravityTorque(double q_link) const {
   // A tilted axis: gravity pulls the links' centre of mass (at azimuth q) downhill.
   const LinkParams& lp = params_.links;
-  return lp.axis_tilt_rad == 0.0 ? 0.0
-                                 : -kGravity * std::sin(lp.axis_tilt_rad) * load_.first_moment_kgm *
-                                       std::sin(q_link - lp.axis_tilt_direction_rad);
+  return lp.axis_tilt_rad == 0.0 ? 0.0 : gravity_moment_Nm_ * std::sin(q_link - lp.axis_tilt_direction_rad);
 }
 
 JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, JointOutputs* out) const {

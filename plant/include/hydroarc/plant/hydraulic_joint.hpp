@@ -117,6 +117,7 @@ class HydraulicJoint {
   double inv_inertia_;                        ///< 1/J (rigid) or 1/J1 (flexible, the joint side)
   double inv_link_inertia_ = 0;               ///< 1/J2
   double beta_over_min_V1_ = 0, beta_over_min_V2_ = 0;  ///< β0 / V_min, Pa/m^3
+  double gravity_moment_Nm_ = 0;  ///< −g sin(tilt) m r: the tilted axis's torque per sin(q − direction)
 };
 
 }  // namespace hydroarc
