@@ -240,6 +240,12 @@ endif()
 # How outputs are written (issue 21): a device node or a FIFO as --out is refused and kept, a
 # directory held by another hydroarc is refused, a full disk leaves nothing empty or partial.
 hydroarc_test(test_outputs hydroarc_bench hydroarc_reports)
+# Standard output is an output too: a full one fails the command (/dev/full: ENOSPC).
+add_test(NAME cli_stdout_full COMMAND sh -c "'$<TARGET_FILE:hydroarc>' config > /dev/full")
+set_tests_properties(cli_stdout_full PROPERTIES PASS_REGULAR_EXPRESSION
+  "hydroarc: error: cannot write to standard output: No space left on device")
+add_test(NAME cli_stdout_full_exit_code COMMAND sh -c "'$<TARGET_FILE:hydroarc>' config > /dev/full")
+set_tests_properties(cli_stdout_full_exit_code PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli_outputs_refused COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hydroarc>
   -DDIR=${CMAKE_CURRENT_BINARY_DIR}/outputs_refused -P ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs.cmake)
 add_test(NAME cli_sweep_full_disk COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hydroarc>

@@ -2,7 +2,9 @@
 // error ends in one clear message ("hydroarc: error: ...") and a non-zero exit.
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <limits>
@@ -348,4 +350,14 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   return 0;
 }
 
-int main(int argc, char** argv) { return hydroarc::RunCommandLine(argc, argv); }
+int main(int argc, char** argv) {
+  const int status = hydroarc::RunCommandLine(argc, argv);
+  // What went to standard output (a table, `config`'s TOML) is an output too: a full disk or a
+  // closed pipe behind it fails the command instead of exiting 0 with the text lost.
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "hydroarc: error: cannot write to standard output: %s\n", std::strerror(errno));
+    return 2;
+  }
+  return status;
+}
