@@ -63,6 +63,15 @@ class Registered : public ::testing::Test {
   }
 };
 
+// "The paper's four" is a fact about the paper, not about where a law is registered: a
+// registered controller is not one of them (the report lists its gains as not in the paper).
+TEST_F(Registered, OnlyThePapersFourAreThePapers) {
+  for (const char* name : {"arc", "drc", "pid", "ffpid"}) EXPECT_TRUE(IsPaperController(name)) << name;
+  EXPECT_FALSE(IsPaperController("p_only"));
+  EXPECT_FALSE(IsPaperController("arc2"));
+  EXPECT_FALSE(IsPaperController(""));
+}
+
 TEST_F(Registered, ItsTableIsReadWrittenAndCheckedLikeABuiltIn) {
   StudyConfig c;
   EXPECT_EQ(c.controllers.Get<GainParams>("p_only").gain_V_rad, 50.0);

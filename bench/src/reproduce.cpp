@@ -174,10 +174,10 @@ Table GainsTable(const StudyConfig& used, const StudyConfig& nominal, const Stud
       {"FF-PID", "Td2", g(pf.td_s), tuned(f.td_s, nf.td_s), "s"},
   };
   t.rows.push_back({"PID (paper-gains study)", "Kp1 rescaled", "0.013", g(pd.kp_V_rad) + " (same bandwidth as the paper's FF-PID)", "V/rad"});
-  // Every other registered controller's table (a plug-in's), with its own defaults.
+  // Every other registered controller's table (built in or a plug-in's), with its own defaults.
   StudyConfig rest = used;
   for (const auto& e : Registry()) {
-    if (!e.make_table || IsBuiltInController(e.name)) continue;
+    if (!e.make_table || IsPaperController(e.name)) continue;
     if (ControllerTable* table = rest.controllers.Find(e.table)) {
       GainRows rows(t, ControllerLabel(e) + " (not in the paper)");
       table->visit(rows);
@@ -378,13 +378,13 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
     reports::StudyEntry entry;
   };
   const std::vector<std::string> bounds = {"1", "θ"};
-  // The paper's four were tuned by `hydroarc tune` (their defaults); a plug-in brings its own.
+  // The paper's four were tuned by `hydroarc tune`; any other law brings its own defaults.
   std::string own_defaults;
   for (const auto& e : Registry())
-    if (!IsBuiltInController(e.name))
+    if (!IsPaperController(e.name))
       own_defaults += (own_defaults.empty() ? "" : ", ") + ControllerLabel(e);
   if (!own_defaults.empty())
-    own_defaults = fmt::format("; {} (plug-in) with its own defaults", own_defaults);
+    own_defaults = fmt::format("; {} (not in the paper) with its own defaults", own_defaults);
   const std::vector<Planned> plan = {
       {&cfg, {fmt::format("Default study: {} profile, every family tuned over {} training plants by the same procedure "
                           "(bench/configs/population_tuned.toml){}",

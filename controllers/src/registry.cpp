@@ -144,9 +144,9 @@ const ControllerEntry& ControllerNamed(std::string_view name) {
   throw std::invalid_argument("unknown controller '" + std::string(name) + "' (known: " + ControllerNames() + ")");
 }
 
-bool IsBuiltInController(std::string_view name) {
-  static const std::deque<ControllerEntry> built_in = BuiltIns();
-  return std::any_of(built_in.begin(), built_in.end(), [&](const ControllerEntry& e) { return e.name == name; });
+bool IsPaperController(std::string_view name) {
+  // By name, not by "registered here": a law added to BuiltIns() is still not the paper's.
+  return name == "arc" || name == "drc" || name == "pid" || name == "ffpid";
 }
 
 std::vector<std::string> ControllerNameList() {

@@ -147,9 +147,9 @@ const ControllerEntry* FindController(std::string_view name);
 /// The entry of `name`; throws std::invalid_argument "unknown controller 'NAME' (known: ...)".
 const ControllerEntry& ControllerNamed(std::string_view name);
 
-/// One of the four registered by hydroarc itself (the paper's ARC, DRC, PID and FF-PID), not a
-/// plug-in's or a user's.
-bool IsBuiltInController(std::string_view name);
+/// One of the paper's four (ARC, DRC, PID, FF-PID), whose gains the report tabulates against
+/// the paper's; any other controller, built in or a plug-in's, is "not in the paper".
+bool IsPaperController(std::string_view name);
 
 /// The registered names, in registry order.
 std::vector<std::string> ControllerNameList();
