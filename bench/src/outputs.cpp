@@ -4,6 +4,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
@@ -16,11 +17,13 @@ void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run) {
   fmt::memory_buffer buf;
   fmt::format_to(std::back_inserter(buf), "t_s,qd_rad,q_rad,q_meas_rad,e_rad,e_true_rad,u_V,p1_Pa,p2_Pa,ps_Pa,xv,q_link_rad,"
                                           "ff_m2_s,fb_m2_s,theta1,theta2,theta3,theta4,theta5,theta6,theta7\n");
+  // Compiled formats (fmt/compile.h): the same text, without parsing the format per row.
   for (const TraceRow& r : run.trace) {
     fmt::format_to(std::back_inserter(buf),
-                   "{:.4f},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.7g},{:.7g},{:.7g},{:.6g},{:.9g},{:.6g},{:.6g}", r.t,
-                   r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link, r.feedforward, r.feedback);
-    for (double th : r.theta) fmt::format_to(std::back_inserter(buf), ",{:.8g}", th);
+                   FMT_COMPILE("{:.4f},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.7g},{:.7g},{:.7g},{:.6g},{:.9g},{:.6g},{:.6g}"),
+                   r.t, r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link, r.feedforward,
+                   r.feedback);
+    for (double th : r.theta) fmt::format_to(std::back_inserter(buf), FMT_COMPILE(",{:.8g}"), th);
     buf.push_back('\n');
   }
   WriteFileAtomically(path, [&](std::ostream& os) { os.write(buf.data(), static_cast<std::streamsize>(buf.size())); });
