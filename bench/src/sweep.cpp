@@ -148,10 +148,6 @@ class Progress {
   double printed_ = -1e9;
 };
 
-void WriteWhole(const fs::path& path, const std::string& text) {
-  WriteFileAtomically(path, [&](std::ostream& os) { os << text; });
-}
-
 // The plants whose draws the config's checks refused, counted by the key each refusal names:
 // what a sweep that ran no valid plant says.
 class Refusals {
@@ -314,10 +310,10 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
   } sweep_files{dir};
   for (const char* stale : kSweepFiles) fs::remove(dir / stale);
   const std::string spec_toml = SpecToml(spec), controllers_csv = ControllersCsv(spec.controllers);
-  WriteWhole(dir / "sweep.toml", spec_toml);
-  WriteWhole(dir / "base.toml", spec.base_toml);
-  WriteWhole(dir / "ranges.toml", spec.ranges_toml);
-  WriteWhole(dir / "controllers.csv", controllers_csv);
+  reports::WriteTextAtomically(dir / "sweep.toml", spec_toml);
+  reports::WriteTextAtomically(dir / "base.toml", spec.base_toml);
+  reports::WriteTextAtomically(dir / "ranges.toml", spec.ranges_toml);
+  reports::WriteTextAtomically(dir / "controllers.csv", controllers_csv);
   reports::AtomicFile plants(dir / "plants.csv"), runs(dir / "runs.csv");
   // The parts' digests, as the bytes go out: a merge refuses a file edited or cut since.
   std::uint64_t plants_digest = Fnv1a(PlantsHeader(spec)), runs_digest = Fnv1a(kRunsHeader);
@@ -368,7 +364,7 @@ std::size_t RunSweep(const SweepSpec& spec, const SweepOptions& o, const fs::pat
     digests += fmt::format("\"plants.csv\" = \"{}\"\n\"runs.csv\" = \"{}\"\n", Hex(plants_digest), Hex(runs_digest));
     std::vector<int> sets;
     for (int set = 1; set <= kNumSets; ++set) sets.push_back(set);
-    WriteWhole(dir / "shard.toml",
+    reports::WriteTextAtomically(dir / "shard.toml",
                fmt::format("# part of the sweep in sweep.toml: plants [{}, {}), each valid one on sets x controllers\n"
                            "index = {}\ncount = {}\nfirst = {}\nend = {}\nsets = [{}]\n"
                            "# FNV-1a of each file of the part: sweep-merge refuses one edited or cut\n[fnv1a]\n{}",
@@ -552,7 +548,7 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
     fs::create_directory(tmp);
     try {
       for (const char* f : {"sweep.toml", "base.toml", "ranges.toml", "controllers.csv"})
-        WriteWhole(tmp / f, ReadTextFile(by_index.front() / f));
+        reports::WriteTextAtomically(tmp / f, ReadTextFile(by_index.front() / f));
       for (const char* f : {"plants.csv", "runs.csv"}) {
         WriteFileAtomically(tmp / f, [&](std::ostream& os) {
           for (std::size_t i = 0; i < count; ++i) {

@@ -146,7 +146,7 @@ SweepRanges ParseSweepRanges(const std::string& text, const std::string& file) {
   return r;
 }
 
-SweepRanges ReadSweepRanges(const std::string& path) { return ParseSweepRanges(ReadTextFile(path), path); }
+SweepRanges ReadSweepRanges(const std::string& path) { return ParseSweepRanges(ReadTomlText(path), path); }
 
 StudyConfig DrawPlant(const StudyConfig& base, const SweepRanges& ranges, std::uint64_t sweep_seed, std::uint64_t plant,
                       std::vector<double>* drawn) {
