@@ -11,6 +11,7 @@
 
 #include "hydroarc/bench/config_io.hpp"
 #include "hydroarc/bench/population_tuning.hpp"
+#include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/tuning.hpp"
 
 namespace hydroarc {
@@ -64,6 +65,30 @@ TEST(PopulationTuning, IsTheSameWhateverTheThreadsAndFollowsItsObjective) {
   }
   // The best is the lowest robust cost of the log.
   for (const PopulationEvaluation& e : one.log) EXPECT_LE(one.best.robust_cost, e.robust_cost);
+}
+
+TEST(PopulationTuning, AFailingPlantCostsTheFixedAmountAndItsRunStopsAtTheBound) {
+  StudyConfig c = Short();
+  // A full run goes to its end; a run asked to stop beyond a bound stops at the first sample
+  // past it, with that sample in its metrics.
+  const RunResult full = RunClosedLoop(c, 1, "pid", false);
+  EXPECT_LT(full.stopped_at_s, 0);
+  EXPECT_GT(full.metrics.max_rad, 1e-4);
+  const RunResult stopped = RunClosedLoop(c, 1, "pid", false, 1e-4);
+  ASSERT_GE(stopped.stopped_at_s, 0);
+  EXPECT_GT(stopped.metrics.max_rad, 1e-4);
+  EXPECT_LT(stopped.metrics.max_rad, full.metrics.max_rad);
+  EXPECT_FALSE(stopped.divergence.diverged);
+  // The nominal PID holds the bound; a tenth of its Kp does not (a slow loop lags the S-curve):
+  // that plant costs the fixed amount, not its Σ(μ + σ + M).
+  const PlantCost pass = CostOn(c, "pid");
+  EXPECT_FALSE(pass.failed);
+  EXPECT_LT(pass.cost, kFailedPlantCost_rad);
+  SetTuningGains(c, "pid", {"kp_V_rad"}, {7.0});
+  EXPECT_GT(RunClosedLoop(c, 1, "pid", false).metrics.max_rad, 5e-3);
+  const PlantCost fail = CostOn(c, "pid");
+  EXPECT_TRUE(fail.failed);
+  EXPECT_EQ(fail.cost, kFailedPlantCost_rad);
 }
 
 TEST(PopulationTuning, WritesGainsAConfigAcceptsTheLogAndTheFigure) {

@@ -68,12 +68,14 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 PlantCost CostOn(const StudyConfig& c, const std::string& controller) {
+  static_assert(kFailedPlantCost_rad == kNumSets * 3 * reports::kPaperBound_rad);
   PlantCost p;
   for (int set = 1; set <= kNumSets; ++set) {
-    const RunResult r = RunClosedLoop(c, set, controller, false);
-    if (r.divergence.diverged) return {kDivergedCost_rad, true};
+    // A run stops at the first sample beyond the bound: the plant has failed there (as the
+    // report counts it), and its remaining sets cannot change that.
+    const RunResult r = RunClosedLoop(c, set, controller, false, reports::kPaperBound_rad);
+    if (r.divergence.diverged || reports::BreaksBound(true, r.metrics.max_rad)) return {kFailedPlantCost_rad, true};
     p.cost += r.metrics.mu_rad + r.metrics.sigma_rad + r.metrics.max_rad;
-    p.failed = p.failed || reports::BreaksBound(true, r.metrics.max_rad);  // as the report counts it
   }
   return p;
 }

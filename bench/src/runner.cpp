@@ -44,16 +44,17 @@ OscillationSpec OscillationSpecFor(const StudyConfig& c) {
   return s;
 }
 
-RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& controller, bool keep_trace) {
+RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& controller, bool keep_trace,
+                        double stop_beyond_rad) {
   const ControllerEntry& entry = ControllerNamed(controller);
   // The controller's own nominal model, from the [model] table: never from the plant it runs on.
   const ActuatorModel model = ActuatorModel::FromModel(c.model);
   const auto ctrl = MakeController(entry, c.controllers, model, c.model.command_limit_V, c.plant.sampling.period_s);
-  return RunClosedLoop(c, set_id, controller, *ctrl, keep_trace);
+  return RunClosedLoop(c, set_id, controller, *ctrl, keep_trace, stop_beyond_rad);
 }
 
 RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& name, Controller& controller,
-                        bool keep_trace) {
+                        bool keep_trace, double stop_beyond_rad) {
   const ExperimentSet& set = SetById(set_id);
   const SampledPlant plant(c.plant, set.posture);
   const auto trajectory = MakeTrajectory(c, set_id);
@@ -82,6 +83,10 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& nam
     if (keep_trace)
       r.trace.push_back({t, in.ref.q, s.x[kQ], in.y.q_rad, e, s.x[kQ] - in.ref.q, plant.DacOutput(u), s.x[kP1],
                          s.x[kP2], s.x[kPs], s.x[kXv], s.x[kQLink], log.feedforward, log.feedback, log.theta});
+    if (std::abs(e) > stop_beyond_rad) {
+      r.stopped_at_s = t;
+      break;
+    }
     plant.Step(s, u);
     std::string why = CheckHealth(plant, s.x, u);
     if (why.empty() && std::abs(e) > kFollowingErrorLimit_rad)
@@ -92,7 +97,7 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& nam
     }
   }
   r.metrics = ComputeMetrics(errors);
-  if (!r.divergence.diverged) r.oscillation = DetectOscillation(errors, OscillationSpecFor(c));
+  if (!r.divergence.diverged && r.stopped_at_s < 0) r.oscillation = DetectOscillation(errors, OscillationSpecFor(c));
   r.rk4_steps_per_period = static_cast<double>(s.rk4_steps) / static_cast<double>(std::max<std::size_t>(errors.size(), 1));
   return r;
 }

@@ -22,7 +22,7 @@ std::deque<ControllerEntry> BuiltIns() {
                // Γ's scale is an axis because the adaptation of θ1..θ4 at the paper's rate drives
                // 17-30 Hz limit cycles on some plants (the links' first mode) that DRC, with the
                // same gains, does not have (controllers/README.md).
-               {{"k1", {80, 120, 160, 200, 240, 320, 480}},
+               {{"k1", {80, 120, 160, 200, 240, 320, 480, 720, 960}},
                 {"k2s1", {15, 30, 60, 100, 150, 250, 400, 600}},
                 {"k3s1", {10, 30, 60, 100, 200, 400}},
                 {"gamma_scale", {0.001, 0.01, 0.1, 1, 3}}}});

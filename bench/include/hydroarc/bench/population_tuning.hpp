@@ -6,9 +6,10 @@
 //   plant k, identified once (its θ̂(0) seed cached) and with its own sensor-noise seed, so
 //   every candidate meets the same plants and the same noise (common random numbers): two
 //   candidates differ only by their gains.
-// - Per-plant cost: Σ over Sets 1-4 of (μ + σ + M), rad (today's one-plant cost); a plant on
-//   which a run diverges costs kDivergedCost. The plant *fails* if a run diverges or its M
-//   exceeds the paper's 5e-3 rad in any set.
+// - Per-plant cost: Σ over Sets 1-4 of (μ + σ + M), rad (today's one-plant cost). The plant
+//   *fails* if a run diverges or its M exceeds the paper's 5e-3 rad in any set; a failing
+//   plant costs kFailedPlantCost, whatever its error did next, and its runs stop at the first
+//   sample beyond the bound (a limit cycle no longer costs the search its full duration).
 // - Robust cost: CVaR 0.9 of the per-plant costs (the mean of the worst ⌈N/10⌉ plants) plus
 //   kFailurePenalty × (failing plants / N). The CVaR looks at the tail the paper's bound is
 //   about, not at the median plant; the penalty keeps counting failures beyond the tail.
@@ -29,7 +30,10 @@
 
 namespace hydroarc {
 
-inline constexpr double kDivergedCost_rad = 1.0;     ///< a per-plant cost beyond any run's Σ(μ + σ + M)
+/// A failing plant's cost: Σ(μ + σ + M) over the four sets with μ, σ and M each at the paper's
+/// 5e-3 rad, the most a plant that holds the bound could cost; so a failure costs at least as
+/// much as any pass, and how wildly the error cycles after the bound broke does not count.
+inline constexpr double kFailedPlantCost_rad = 4 * 3 * 5e-3;
 inline constexpr double kFailurePenalty_rad = 0.2;   ///< robust cost per unit failure rate
 inline constexpr double kTailFraction = 0.1;         ///< CVaR 0.9: the worst 10% of the plants
 
@@ -94,7 +98,7 @@ PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const Populat
 /// The pieces, for an evaluation spread elsewhere (hydroarc_mpi tune). One plant's Σ_sets
 /// (μ + σ + M) and whether it failed:
 struct PlantCost {
-  double cost = 0;  ///< rad (kDivergedCost_rad if a run diverged)
+  double cost = 0;  ///< rad (kFailedPlantCost_rad if the plant failed)
   bool failed = false;
 };
 PlantCost CostOn(const StudyConfig& plant_with_gains, const std::string& controller);

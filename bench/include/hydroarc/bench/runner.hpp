@@ -4,6 +4,7 @@
 
 #include <array>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,7 @@ struct RunResult {
   Oscillation oscillation;  ///< a limit cycle in e(t) (none looked for in a diverged run)
   Divergence divergence;
   double rk4_steps_per_period = 0;  ///< the integration's cost (1: one RK4 step per period)
+  double stopped_at_s = -1;  ///< ≥ 0: the run stopped at this sample, its |e| beyond the stop bound asked for
   std::vector<TraceRow> trace;  ///< empty unless asked for
 };
 
@@ -51,14 +53,20 @@ OscillationSpec OscillationSpecFor(const StudyConfig& config);
 /// Checks the state after a period; returns the reason or an empty string.
 std::string CheckHealth(const SampledPlant& plant, const JointState& x, double u_V);
 
+/// No stop bound: a run goes to its end (or its divergence).
+inline constexpr double kRunToTheEnd = std::numeric_limits<double>::infinity();
+
 /// Closed-loop run of one controller on one set. Throws std::invalid_argument for an
-/// unknown controller; never throws for a diverging run.
-RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& controller, bool keep_trace);
+/// unknown controller; never throws for a diverging run. A finite `stop_beyond_rad` ends the
+/// run at the first sample whose measured |e| exceeds it (the tuning's failed plant: its
+/// metrics then cover the samples up to and with that one; no limit cycle is looked for).
+RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& controller, bool keep_trace,
+                        double stop_beyond_rad = kRunToTheEnd);
 
 /// The same loop with a controller object made elsewhere (e.g. one written in Python), named
 /// `name` in the result. It is Reset() at the first sample.
 RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& name, Controller& controller,
-                        bool keep_trace);
+                        bool keep_trace, double stop_beyond_rad = kRunToTheEnd);
 
 /// Throws std::invalid_argument, naming it, for a controller that is not registered or whose
 /// table the config lacks (a config made before a plug-in was loaded).
