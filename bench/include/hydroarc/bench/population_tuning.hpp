@@ -51,10 +51,12 @@ inline constexpr std::size_t kDefaultBudget = 112;
 
 /// The shipped tuning (`make tune`, bench/configs/population_tuned.toml) and the report's
 /// held-out sweep: the training seed and the held-out seed differ, so no claim of the report
-/// is judged on a plant that chose the gains.
+/// is judged on a plant that chose the gains. The held-out seed is 2029, not the 2027 of the
+/// earlier rounds: ARC's Γ axis was designed from replays of seed 2027's failing plants, so
+/// those plants shaped the search, if not its choice (controllers/README.md).
 inline constexpr std::size_t kTuningPlants = 96;
 inline constexpr std::uint64_t kTuningSeed = 101;
-inline constexpr std::uint64_t kHeldOutSeed = 2027;
+inline constexpr std::uint64_t kHeldOutSeed = 2029;
 
 /// One evaluation of the robust objective.
 struct PopulationEvaluation {
