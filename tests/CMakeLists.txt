@@ -170,7 +170,7 @@ endif()
 if(TARGET hydroarc_python)
   add_test(NAME python_tests COMMAND ${HYDROARC_PYTHON} -m pytest -q -s -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_tests PROPERTIES LABELS unit ENVIRONMENT
-    "PYTHONPATH=${HYDROARC_PYTHON_MODULE_DIR};HYDROARC_PLUGIN_SMC=$<TARGET_FILE:test_plugin_smc>;HYDROARC_PLUGIN_DUPLICATE=$<TARGET_FILE:test_plugin_duplicate_name>;HYDROARC_PLUGIN_NULL_INFO=$<TARGET_FILE:test_plugin_null_info>")
+    "PYTHONPATH=${HYDROARC_PYTHON_MODULE_DIR};HYDROARC_CLI=$<TARGET_FILE:hydroarc>;HYDROARC_PLUGIN_SMC=$<TARGET_FILE:test_plugin_smc>;HYDROARC_PLUGIN_DUPLICATE=$<TARGET_FILE:test_plugin_duplicate_name>;HYDROARC_PLUGIN_NULL_INFO=$<TARGET_FILE:test_plugin_null_info>")
 endif()
 
 # The libraries' one-way dependencies (README "Layout"), on every source's includes.

@@ -3,6 +3,7 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -17,7 +18,9 @@
 
 #include "hydroarc/bench/files.hpp"
 #include "hydroarc/bench/sweep.hpp"
+#include "hydroarc/bench/outputs.hpp"
 #include "hydroarc/reports/atomic_file.hpp"
+#include "hydroarc/reports/npy.hpp"
 #include "hydroarc/reports/study_data.hpp"
 
 namespace fs = std::filesystem;
@@ -212,4 +215,57 @@ TEST(OutputLock, ASweepIntoALockedDirectoryIsRefused) {
             dir.string() + " is being written by another hydroarc (pid 4242)");
   EXPECT_FALSE(fs::exists(dir / "sweep.toml"));
   ::close(fd);
+}
+
+// Traces as NumPy .npy (issue 22): the header as the format asks (magic, version 1.0, the data
+// on a multiple of 64 bytes, the dict ending in '\n'), every bit written read back, a cut file
+// refused with its path and sizes; a study directory's .npy trace is what the reports read.
+TEST(TraceFiles, NpyRoundTripsEveryBitAndRefusesACutFile) {
+  const fs::path dir = FreshDir("npy");
+  const std::string_view names[] = {"t_s", "e_rad", "theta1"};
+  const std::vector<double> values = {0.0, 1e-300, -0.1, 0.001, std::nextafter(1.0, 2.0), 3e8};
+  const std::string header = reports::NpyHeader(names, 2);
+  EXPECT_EQ(header.compare(0, 8, std::string("\x93NUMPY\x01\x00", 8)), 0);
+  EXPECT_EQ(header.size() % 64, 0u);
+  EXPECT_EQ(header.back(), '\n');
+  EXPECT_NE(header.find("'descr': [('t_s', '<f8'), ('e_rad', '<f8'), ('theta1', '<f8')], 'fortran_order': False, "
+                        "'shape': (2,), }"), std::string::npos) << header;
+
+  reports::WriteNpy(dir / "t.npy", names, values);
+  const reports::Columns c = reports::ReadNpy(dir / "t.npy");
+  ASSERT_EQ(c.names, (std::vector<std::string>{"t_s", "e_rad", "theta1"}));
+  ASSERT_EQ(c.rows(), 2u);
+  for (std::size_t r = 0; r < 2; ++r)
+    for (std::size_t j = 0; j < 3; ++j) EXPECT_EQ(c.data[j][r], values[r * 3 + j]);
+
+  const std::string bytes = Read(dir / "t.npy");
+  std::ofstream(dir / "cut.npy", std::ios::binary) << bytes.substr(0, bytes.size() - 8);
+  EXPECT_NE(ThrownBy([&] { reports::ReadNpy(dir / "cut.npy"); })
+                .find("cut.npy: not a hydroarc trace (.npy): 168 bytes, 176 expected for 2 rows of 3 columns"),
+            std::string::npos);
+  std::ofstream(dir / "text.npy") << "t_s,e_rad\n0,0\n";
+  EXPECT_NE(ThrownBy([&] { reports::ReadNpy(dir / "text.npy"); }).find("no NumPy magic"), std::string::npos);
+  EXPECT_THROW(reports::NpyHeader(std::vector<std::string_view>{"it's"}, 1), std::invalid_argument);
+  EXPECT_THROW(reports::WriteNpy(dir / "odd.npy", names, std::vector<double>(4)), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(dir / "odd.npy"));
+}
+
+TEST(TraceFiles, AStudyWritesNpyByDefaultAndTheReportsReadIt) {
+  const fs::path dir = FreshDir("study_npy");
+  StudyConfig c;
+  c.trajectories.sine.periods = 1;
+  const std::vector<RunResult> runs = {RunClosedLoop(c, 2, "pid", true)};
+  WriteStudyFiles(dir, runs);
+  EXPECT_TRUE(fs::exists(dir / "trace_set2_pid.npy"));
+  EXPECT_FALSE(fs::exists(dir / "trace_set2_pid.csv"));
+  const reports::StudyData s = reports::ReadStudy(dir);
+  const reports::Columns& t = s.Trace(2, "pid");
+  ASSERT_EQ(t.rows(), runs[0].trace.size());
+  for (std::size_t k = 0; k < t.rows(); ++k) {
+    ASSERT_EQ(t["e_rad"][k], runs[0].trace[k].e) << k;
+    ASSERT_EQ(t["theta7"][k], runs[0].trace[k].theta[6]) << k;
+    ASSERT_EQ(t["ps_Pa"][k], runs[0].trace[k].ps) << k;
+  }
+  WriteStudyFiles(dir, runs, TraceFormat::kCsv);  // on request, the text a spreadsheet opens
+  EXPECT_TRUE(fs::exists(dir / "trace_set2_pid.csv"));
 }

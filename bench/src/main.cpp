@@ -112,9 +112,11 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
   auto* study = app.add_subcommand("study", "every controller on Sets 1-4: metrics.csv and one trace per run");
   std::string out_dir = "results/study";
   study->add_option("--out", out_dir, "output directory");
-  std::string study_traces = "all";
-  study->add_option("--traces", study_traces, "all: one trace CSV per run (the default, ~57 MB); none: metrics.csv only")
-      ->check(CLI::IsMember({"all", "none"}));
+  std::string study_traces = "npy";
+  study->add_option("--traces", study_traces,
+                    "npy: one NumPy trace per run (the default, ~75 MB, np.load); csv: the same as CSV text (~57 MB, "
+                    "for a spreadsheet; 3x slower); none: metrics.csv only")
+      ->check(CLI::IsMember({"npy", "csv", "none"}));
   study->add_option("--config", config_path, "TOML config")->check(CLI::ExistingFile);
   study->add_option("--threads", threads, "worker threads (0: all cores)")->transform(ThreadsRange());
   study->add_option("--identified", identified, "θ̂(0) overlay written by 'hydroarc identify' (default: identify first)")
@@ -335,11 +337,11 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
     }
     if (study->parsed()) {
       seed();
-      const bool traces = study_traces == "all";
+      const bool traces = study_traces != "none";
       const auto runs = RunStudy(cfg, ControllerNameList(), traces, threads);
       PrintMetricsHeader();
       for (const auto& r : runs) PrintMetricsRow(r);
-      WriteStudyCsv(out_dir, runs, threads);
+      WriteStudyFiles(out_dir, runs, study_traces == "csv" ? TraceFormat::kCsv : TraceFormat::kNpy, threads);
       fmt::print("wrote {}/metrics.csv and {} traces\n", out_dir, traces ? runs.size() : 0);
       return 0;
     }

@@ -2,21 +2,33 @@
 
 #include <algorithm>
 #include <iterator>
+#include <string_view>
+#include <vector>
 #include <stdexcept>
 
 #include <fmt/compile.h>
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <fmt/ranges.h>
 
 #include "hydroarc/bench/files.hpp"
+#include "hydroarc/reports/npy.hpp"
 
 namespace hydroarc {
+
+namespace {
+
+// The trace's columns, in the order of both formats (the CSV header and the .npy fields).
+constexpr std::string_view kTraceColumns[] = {
+    "t_s",   "qd_rad", "q_rad",   "q_meas_rad", "e_rad",  "e_true_rad", "u_V",    "p1_Pa",  "p2_Pa",  "ps_Pa",  "xv",
+    "q_link_rad", "ff_m2_s", "fb_m2_s", "theta1", "theta2", "theta3",     "theta4", "theta5", "theta6", "theta7"};
+
+}  // namespace
 
 void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run) {
   // Formatted into memory, written in one piece: an ostream per number cost 3x as much.
   fmt::memory_buffer buf;
-  fmt::format_to(std::back_inserter(buf), "t_s,qd_rad,q_rad,q_meas_rad,e_rad,e_true_rad,u_V,p1_Pa,p2_Pa,ps_Pa,xv,q_link_rad,"
-                                          "ff_m2_s,fb_m2_s,theta1,theta2,theta3,theta4,theta5,theta6,theta7\n");
+  fmt::format_to(std::back_inserter(buf), "{}\n", fmt::join(kTraceColumns, ","));
   // Compiled formats (fmt/compile.h): the same text, without parsing the format per row.
   for (const TraceRow& r : run.trace) {
     fmt::format_to(std::back_inserter(buf),
@@ -27,6 +39,19 @@ void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run) {
     buf.push_back('\n');
   }
   WriteFileAtomically(path, [&](std::ostream& os) { os.write(buf.data(), static_cast<std::streamsize>(buf.size())); });
+}
+
+void WriteTraceNpy(const std::filesystem::path& path, const RunResult& run) {
+  std::vector<double> values;
+  values.reserve(run.trace.size() * std::size(kTraceColumns));
+  for (const TraceRow& r : run.trace) {
+    values.insert(values.end(), {r.t, r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link,
+                                 r.feedforward, r.feedback});
+    values.insert(values.end(), r.theta.begin(), r.theta.end());
+  }
+  if (values.size() != run.trace.size() * std::size(kTraceColumns))
+    throw std::logic_error("WriteTraceNpy: a trace row's values do not match its columns");
+  reports::WriteNpy(path, kTraceColumns, values);
 }
 
 void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunResult>& runs) {
@@ -44,10 +69,13 @@ void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunRes
   });
 }
 
-void WriteStudyCsv(const std::filesystem::path& dir, const std::vector<RunResult>& runs, unsigned threads) {
+void WriteStudyFiles(const std::filesystem::path& dir, const std::vector<RunResult>& runs, TraceFormat format,
+                     unsigned threads) {
   ParallelFor(runs.size(), threads, [&](std::size_t i) {  // rethrows the first failed write
-    if (!runs[i].trace.empty())
-      WriteTraceCsv(dir / fmt::format("trace_set{}_{}.csv", runs[i].set, runs[i].controller), runs[i]);
+    if (runs[i].trace.empty()) return;
+    const std::string stem = fmt::format("trace_set{}_{}", runs[i].set, runs[i].controller);
+    if (format == TraceFormat::kCsv) WriteTraceCsv(dir / (stem + ".csv"), runs[i]);
+    else WriteTraceNpy(dir / (stem + ".npy"), runs[i]);
   });
   std::vector<std::string> names;
   for (const RunResult& r : runs)

@@ -412,7 +412,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
       if (k == 0 || r.divergence.diverged)
         fmt::print("      set {} {:<6} M = {:.2e} rad{}\n", r.set, r.controller, r.metrics.max_rad,
                    r.divergence.diverged ? " DIVERGED: " + r.divergence.reason : "");
-    WriteStudyCsv(plan[k].entry.dir, runs, threads);
+    WriteStudyFiles(plan[k].entry.dir, runs, TraceFormat::kNpy, threads);
     fmt::print("      [{:.1f} s]\n", elapsed());
   }
 

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "hydroarc/reports/atomic_file.hpp"
+#include "hydroarc/reports/npy.hpp"
 
 namespace hydroarc::reports {
 
@@ -61,9 +62,13 @@ const MetricsRow& StudyData::At(int set, const std::string& controller) const {
 }
 
 const Columns& StudyData::Trace(int set, const std::string& controller) const {
-  const std::string key = fmt::format("trace_set{}_{}.csv", set, controller);
+  // A study writes its traces as .npy by default and as CSV on request; either is read.
+  const std::string key = fmt::format("trace_set{}_{}", set, controller);
   auto it = traces_.find(key);
-  if (it == traces_.end()) it = traces_.emplace(key, ReadNumericCsv(dir / key)).first;
+  if (it == traces_.end()) {
+    const auto npy = dir / (key + ".npy");
+    it = traces_.emplace(key, std::filesystem::exists(npy) ? ReadNpy(npy) : ReadNumericCsv(dir / (key + ".csv"))).first;
+  }
   return it->second;
 }
 

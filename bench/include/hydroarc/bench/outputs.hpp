@@ -9,8 +9,14 @@
 
 namespace hydroarc {
 
-/// t_s,qd_rad,q_rad,q_meas_rad,e_rad,e_true_rad,u_V,p1_Pa,p2_Pa,xv,ff_m2_s,fb_m2_s,theta1..theta7
+/// A run's trace, one row per sample, columns t_s, qd_rad, q_rad, q_meas_rad, e_rad, e_true_rad,
+/// u_V, p1_Pa, p2_Pa, ps_Pa, xv, q_link_rad, ff_m2_s, fb_m2_s, theta1..theta7: as CSV text
+/// (each column at a precision of its own), or as a NumPy .npy file of float64 fields (every
+/// bit; reports/npy.hpp), which costs a copy instead of ~130 ns a number.
 void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run);
+void WriteTraceNpy(const std::filesystem::path& path, const RunResult& run);
+
+enum class TraceFormat { kNpy, kCsv };
 
 /// set,trajectory,posture,controller,mu_rad,max_rad,sigma_rad,rms_rad (+ status columns)
 void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunResult>& runs);
@@ -18,9 +24,10 @@ void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunRes
 /// name,label,description of each named controller, from the registry: the report's labels.
 std::string ControllersCsv(const std::vector<std::string>& names);
 
-/// A study's files: one trace per run that kept one (trace_setN_NAME.csv, written on
+/// A study's files: one trace per run that kept one (trace_setN_NAME.npy or .csv, written on
 /// `threads` workers, 0: all cores), metrics.csv and controllers.csv, in `dir`.
-void WriteStudyCsv(const std::filesystem::path& dir, const std::vector<RunResult>& runs, unsigned threads = 0);
+void WriteStudyFiles(const std::filesystem::path& dir, const std::vector<RunResult>& runs,
+                     TraceFormat format = TraceFormat::kNpy, unsigned threads = 0);
 
 /// One column of an open-loop trace: its name (with its unit), the printf-style precision
 /// it is written with, and the value it takes from a row. The one list of what `hydroarc

@@ -1,6 +1,6 @@
 #pragma once
-// A study as the reports see it: the files a study wrote (metrics.csv and one trace CSV per
-// run), read back. Nothing here knows how the runs were simulated.
+// A study as the reports see it: the files a study wrote (metrics.csv and one trace per run,
+// .npy or CSV), read back. Nothing here knows how the runs were simulated.
 
 #include <filesystem>
 #include <map>
@@ -54,7 +54,7 @@ struct StudyData {
   std::vector<std::string> controllers;  ///< in file order
   ControllerLabels labels;
   const MetricsRow& At(int set, const std::string& controller) const;
-  /// The trace of one run (read on first use).
+  /// The trace of one run, trace_setN_NAME.npy or else .csv (read on first use).
   const Columns& Trace(int set, const std::string& controller) const;
 
  private:
