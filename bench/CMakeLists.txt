@@ -42,7 +42,11 @@ set_source_files_properties(src/sweep.cpp PROPERTIES COMPILE_DEFINITIONS
 target_link_libraries(hydroarc_bench PUBLIC hydroarc_identification hydroarc_controllers hydroarc_plant hydroarc_trajectories
   tomlplusplus::tomlplusplus fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
 
-add_executable(hydroarc src/main.cpp)
+# The command line: one file per subcommand (src/cli/), private to the program.
+add_executable(hydroarc src/cli/main.cpp src/cli/common.cpp src/cli/config_command.cpp src/cli/simulate_command.cpp
+  src/cli/run_command.cpp src/cli/sweep_command.cpp src/cli/study_command.cpp src/cli/identify_command.cpp
+  src/cli/tune_command.cpp src/cli/reproduce_command.cpp)
+target_include_directories(hydroarc PRIVATE src)
 target_link_libraries(hydroarc PRIVATE hydroarc_bench CLI11::CLI11)
 
 # The sweep over the ranks of an MPI job, where OpenMPI (or another MPI) is installed.

@@ -144,12 +144,13 @@ foreach(bad IN ITEMS
   string(REPLACE "|" ";" parts "${bad}")
   list(GET parts 0 name)
   list(GET parts 1 message)
+  # Each its own --out: a study holds its directory's lock, and CTest runs these side by side.
   add_test(NAME cli_plugin_${name} COMMAND ${cli} study --traces none --no-identify --plugin $<TARGET_FILE:test_plugin_${name}>
-    --out ${CMAKE_CURRENT_BINARY_DIR}/never_study)
+    --out ${CMAKE_CURRENT_BINARY_DIR}/never_study_${name})
   set_tests_properties(cli_plugin_${name} PROPERTIES PASS_REGULAR_EXPRESSION
     "plug-in [^ ]*test_plugin_${name}.so: ${message}")
   add_test(NAME cli_plugin_${name}_exit_code COMMAND ${cli} study --traces none --no-identify
-    --plugin $<TARGET_FILE:test_plugin_${name}> --out ${CMAKE_CURRENT_BINARY_DIR}/never_study)
+    --plugin $<TARGET_FILE:test_plugin_${name}> --out ${CMAKE_CURRENT_BINARY_DIR}/never_study_${name}_exit_code)
   set_tests_properties(cli_plugin_${name}_exit_code PROPERTIES WILL_FAIL TRUE)
 endforeach()
 add_test(NAME cli_plugin_missing COMMAND ${cli} run --set 1 --controller arc --plugin ${CMAKE_CURRENT_BINARY_DIR}/no_such.so)

@@ -15,7 +15,7 @@
 #include "hydroarc/bench/study_config.hpp"
 #include "hydroarc/bench/sweep.hpp"
 #include "hydroarc/bench/sweep_ranges.hpp"
-#include "../bench/src/sweep_cli.hpp"  // the programs' option checks (private to them)
+#include "../bench/src/cli/options.hpp"  // the programs' option checks (private to them)
 
 namespace hydroarc {
 namespace {

@@ -25,7 +25,7 @@
 #include "hydroarc/bench/tuning.hpp"
 #include "hydroarc/bench/study_config.hpp"
 #include "hydroarc/bench/sweep.hpp"
-#include "sweep_cli.hpp"
+#include "cli/options.hpp"
 
 namespace {
 

@@ -1,6 +1,7 @@
 #pragma once
-// The options of `hydroarc sweep` and `hydroarc_mpi sweep`, declared once (CLI11), and the
-// spec they make. Private to the two programs (the libraries do not link CLI11).
+// Options the two programs share (`hydroarc` and `hydroarc_mpi`), declared once (CLI11): the
+// integer ranges, --plugin, and the options of `sweep` with the spec they make. Private to the
+// two programs (the libraries do not link CLI11).
 
 #include <concepts>
 #include <cstdint>
