@@ -14,6 +14,7 @@
 #include <memory>
 
 #include "hydroarc/controllers/plugin.hpp"
+#include "hydroarc/plant/actuator_model.hpp"
 #include "hydroarc/common/velocity_filter.hpp"
 
 namespace {

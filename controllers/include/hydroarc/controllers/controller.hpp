@@ -2,12 +2,14 @@
 // One interface for every controller. At each sample a controller gets what a real one
 // gets (measured angle and pressures, the reference with three derivatives, the time) and
 // returns a valve voltage, and fills a fixed-size record of its internals for logging.
-// Step() allocates nothing, does no I/O and throws nothing.
+// Step() allocates nothing, does no I/O and throws nothing. Nothing of the plant's simulation
+// is included here (the measurement is common/'s), so that a controller or a plug-in compiles
+// against what a real controller could know.
 
 #include <array>
 #include <string_view>
 
-#include "hydroarc/plant/sensors.hpp"
+#include "hydroarc/common/measurement.hpp"
 #include "hydroarc/trajectories/trajectory.hpp"
 
 namespace hydroarc {

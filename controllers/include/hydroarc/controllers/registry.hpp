@@ -17,10 +17,13 @@
 #include <vector>
 
 #include "hydroarc/controllers/controller.hpp"
-#include "hydroarc/plant/actuator_model.hpp"
 #include "hydroarc/common/param.hpp"
 
 namespace hydroarc {
+
+// Declared, not included: the registry only passes the model on, and a plug-in that has no
+// model-based law then includes nothing of plant/. One that has includes plant/actuator_model.hpp.
+struct ActuatorModel;
 
 /// One controller's parameters behind an interface; TableOf<P> makes one of any struct P with visit().
 class ControllerTable : public ParamGroup {

@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "hydroarc/common/measurement.hpp"
 #include "hydroarc/common/param.hpp"
 #include "hydroarc/plant/state.hpp"
 #include "hydroarc/plant/ziggurat.hpp"
@@ -36,14 +37,6 @@ struct SensorParams {
       "\"ziggurat\" (Marsaglia-Tsang, fast) or \"polar\" (std::normal_distribution, the noise of studies before it)",
       "chosen: ziggurat", 0, 0});
   }
-};
-
-/// One sample of the sensors. Pressures absolute, Pa.
-struct Measurement {
-  double q_rad = 0;
-  double p1_Pa = 0;
-  double p2_Pa = 0;
-  double ps_Pa = 0;
 };
 
 class Sensors {
