@@ -79,7 +79,8 @@ TEST(Drc, IsArcWithZeroAdaptationGainStepForStep) {
     arc_differs = arc_differs || arc.trace[k].u_V != drc.trace[k].u_V;
   }
   EXPECT_TRUE(arc_differs);  // adaptation does act
-  EXPECT_EQ(drc.trace.back().theta, StudyConfig{}.controllers.Get<ArcParams>("arc").theta0);
+  const auto theta0 = StudyConfig{}.controllers.Get<ArcParams>("arc").theta0;
+  EXPECT_TRUE(std::equal(theta0.begin(), theta0.end(), drc.trace.back().channels.begin()));
 }
 
 TEST(ArcGammaScale, ScalesEveryAdaptationGainAndZeroIsDrc) {
@@ -113,9 +114,9 @@ TEST(ArcProjection, KeepsThetaInsideItsBoundsUnderAggressiveAdaptation) {
   int at_bound = 0;
   for (const TraceRow& row : r.trace)
     for (int i = 0; i < 7; ++i) {
-      ASSERT_GE(row.theta[i], a.theta_min[i]) << "θ" << i + 1 << " at t = " << row.t;
-      ASSERT_LE(row.theta[i], a.theta_max[i]) << "θ" << i + 1 << " at t = " << row.t;
-      at_bound += row.theta[i] == a.theta_min[i] || row.theta[i] == a.theta_max[i];
+      ASSERT_GE(row.channels[i], a.theta_min[i]) << "θ" << i + 1 << " at t = " << row.t;
+      ASSERT_LE(row.channels[i], a.theta_max[i]) << "θ" << i + 1 << " at t = " << row.t;
+      at_bound += row.channels[i] == a.theta_min[i] || row.channels[i] == a.theta_max[i];
     }
   EXPECT_GT(at_bound, 0);  // the projection was exercised
 }
@@ -205,7 +206,7 @@ TEST(ArcAdaptation, LearnsAConstantDisturbanceWithTheRightSignAndBeatsDrc) {
   const RunResult arc = RunClosedLoop(c, 2, "arc", true);
   const RunResult drc = RunClosedLoop(c, 2, "drc", true);
   ASSERT_FALSE(arc.divergence.diverged);
-  EXPECT_GT(arc.trace.back().theta[3], 5.0);
+  EXPECT_GT(arc.trace.back().channels[3], 5.0);
   EXPECT_LT(arc.metrics.mu_rad, 0.8 * drc.metrics.mu_rad);
   EXPECT_LT(std::abs(arc.metrics.mean_e_rad), std::abs(drc.metrics.mean_e_rad));
 }

@@ -254,18 +254,83 @@ TEST(TraceFiles, AStudyWritesNpyByDefaultAndTheReportsReadIt) {
   const fs::path dir = FreshDir("study_npy");
   StudyConfig c;
   c.trajectories.sine.periods = 1;
-  const std::vector<RunResult> runs = {RunClosedLoop(c, 2, "pid", true)};
+  const std::vector<RunResult> runs = {RunClosedLoop(c, 2, "pid", true), RunClosedLoop(c, 2, "arc", true)};
   WriteStudyFiles(dir, runs);
   EXPECT_TRUE(fs::exists(dir / "trace_set2_pid.npy"));
   EXPECT_FALSE(fs::exists(dir / "trace_set2_pid.csv"));
   const reports::StudyData s = reports::ReadStudy(dir);
   const reports::Columns& t = s.Trace(2, "pid");
+  const reports::Columns& a = s.Trace(2, "arc");
   ASSERT_EQ(t.rows(), runs[0].trace.size());
+  ASSERT_EQ(a.rows(), runs[1].trace.size());
   for (std::size_t k = 0; k < t.rows(); ++k) {
     ASSERT_EQ(t["e_rad"][k], runs[0].trace[k].e) << k;
-    ASSERT_EQ(t["theta7"][k], runs[0].trace[k].theta[6]) << k;
+    ASSERT_EQ(t["theta7"][k], 0.0) << k;  // PID has no θ̂: the study's columns, zeros
     ASSERT_EQ(t["ps_Pa"][k], runs[0].trace[k].ps) << k;
   }
+  for (std::size_t k = 0; k < a.rows(); ++k) ASSERT_EQ(a["theta7"][k], runs[1].trace[k].channels[6]) << k;
   WriteStudyFiles(dir, runs, TraceFormat::kCsv);  // on request, the text a spreadsheet opens
   EXPECT_TRUE(fs::exists(dir / "trace_set2_pid.csv"));
+}
+
+namespace {
+// A controller with states of its own, as an observer would have: it logs them through the
+// channels it declares, and the trace carries them under those names.
+class ObserverLike final : public Controller {
+ public:
+  explicit ObserverLike(std::span<const LogChannel> channels) : channels_(channels) {}
+  void Reset(const ControlInput&) override { k_ = 0; }
+  double Step(const ControlInput& in, ControlLog& log) noexcept override {
+    ++k_;
+    log.u_V = 0;
+    log.channels[0] = in.y.q_rad;
+    log.channels[1] = static_cast<double>(k_);
+    return 0.0;
+  }
+  std::span<const LogChannel> Channels() const override { return channels_; }
+
+ private:
+  std::span<const LogChannel> channels_;
+  long k_ = 0;
+};
+constexpr LogChannel kObserverChannels[] = {{"q_hat", "rad", "estimated angle"}, {"steps", "-", "samples seen"}};
+}  // namespace
+
+TEST(TraceFiles, AControllersOwnChannelsAreColumnsOfItsNames) {
+  const fs::path dir = FreshDir("channels");
+  StudyConfig c;
+  c.trajectories.sine.periods = 1;
+  ObserverLike observer(kObserverChannels);
+  std::vector<RunResult> runs = {RunClosedLoop(c, 2, "arc", true), RunClosedLoop(c, 2, "observer", observer, true)};
+  ASSERT_EQ(runs[0].channels, (std::vector<std::string>{"theta1", "theta2", "theta3", "theta4", "theta5", "theta6", "theta7"}));
+  ASSERT_EQ(runs[1].channels, (std::vector<std::string>{"q_hat", "steps"}));
+  const std::vector<std::string> columns = TraceChannelColumns(runs);
+  ASSERT_EQ(columns.size(), 9u);
+  EXPECT_EQ(columns[7], "q_hat");
+
+  WriteTraceNpy(dir / "own.npy", runs[1]);  // alone: its own channels only
+  const reports::Columns own = reports::ReadNpy(dir / "own.npy");
+  EXPECT_EQ(own.names.size(), 14u + 2u);
+  WriteTraceNpy(dir / "obs.npy", runs[1], columns);
+  WriteTraceCsv(dir / "arc.csv", runs[0], columns);
+  const reports::Columns obs = reports::ReadNpy(dir / "obs.npy");
+  ASSERT_EQ(obs.rows(), runs[1].trace.size());
+  for (std::size_t k = 0; k < obs.rows(); ++k) {
+    ASSERT_EQ(obs["q_hat"][k], runs[1].trace[k].q_meas) << k;
+    ASSERT_EQ(obs["steps"][k], static_cast<double>(k + 1)) << k;
+    ASSERT_EQ(obs["theta1"][k], 0.0) << k;  // another controller's channel: zeros
+  }
+  const std::string header = Read(dir / "arc.csv").substr(0, Read(dir / "arc.csv").find('\n'));
+  EXPECT_TRUE(header.ends_with(",theta6,theta7,q_hat,steps")) << header;
+
+  // A channel cannot shadow a column every trace has, nor can a step carry more than the log holds.
+  constexpr LogChannel kShadow[] = {{"e_rad", "rad", "shadows the error"}, {"x", "-", ""}};
+  ObserverLike shadow(kShadow);
+  const RunResult s = RunClosedLoop(c, 2, "shadow", shadow, true);
+  EXPECT_NE(ThrownBy([&] { WriteTraceNpy(dir / "shadow.npy", s); }).find("log channel 'e_rad' is a trace column"),
+            std::string::npos);
+  std::vector<LogChannel> many(kMaxLogChannels + 1, LogChannel{"x", "-", ""});
+  ObserverLike too_many(many);
+  EXPECT_NE(ThrownBy([&] { RunClosedLoop(c, 2, "many", too_many, false); }).find("declares 17 log channels"),
+            std::string::npos);
 }

@@ -50,8 +50,8 @@ TEST_F(DefaultStudy, ArcThetaStaysInsideItsBounds) {
   for (int set = 1; set <= 4; ++set)
     for (const auto& row : Run(set, "arc").trace)
       for (int i = 0; i < 7; ++i) {
-        ASSERT_GE(row.theta[i], a.theta_min[i]);
-        ASSERT_LE(row.theta[i], a.theta_max[i]);
+        ASSERT_GE(row.channels[i], a.theta_min[i]);
+        ASSERT_LE(row.channels[i], a.theta_max[i]);
       }
 }
 

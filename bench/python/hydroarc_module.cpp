@@ -31,7 +31,7 @@ using namespace hydroarc;
 
 namespace {
 
-template <class T> py::array_t<double> Column(const std::vector<T>& rows, double (*get)(const T&)) {
+template <class T, class Get> py::array_t<double> Column(const std::vector<T>& rows, Get get) {
   py::array_t<double> a(static_cast<py::ssize_t>(rows.size()));
   auto m = a.mutable_unchecked<1>();
   for (std::size_t i = 0; i < rows.size(); ++i) m(static_cast<py::ssize_t>(i)) = get(rows[i]);
@@ -68,6 +68,9 @@ py::dict RunDict(const RunResult& r) {
     t["u_V"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.u_V; });
     t["p1_Pa"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.p1; });
     t["p2_Pa"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.p2; });
+    // The controller's log channels by the names it declared (ARC: theta1..theta7).
+    for (std::size_t i = 0; i < r.channels.size(); ++i)
+      t[py::str(r.channels[i])] = Column<TraceRow>(r.trace, [i](const TraceRow& x) { return x.channels[i]; });
     d["trace"] = t;
   }
   return d;

@@ -18,40 +18,83 @@ namespace hydroarc {
 
 namespace {
 
-// The trace's columns, in the order of both formats (the CSV header and the .npy fields).
+// The columns every trace has, in the order of both formats (the CSV header and the .npy
+// fields); the channel columns follow them.
 constexpr std::string_view kTraceColumns[] = {
     "t_s",   "qd_rad", "q_rad",   "q_meas_rad", "e_rad",  "e_true_rad", "u_V",    "p1_Pa",  "p2_Pa",  "ps_Pa",  "xv",
-    "q_link_rad", "ff_m2_s", "fb_m2_s", "theta1", "theta2", "theta3",     "theta4", "theta5", "theta6", "theta7"};
+    "q_link_rad", "ff_m2_s", "fb_m2_s"};
+
+// For each channel column, the index of that channel in run.channels, or -1: the run's
+// controller has none of that name and the column holds zeros.
+std::vector<int> ChannelSlots(const RunResult& run, std::span<const std::string> columns) {
+  for (const std::string& c : columns)
+    if (std::find(std::begin(kTraceColumns), std::end(kTraceColumns), c) != std::end(kTraceColumns))
+      throw std::invalid_argument(fmt::format("controller '{}': log channel '{}' is a trace column of every run",
+                                              run.controller, c));
+  for (const std::string& c : run.channels)
+    if (std::find(columns.begin(), columns.end(), c) == columns.end())
+      throw std::logic_error(fmt::format("trace of '{}': its channel '{}' has no column", run.controller, c));
+  std::vector<int> slots;
+  for (const std::string& c : columns) {
+    const auto it = std::find(run.channels.begin(), run.channels.end(), c);
+    slots.push_back(it == run.channels.end() ? -1 : static_cast<int>(it - run.channels.begin()));
+  }
+  return slots;
+}
+
+double Channel(const TraceRow& r, int slot) { return slot < 0 ? 0.0 : r.channels[static_cast<std::size_t>(slot)]; }
 
 }  // namespace
 
+std::vector<std::string> TraceChannelColumns(std::span<const RunResult> runs) {
+  std::vector<std::string> columns;
+  for (const RunResult& r : runs)
+    for (const std::string& c : r.channels)
+      if (std::find(columns.begin(), columns.end(), c) == columns.end()) columns.push_back(c);
+  return columns;
+}
+
 void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run) {
+  WriteTraceCsv(path, run, run.channels);
+}
+
+void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run, std::span<const std::string> channels) {
+  const std::vector<int> slots = ChannelSlots(run, channels);
   // Formatted into memory, written in one piece: an ostream per number cost 3x as much.
   fmt::memory_buffer buf;
-  fmt::format_to(std::back_inserter(buf), "{}\n", fmt::join(kTraceColumns, ","));
+  fmt::format_to(std::back_inserter(buf), "{}", fmt::join(kTraceColumns, ","));
+  for (const std::string& c : channels) fmt::format_to(std::back_inserter(buf), ",{}", c);
+  buf.push_back('\n');
   // Compiled formats (fmt/compile.h): the same text, without parsing the format per row.
   for (const TraceRow& r : run.trace) {
     fmt::format_to(std::back_inserter(buf),
                    FMT_COMPILE("{:.4f},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.7g},{:.7g},{:.7g},{:.6g},{:.9g},{:.6g},{:.6g}"),
                    r.t, r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link, r.feedforward,
                    r.feedback);
-    for (double th : r.theta) fmt::format_to(std::back_inserter(buf), FMT_COMPILE(",{:.8g}"), th);
+    for (int slot : slots) fmt::format_to(std::back_inserter(buf), FMT_COMPILE(",{:.8g}"), Channel(r, slot));
     buf.push_back('\n');
   }
   WriteFileAtomically(path, [&](std::ostream& os) { os.write(buf.data(), static_cast<std::streamsize>(buf.size())); });
 }
 
 void WriteTraceNpy(const std::filesystem::path& path, const RunResult& run) {
+  WriteTraceNpy(path, run, run.channels);
+}
+
+void WriteTraceNpy(const std::filesystem::path& path, const RunResult& run, std::span<const std::string> channels) {
+  const std::vector<int> slots = ChannelSlots(run, channels);
+  std::vector<std::string_view> names(std::begin(kTraceColumns), std::end(kTraceColumns));
+  names.insert(names.end(), channels.begin(), channels.end());
   std::vector<double> values;
-  values.reserve(run.trace.size() * std::size(kTraceColumns));
+  values.reserve(run.trace.size() * names.size());
   for (const TraceRow& r : run.trace) {
     values.insert(values.end(), {r.t, r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link,
                                  r.feedforward, r.feedback});
-    values.insert(values.end(), r.theta.begin(), r.theta.end());
+    for (int slot : slots) values.push_back(Channel(r, slot));
   }
-  if (values.size() != run.trace.size() * std::size(kTraceColumns))
+  if (values.size() != run.trace.size() * names.size())
     throw std::logic_error("WriteTraceNpy: a trace row's values do not match its columns");
-  reports::WriteNpy(path, kTraceColumns, values);
+  reports::WriteNpy(path, names, values);
 }
 
 void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunResult>& runs) {
@@ -71,11 +114,14 @@ void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunRes
 
 void WriteStudyFiles(const std::filesystem::path& dir, const std::vector<RunResult>& runs, TraceFormat format,
                      unsigned threads) {
+  // Every trace of a study has the same columns, so that they stack and a reader finds
+  // theta1 in a PID trace too (zeros), as before the channels were the controllers' own.
+  const std::vector<std::string> channels = TraceChannelColumns(runs);
   ParallelFor(runs.size(), threads, [&](std::size_t i) {  // rethrows the first failed write
     if (runs[i].trace.empty()) return;
     const std::string stem = fmt::format("trace_set{}_{}", runs[i].set, runs[i].controller);
-    if (format == TraceFormat::kCsv) WriteTraceCsv(dir / (stem + ".csv"), runs[i]);
-    else WriteTraceNpy(dir / (stem + ".npy"), runs[i]);
+    if (format == TraceFormat::kCsv) WriteTraceCsv(dir / (stem + ".csv"), runs[i], channels);
+    else WriteTraceNpy(dir / (stem + ".npy"), runs[i], channels);
   });
   std::vector<std::string> names;
   for (const RunResult& r : runs)

@@ -69,6 +69,12 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& nam
   std::vector<double> errors;
   errors.reserve(static_cast<std::size_t>(n));
 
+  const std::span<const LogChannel> channels = controller.Channels();
+  if (channels.size() > kMaxLogChannels)
+    throw std::invalid_argument(fmt::format("controller '{}' declares {} log channels, more than the {} a step can carry",
+                                            name, channels.size(), kMaxLogChannels));
+  for (const LogChannel& ch : channels) r.channels.emplace_back(ch.name);
+
   SampledState s;
   s.x = plant.joint().RestState(trajectory->Evaluate(0).q);
   ControlLog log;
@@ -82,7 +88,7 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& nam
     errors.push_back(e);
     if (keep_trace)
       r.trace.push_back({t, in.ref.q, s.x[kQ], in.y.q_rad, e, s.x[kQ] - in.ref.q, plant.DacOutput(u), s.x[kP1],
-                         s.x[kP2], s.x[kPs], s.x[kXv], s.x[kQLink], log.feedforward, log.feedback, log.theta});
+                         s.x[kP2], s.x[kPs], s.x[kXv], s.x[kQLink], log.feedforward, log.feedback, log.channels});
     if (std::abs(e) > stop_beyond_rad) {
       r.stopped_at_s = t;
       break;

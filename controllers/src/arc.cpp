@@ -8,7 +8,20 @@ namespace hydroarc {
 
 namespace {
 Theta ToTheta(const std::array<double, 7>& a) { return Eigen::Map<const Theta>(a.data()); }
-}
+
+constexpr LogChannel kThetaChannels[] = {
+    {"theta1", "1/(kg m^2)", "θ̂1 = 1/J"},
+    {"theta2", "1/s", "θ̂2 = D_f/J"},
+    {"theta3", "rad/s^2", "θ̂3 = f/J"},
+    {"theta4", "rad/s^2", "θ̂4 = D1n/J"},
+    {"theta5", "Pa", "θ̂5 = βe"},
+    {"theta6", "Pa m^3/s", "θ̂6 = βe D21n"},
+    {"theta7", "Pa m^3/s", "θ̂7 = βe D22n"},
+};
+static_assert(std::size(kThetaChannels) == Theta::RowsAtCompileTime && std::size(kThetaChannels) <= kMaxLogChannels);
+}  // namespace
+
+std::span<const LogChannel> ArcController::Channels() const { return kThetaChannels; }
 
 std::string CheckConsistency(const ArcParams& p) {
   for (int i = 0; i < 7; ++i) {
@@ -100,7 +113,7 @@ double ArcController::Step(const ControlInput& in, ControlLog& log) noexcept {
   log.feedforward = QLda;
   log.feedback = QLds;
   log.qdot_est = qdot;
-  Eigen::Map<Theta>(log.theta.data()) = theta_;
+  Eigen::Map<Theta>(log.channels.data()) = theta_;
   return u;
 }
 

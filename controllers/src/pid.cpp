@@ -24,7 +24,6 @@ double PidController::Step(const ControlInput& in, ControlLog& log) noexcept {
   log.feedforward = 0;
   log.feedback = u;
   log.qdot_est = qdot;
-  log.theta = {};
   return u;
 }
 
@@ -54,7 +53,6 @@ double FfPidController::Step(const ControlInput& in, ControlLog& log) noexcept {
   log.feedforward = ff;
   log.feedback = fb;
   log.qdot_est = qdot;
-  log.theta = {};
   return u;
 }
 

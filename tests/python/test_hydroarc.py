@@ -171,6 +171,9 @@ def test_study_and_traces():
     one = hydroarc.run(config, 3, "arc", trace=True)
     e = one["trace"]["e_rad"]
     assert np.max(np.abs(e)) == pytest.approx(one["max_rad"], rel=1e-12)
+    # ARC's log channels, by the names it declares; PID declares none
+    assert one["trace"]["theta5"].shape == e.shape and one["trace"]["theta1"][0] > 0
+    assert "theta1" not in hydroarc.run(config, 3, "pid", trace=True)["trace"]
     assert runs[4]["max_rad"] == one["max_rad"]  # the study's run, the same numbers
     assert {c["name"] for c in hydroarc.controllers()} >= {"arc", "drc", "pid", "ffpid"}
     with pytest.raises(ValueError, match="unknown controller 'nosuch'"):

@@ -21,7 +21,8 @@ struct TraceRow {
   double u_V = 0, p1 = 0, p2 = 0, ps = 0, xv = 0;
   double q_link = 0;  ///< rad, the links' angle (flexible arm; = q when rigid)
   double feedforward = 0, feedback = 0;
-  std::array<double, 7> theta{};
+  /// The controller's own values, named by RunResult::channels (ARC: θ̂1..θ̂7); the rest zeros.
+  std::array<double, kMaxLogChannels> channels{};
 };
 
 /// Why a run stopped early. A divergence is a result, reported with its time and reason.
@@ -40,6 +41,9 @@ struct RunResult {
   double rk4_steps_per_period = 0;  ///< the integration's cost (1: one RK4 step per period)
   double stopped_at_s = -1;  ///< ≥ 0: the run stopped at this sample, its |e| beyond the stop bound asked for
   std::vector<TraceRow> trace;  ///< empty unless asked for
+  /// The names of the controller's log channels (Controller::Channels()), those of
+  /// TraceRow::channels' first values; copied, so that a result outlives its controller.
+  std::vector<std::string> channels;
 };
 
 /// The reference of a set (1..4).

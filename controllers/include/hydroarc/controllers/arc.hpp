@@ -91,6 +91,9 @@ class ArcController final : public Controller {
   void Reset(const ControlInput& first) override;
   double Step(const ControlInput& in, ControlLog& log) noexcept override;
 
+  /// θ̂1..θ̂7, logged as theta1..theta7 (the trace's, the report's and Python's names).
+  std::span<const LogChannel> Channels() const override;
+
   const Theta& theta() const { return theta_; }
 
  private:
