@@ -13,7 +13,7 @@ namespace {
 TEST(LimitCycles, NoneOnTheNominalPlantWithThePopulationTunedGains) {
   StudyConfig c;
   ApplyOverlay(c, std::string(HYDROARC_SOURCE_DIR) + "/bench/configs/population_tuned.toml");
-  c.controllers.Get<ArcParams>("arc").theta0 = Identify(c, std::nullopt).theta0;
+  SeedControllers(c.controllers, {Identify(c, std::nullopt).theta0});
   for (const RunResult& r : RunStudy(c, ControllerNameList(), false)) {
     EXPECT_FALSE(r.divergence.diverged) << "Set " << r.set << ", " << r.controller;
     EXPECT_FALSE(r.oscillation.limit_cycle) << "Set " << r.set << ", " << r.controller << ": "

@@ -197,6 +197,41 @@ TEST_F(Registered, AConfigMadeBeforeARegistrationIsRefusedNotCrashed) {
                std::logic_error);
 }
 
+// What an identification gives goes through each entry's own hook: ARC's θ̂(0) (and so DRC's,
+// which reads ARC's table), a registered model-based law's table, nothing of a law without one.
+TEST_F(Registered, TheSeedHookGivesTheIdentificationToEachControllerThatTakesIt) {
+  ControllerEntry seeded = Entry("seeded", "seeded_table");
+  seeded.tuning.clear();
+  seeded.seed = [](ControllerTable& t, const IdentifiedPlant& id) {
+    TableValue<GainParams>(t).gain_V_rad = 1.0 / id.theta[0];  // J, as a law with a model would take it
+  };
+  RegisterController(seeded);
+  StudyConfig c;
+  const StudyConfig before = c;
+  const IdentifiedPlant id{{2.0, 60.0, 10.0, 0.5, 1.4e9, 0.0, 0.0}};
+  SeedControllers(c.controllers, id);
+  EXPECT_EQ(c.controllers.Get<ArcParams>("arc").theta0, id.theta);
+  EXPECT_EQ(c.controllers.Get<GainParams>("seeded_table").gain_V_rad, 0.5);
+  EXPECT_EQ(c.controllers.Get<GainParams>("p_only").gain_V_rad, 50.0);  // no hook: untouched
+  EXPECT_EQ(c.controllers.Get<PidParams>("pid").kp_V_rad, before.controllers.Get<PidParams>("pid").kp_V_rad);
+  // DRC is ARC with Γ = 0 and ARC's table, so its seed is ARC's: the same first command.
+  const RunResult arc = RunClosedLoop(c, 1, "arc", true), drc = RunClosedLoop(c, 1, "drc", true);
+  EXPECT_EQ(arc.trace.front().u_V, drc.trace.front().u_V);
+  EXPECT_NE(arc.metrics.mu_rad, RunClosedLoop(before, 1, "arc", false).metrics.mu_rad);
+
+  // A config made before the entry lacks its table: skipped, not a crash.
+  const StudyConfig old = before;
+  RegisterController(Entry("seeded_late", "seeded_late_table"));
+  StudyConfig o = old;
+  EXPECT_NO_THROW(SeedControllers(o.controllers, id));
+
+  ControllerEntry reader = Entry("seed_reader", "seeded_table");
+  reader.make_table = nullptr;
+  reader.tuning.clear();
+  reader.seed = seeded.seed;
+  EXPECT_NE(Refusal({reader}).find("only the owner of a table can be seeded"), std::string::npos);
+}
+
 TEST(NullFactory, IsRefusedWhenBuilt) {
   RegisterController({.name = "null_factory", .make = [](const ControllerContext&) -> std::unique_ptr<Controller> {
                         return nullptr;

@@ -18,7 +18,7 @@ class DefaultStudy : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     StudyConfig c;
-    c.controllers.Get<ArcParams>("arc").theta0 = Identify(c, std::nullopt).theta0;
+    SeedControllers(c.controllers, {Identify(c, std::nullopt).theta0});
     config_ = new StudyConfig(c);
     runs_ = new std::vector<RunResult>(RunStudy(c, ControllerNameList(), true));
   }
@@ -65,7 +65,7 @@ TEST(IdealProfile, ReproducesTheStudyOfThePlantBeforeTheRigBitForBit) {
   // The rig's effects switched off, the old gains: identification, then the 4 x 4 study, must
   // give the metrics.csv of commit aa9da77 (to its printed 7 digits; in fact byte for byte).
   StudyConfig c = LoadStudyConfig(HYDROARC_SOURCE_DIR "/bench/configs/ideal_first_study.toml");
-  c.controllers.Get<ArcParams>("arc").theta0 = Identify(c, std::nullopt, "paper").theta0;  // that study's seed: the paper's 3 columns
+  SeedControllers(c.controllers, {Identify(c, std::nullopt, "paper").theta0});  // that study's seed: the paper's 3 columns
   const auto runs = RunStudy(c, {"arc", "drc", "pid", "ffpid"}, false);
   std::ifstream in(HYDROARC_TEST_DATA "/ideal_profile_metrics.csv");
   std::string line;
@@ -96,7 +96,7 @@ TEST(IdentifiedSeed, HoldsArcUnderAConstantLoadAsWellAsThePapersSeed) {
     StudyConfig identified = paper;
     const Seed seed = SeedFromIdentification(identified);
     ASSERT_TRUE(seed.identified) << load << " N m: " << seed.refused;
-    identified.controllers.Get<ArcParams>("arc").theta0 = seed.theta0;
+    SeedControllers(identified.controllers, {seed.theta0});
     double m_identified = 0, m_paper = 0;
     for (int set = 1; set <= 4; ++set) {
       m_identified = std::max(m_identified, RunClosedLoop(identified, set, "arc", false).metrics.max_rad);

@@ -302,7 +302,7 @@ PYBIND11_MODULE(hydroarc, m) {
       .def("identify",
            [](StudyConfig& c) {
              const Seed seed = SeedFromIdentification(c);
-             c.controllers.Get<ArcParams>("arc").theta0 = seed.theta0;
+             SeedControllers(c.controllers, {seed.theta0});
              py::dict d;
              d["theta0"] = seed.theta0;
              d["refused"] = seed.refused;

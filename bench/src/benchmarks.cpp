@@ -18,7 +18,7 @@ namespace {
 const StudyConfig& Config() {
   static const StudyConfig c = [] {
     StudyConfig s;
-    s.controllers.Get<ArcParams>("arc").theta0 = Identify(s, std::nullopt).theta0;
+    SeedControllers(s.controllers, {Identify(s, std::nullopt).theta0});
     return s;
   }();
   return c;

@@ -241,7 +241,7 @@ int hydroarc::RunCommandLine(int argc, char** argv) {
         ApplyOverlay(cfg, identified);
       } else if (!no_identify) {
         const Seed seed = SeedFromIdentification(cfg);
-        cfg.controllers.Get<ArcParams>("arc").theta0 = seed.theta0;
+        SeedControllers(cfg.controllers, {seed.theta0});
         if (seed.identified)
           fmt::print("identified (OLS, Posture B): J = {:.4f} kg m^2, D_f = {:.3f} N m s/rad, f = {:.3f} N m\n",
                      seed.identified->ols.J, seed.identified->ols.D, seed.identified->ols.f);

@@ -56,7 +56,7 @@ int Tune(const std::string& config_path, PopulationTuningSpec spec, const std::s
   try {  // every rank checks the same input and seeds the nominal plant the same way
     base = LoadStudyConfig(config_path);
     CheckPopulationTuning(base, spec);
-    base.controllers.Get<ArcParams>("arc").theta0 = SeedFromIdentification(base).theta0;
+    SeedControllers(base.controllers, {SeedFromIdentification(base).theta0});
     mine = DrawTrainingPlants(base, spec, first, end, threads);
   } catch (const std::exception& e) {
     error = e.what();

@@ -238,7 +238,7 @@ Table SeedTable(const StudyConfig& cfg, const Seed& seed, unsigned threads) {
         continue;
       }
       StudyConfig run = plant;
-      run.controllers.Get<ArcParams>("arc").theta0 = *theta0;
+      SeedControllers(run.controllers, {*theta0});
       const auto runs = RunStudy(run, {"arc"}, false, threads);
       double mu = 0, M = 0;
       for (const auto& r : runs) mu += r.metrics.mu_rad / static_cast<double>(runs.size()), M = std::max(M, r.metrics.max_rad);
@@ -343,7 +343,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   const Seed seed = SeedFromIdentification(cfg);
   if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
   const StudyConfig as_given = cfg;  // the config's own θ̂(0), for the seed table
-  cfg.controllers.Get<ArcParams>("arc").theta0 = seed.theta0;
+  SeedControllers(cfg.controllers, {seed.theta0});
   if (seed.identified) {
     const IdentificationSummary& id = *seed.identified;
     WriteFileAtomically(out / "identification" / "identified.toml", [&](std::ostream& os) { os << IdentifiedToml(id); });
@@ -367,12 +367,12 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   StudyConfig ideal = cfg;
   ApplyConfigToml(ParseToml(k_ideal_profile_toml, "bench/configs/ideal_profile.toml"), "bench/configs/ideal_profile.toml", ideal);
   const Seed ideal_seed = SeedFromIdentification(ideal);  // the ideal plant's own seed
-  ideal.controllers.Get<ArcParams>("arc").theta0 = ideal_seed.theta0;
+  SeedControllers(ideal.controllers, {ideal_seed.theta0});
   StudyConfig first = cfg;
   ApplyConfigToml(ParseToml(k_ideal_first_study_toml, "bench/configs/ideal_first_study.toml"),
                   "bench/configs/ideal_first_study.toml", first);
   // As that study seeded: the paper's three columns, from the same ideal plant's record.
-  first.controllers.Get<ArcParams>("arc").theta0 = SeedFromIdentification(first, ideal_seed.record, "paper").theta0;
+  SeedControllers(first.controllers, {SeedFromIdentification(first, ideal_seed.record, "paper").theta0});
   struct Planned {
     const StudyConfig* config;
     reports::StudyEntry entry;

@@ -25,7 +25,9 @@ std::deque<ControllerEntry> BuiltIns() {
                {{"k1", {80, 120, 160, 200, 240, 320, 480, 720, 960}},
                 {"k2s1", {15, 30, 60, 100, 150, 250, 400, 600}},
                 {"k3s1", {10, 30, 60, 100, 200, 400}},
-                {"gamma_scale", {0.001, 0.01, 0.1, 1, 3}}}});
+                {"gamma_scale", {0.001, 0.01, 0.1, 1, 3}}},
+               // θ̂(0) is the identified θ: ARC starts where the identification left it.
+               [](ControllerTable& t, const IdentifiedPlant& id) { TableValue<ArcParams>(t).theta0 = id.theta; }});
   e.push_back({"drc", "DRC", "deterministic robust control: ARC with Γ = 0", "arc", nullptr,
                [](const ControllerContext& c) -> std::unique_ptr<Controller> {
                  ArcParams p = c.Params<ArcParams>();
@@ -112,6 +114,7 @@ void RegisterControllers(std::vector<ControllerEntry> batch) {
     if (!e.make_table && !e.table.empty() && !owner)
       refuse("it reads [controllers." + e.table + "], which no registered controller owns (give make_table)");
     if (e.make_table && !e.make_table()) refuse("make_table returned no table");
+    if (e.seed && !e.make_table) refuse("only the owner of a table can be seeded (seed without make_table)");
     if (!e.tuning.empty()) {
       if (!e.make_table) refuse("only the owner of a table can declare its tuning grid");
       const auto table = e.make_table();
@@ -142,6 +145,12 @@ const ControllerEntry* FindController(std::string_view name) {
 const ControllerEntry& ControllerNamed(std::string_view name) {
   if (const ControllerEntry* e = FindController(name)) return *e;
   throw std::invalid_argument("unknown controller '" + std::string(name) + "' (known: " + ControllerNames() + ")");
+}
+
+void SeedControllers(ControllerParams& params, const IdentifiedPlant& identified) {
+  for (const auto& e : Registry())
+    if (e.seed)
+      if (ControllerTable* t = params.Find(e.table)) e.seed(*t, identified);
 }
 
 bool IsPaperController(std::string_view name) {

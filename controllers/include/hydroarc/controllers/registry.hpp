@@ -5,6 +5,7 @@
 // The study, the sweep, the tuning, the metrics and the report take whatever is registered.
 // See controllers/README.md ("Adding a controller").
 
+#include <array>
 #include <deque>
 #include <functional>
 #include <memory>
@@ -106,6 +107,13 @@ struct ControllerContext {
   }
 };
 
+/// What an identification of the plant gives a model-based controller: the parameters of the
+/// paper's (8), θ = [1/J, D_f/J, f/J, D1n/J, βe, βe D21n, βe D22n], the rigid body fitted on the
+/// rig and βe the nominal model's (the fit does not see it).
+struct IdentifiedPlant {
+  std::array<double, 7> theta{};
+};
+
 /// One gain of a tuning grid: a real-number key of the controller's table and its candidate values.
 struct TuningAxis {
   std::string key;
@@ -125,6 +133,11 @@ struct ControllerEntry {
   std::function<std::unique_ptr<Controller>(const ControllerContext&)> make{};
   /// The grid of `hydroarc tune --controller NAME` (nested loops, first axis outermost); empty: not tunable.
   std::vector<TuningAxis> tuning{};
+  /// Writes what an identification found into its table (ARC: θ̂(0) = theta); called by
+  /// SeedControllers, given the table of `table`. Empty: the controller takes nothing from an
+  /// identification (PID; DRC, which reads ARC's table and so is seeded with it). Only the
+  /// owner of a table may have one.
+  std::function<void(ControllerTable&, const IdentifiedPlant&)> seed{};
 };
 
 template <class P> std::unique_ptr<ControllerTable> DefaultTable() { return std::make_unique<TableOf<P>>(); }
@@ -143,6 +156,11 @@ void RegisterController(ControllerEntry e);
 /// if one is refused, none; throws like RegisterController. Register before runs start:
 /// appending while another thread looks a name up is a data race.
 void RegisterControllers(std::vector<ControllerEntry> batch);
+
+/// Hands `identified` to every registered controller with a seed hook, through its table in
+/// `params` (every caller that identifies the plant seeds this way, never by writing a table
+/// itself). A table `params` lacks (a config made before its controller was registered) is skipped.
+void SeedControllers(ControllerParams& params, const IdentifiedPlant& identified);
 
 /// nullptr if the name is not registered.
 const ControllerEntry* FindController(std::string_view name);
