@@ -40,16 +40,15 @@ VirtualForce ComputeVirtualForce(const ArcParams& p, const ActuatorModel::Kinema
                                  double q, double qdot, const RefSample& r) {
   const double k1 = p.k1, k2 = p.k2s1, th1min = p.theta_min[0];
   const double xp = k.lever, xpp = k.lever_rate;
-  const double z1 = q - r.q, z1dot = qdot - r.qd, z2 = z1dot + k1 * z1;
-  const double qddeq = r.qdd - k1 * z1dot;
-  const double s = std::tanh(qdot / p.sign_smoothing_rad_s);
+  const VirtualForceTerms<double> terms = VirtualForceTermsOf(p, th, xp, q, qdot, r.q, r.qd, r.qdd);
+  const double s = terms.s;
   const double ds = (1.0 - s * s) / p.sign_smoothing_rad_s;
 
   VirtualForce f;
-  f.z2 = z2;
+  f.z2 = terms.z2;
   f.s = s;
-  f.FLda = (th[1] * qdot + th[2] * s - th[3] + qddeq) / (th[0] * xp);
-  f.FLds = -k2 * z2 / (th1min * xp);
+  f.FLda = terms.FLda;
+  f.FLds = terms.FLds;
   f.FLd = f.FLda + f.FLds;
   // Only x'(q), z1 and z2 depend on q; only q̇eq, q̈eq and z2 on t.
   f.dq = -(xpp / xp) * f.FLd - k1 * k2 / (th1min * xp);

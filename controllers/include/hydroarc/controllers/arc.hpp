@@ -5,6 +5,8 @@
 // and the valve inverse (26). DRC is this class with Γ = 0.
 
 #include <array>
+#include <cmath>
+#include <span>
 
 #include <Eigen/Core>
 
@@ -55,6 +57,29 @@ struct ArcParams {
 /// are not positive; empty otherwise.
 std::string CheckConsistency(const ArcParams& p);
 
+/// F_Ld of step 1, (15), and the two signals it is built from: the one definition of it, for
+/// the hot path (T = double, through ComputeVirtualForce) and for differentiation in tests
+/// (T = ceres::Jet, through VirtualForceValue), so that what the Jets check is what runs.
+/// `theta` is anything indexable by 0..3 (Theta, T[7]); `xp` is the lever x'(q), passed in
+/// because the hot path has it from the step's kinematics and a Jet needs it as a function of q.
+template <class T> struct VirtualForceTerms {
+  T z2;    ///< rad/s, ż1 + k1 z1
+  T s;     ///< s(q̇) = tanh(q̇/ε)
+  T FLda;  ///< N, the model-compensation part
+  T FLds;  ///< N, the robust part
+};
+template <class T, class ThetaLike>
+VirtualForceTerms<T> VirtualForceTermsOf(const ArcParams& p, const ThetaLike& theta, const T& xp, const T& q,
+                                         const T& qdot, const T& qd, const T& qd_dot, const T& qd_ddot) {
+  using std::tanh;
+  const T z1 = q - qd, z1dot = qdot - qd_dot;
+  const T z2 = z1dot + p.k1 * z1;
+  const T qddeq = qd_ddot - p.k1 * z1dot;
+  const T s = tanh(qdot / p.sign_smoothing_rad_s);
+  return {z2, s, (theta[1] * qdot + theta[2] * s - theta[3] + qddeq) / (theta[0] * xp),
+          -p.k2s1 * z2 / (p.theta_min[0] * xp)};
+}
+
 /// Everything F_Ld depends on, and its partial derivatives (closed form, eqs. (15), (20)).
 /// Free function so that tests can check it against automatic differentiation.
 struct VirtualForce {
@@ -70,18 +95,13 @@ struct VirtualForce {
 VirtualForce ComputeVirtualForce(const ArcParams& p, const ActuatorModel::Kinematics& k, const Theta& theta,
                                  double q, double qdot, const RefSample& ref);
 
-/// The template of F_Ld itself, for differentiation in tests (T = double or ceres::Jet).
+/// F_Ld as a function of q (through x'(q)), q̇, θ̂ and the reference, for differentiation in
+/// tests (T = double or ceres::Jet).
 template <class T>
 T VirtualForceValue(const ArcParams& p, const ActuatorModel& m, const T* theta, const T& q,
                     const T& qdot, const T& qd, const T& qd_dot, const T& qd_ddot) {
-  using std::tanh;
-  const T z1 = q - qd, z1dot = qdot - qd_dot;
-  const T z2 = z1dot + p.k1 * z1;
-  const T qddeq = qd_ddot - p.k1 * z1dot;
-  const T s = tanh(qdot / p.sign_smoothing_rad_s);
-  const T xp = m.Lever(q);
-  return (theta[1] * qdot + theta[2] * s - theta[3] + qddeq) / (theta[0] * xp) -
-         p.k2s1 * z2 / (p.theta_min[0] * xp);
+  const VirtualForceTerms<T> f = VirtualForceTermsOf(p, theta, m.Lever(q), q, qdot, qd, qd_dot, qd_ddot);
+  return f.FLda + f.FLds;
 }
 
 class ArcController final : public Controller {
