@@ -17,7 +17,7 @@ hydroarc_test(test_config hydroarc_bench CLI11::CLI11)
 hydroarc_test(test_integration hydroarc_bench)
 hydroarc_test(test_controllers hydroarc_bench Ceres::ceres)
 hydroarc_test(test_identification hydroarc_bench)
-hydroarc_test(test_registry hydroarc_bench)
+hydroarc_test(test_registry hydroarc_bench hydroarc_reports)  # reports: the gains table's type
 hydroarc_test(test_population_tuning hydroarc_bench)
 
 # The command line: bad input gives a clear message and a non-zero exit.

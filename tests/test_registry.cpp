@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "hydroarc/bench/config_io.hpp"
+#include "hydroarc/bench/reproduce.hpp"
+#include "hydroarc/reports/report.hpp"
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/tuning.hpp"
 
@@ -230,6 +232,40 @@ TEST_F(Registered, TheSeedHookGivesTheIdentificationToEachControllerThatTakesIt)
   reader.tuning.clear();
   reader.seed = seeded.seed;
   EXPECT_NE(Refusal({reader}).find("only the owner of a table can be seeded"), std::string::npos);
+}
+
+// A fifth law registered in the tree, as a built-in one would be: the report's gains table lists
+// its table's values under its label, marked "not in the paper", after the paper's four, and the
+// default study's title names it so; none of the paper's four is so marked.
+TEST_F(Registered, AFifthControllerIsInTheGainsTableAsNotInThePaper) {
+  ControllerEntry fifth = Entry("fifth", "fifth_table");
+  fifth.label = "Fifth";
+  RegisterController(fifth);
+  const StudyConfig c;
+  const reports::Table t = GainsTable(c, c, c);
+  std::size_t fifth_rows = 0, first_fifth = t.rows.size(), last_paper = 0;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const auto& row = t.rows[i];
+    ASSERT_EQ(row.size(), t.header.size());
+    if (row[0] == "Fifth (not in the paper)") {
+      ++fifth_rows;
+      first_fifth = std::min(first_fifth, i);
+      if (row[1] == "gain_V_rad") {
+        EXPECT_EQ(row[3], "50");  // its default, as the config holds it
+        EXPECT_EQ(row[4], "V/rad");
+      }
+      EXPECT_EQ(row[2], "-");  // the paper has no value for it
+    }
+    for (const char* paper : {"ARC", "DRC", "PID", "FF-PID"})
+      EXPECT_NE(row[0], std::string(paper) + " (not in the paper)");
+    if (row[0].starts_with("ARC") || row[0].starts_with("PID") || row[0].starts_with("FF-PID")) last_paper = i;
+  }
+  EXPECT_EQ(fifth_rows, 4u);  // gain_V_rad, spare, filter.wn_rad_s, filter.on
+  EXPECT_GT(first_fifth, last_paper);
+  const std::string note = NotInThePaperNote();
+  EXPECT_NE(note.find("Fifth"), std::string::npos) << note;
+  EXPECT_NE(note.find("(not in the paper) with its own defaults"), std::string::npos) << note;
+  EXPECT_EQ(note.find("ARC"), std::string::npos) << note;
 }
 
 TEST(NullFactory, IsRefusedWhenBuilt) {

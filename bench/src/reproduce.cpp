@@ -141,51 +141,6 @@ class GainRows {
   std::string who_, prefix_;
 };
 
-Table GainsTable(const StudyConfig& used, const StudyConfig& nominal, const StudyConfig& paper) {
-  const ArcParams &a = used.controllers.Get<ArcParams>("arc"), &pa = paper.controllers.Get<ArcParams>("arc");
-  const PidParams &d = used.controllers.Get<PidParams>("pid"), &pd = paper.controllers.Get<PidParams>("pid");
-  const FfPidParams &f = used.controllers.Get<FfPidParams>("ffpid"), &pf = paper.controllers.Get<FfPidParams>("ffpid");
-  const ArcParams& na = nominal.controllers.Get<ArcParams>("arc");
-  const PidParams& nd = nominal.controllers.Get<PidParams>("pid");
-  const FfPidParams& nf = nominal.controllers.Get<FfPidParams>("ffpid");
-  auto g = [](double v) { return fmt::format("{:.4g}", v); };
-  // A gain tuned over the population: the population's value, with the one-plant value beside it.
-  auto tuned = [&](double population, double one_plant) {
-    return population == one_plant ? g(population) : fmt::format("{} (one plant: {})", g(population), g(one_plant));
-  };
-  Table t;
-  t.header = {"controller", "gain", "paper", "used (default study: tuned over the population)", "unit"};
-  t.rows = {
-      {"ARC, DRC", "k1", g(pa.k1), tuned(a.k1, na.k1), "1/s"},
-      {"ARC, DRC", "k2s1", g(pa.k2s1), tuned(a.k2s1, na.k2s1), "1/s"},
-      {"ARC, DRC", "k3s1", g(pa.k3s1), tuned(a.k3s1, na.k3s1), "1/s"},
-      {"ARC, DRC", "ω1/ω2", "1.05e7", g(a.omega1 / a.omega2), "-"},
-      {"ARC", "Γ", "diag{2e-9, 2e-5, 2e-6, 4e-6, 0, 2, 2}", fmt::format("diag{{{:.3g}}}", fmt::join(a.gamma, ", ")), "-"},
-      {"ARC, DRC", "θ_min", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_min, ", ")), "-"},
-      {"ARC, DRC", "θ_max", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_max, ", ")), "-"},
-      {"ARC, DRC", "θ̂(0)", "[1.25, 68.75, 11.25, 0, 1.5e9, 0, 0]", fmt::format("[{:.4g}] (identified)", fmt::join(a.theta0, ", ")), "-"},
-      {"ARC, DRC", "ε of s(q̇) = tanh(q̇/ε)", "not stated", g(a.sign_smoothing_rad_s), "rad/s"},
-      {"PID", "Kp1", "0.013", tuned(d.kp_V_rad, nd.kp_V_rad), "V/rad"},
-      {"PID", "Ti1", g(1.2), tuned(d.ti_s, nd.ti_s), "s"},
-      {"PID", "Td1", g(0.03), tuned(d.td_s, nd.td_s), "s"},
-      {"FF-PID", "Kf", g(pf.kf_m2_rad), g(f.kf_m2_rad), "m^2/rad"},
-      {"FF-PID", "Kp2", g(pf.kp_m2_s_rad), tuned(f.kp_m2_s_rad, nf.kp_m2_s_rad), "m^2/(s rad)"},
-      {"FF-PID", "Ti2", g(pf.ti_s), tuned(f.ti_s, nf.ti_s), "s"},
-      {"FF-PID", "Td2", g(pf.td_s), tuned(f.td_s, nf.td_s), "s"},
-  };
-  t.rows.push_back({"PID (paper-gains study)", "Kp1 rescaled", "0.013", g(pd.kp_V_rad) + " (same bandwidth as the paper's FF-PID)", "V/rad"});
-  // Every other registered controller's table (built in or a plug-in's), with its own defaults.
-  StudyConfig rest = used;
-  for (const auto& e : Registry()) {
-    if (!e.make_table || IsPaperController(e.name)) continue;
-    if (ControllerTable* table = rest.controllers.Find(e.table)) {
-      GainRows rows(t, ControllerLabel(e) + " (not in the paper)");
-      table->visit(rows);
-    }
-  }
-  return t;
-}
-
 Table IdentificationTableOf(const IdentificationSummary& s) {
   Table t;
   t.header = {"", "J (kg m^2)", "D_f (N m s/rad)", "f (N m)", "residual rms (N m)", "time (s)", "D1n at q = 0 (N m)",
@@ -330,6 +285,60 @@ std::vector<std::string> Differences(const StudyConfig& c) {
 
 }  // namespace
 
+reports::Table GainsTable(const StudyConfig& used, const StudyConfig& nominal, const StudyConfig& paper) {
+  const ArcParams &a = used.controllers.Get<ArcParams>("arc"), &pa = paper.controllers.Get<ArcParams>("arc");
+  const PidParams &d = used.controllers.Get<PidParams>("pid"), &pd = paper.controllers.Get<PidParams>("pid");
+  const FfPidParams &f = used.controllers.Get<FfPidParams>("ffpid"), &pf = paper.controllers.Get<FfPidParams>("ffpid");
+  const ArcParams& na = nominal.controllers.Get<ArcParams>("arc");
+  const PidParams& nd = nominal.controllers.Get<PidParams>("pid");
+  const FfPidParams& nf = nominal.controllers.Get<FfPidParams>("ffpid");
+  auto g = [](double v) { return fmt::format("{:.4g}", v); };
+  // A gain tuned over the population: the population's value, with the one-plant value beside it.
+  auto tuned = [&](double population, double one_plant) {
+    return population == one_plant ? g(population) : fmt::format("{} (one plant: {})", g(population), g(one_plant));
+  };
+  reports::Table t;
+  t.header = {"controller", "gain", "paper", "used (default study: tuned over the population)", "unit"};
+  t.rows = {
+      {"ARC, DRC", "k1", g(pa.k1), tuned(a.k1, na.k1), "1/s"},
+      {"ARC, DRC", "k2s1", g(pa.k2s1), tuned(a.k2s1, na.k2s1), "1/s"},
+      {"ARC, DRC", "k3s1", g(pa.k3s1), tuned(a.k3s1, na.k3s1), "1/s"},
+      {"ARC, DRC", "ω1/ω2", "1.05e7", g(a.omega1 / a.omega2), "-"},
+      {"ARC", "Γ", "diag{2e-9, 2e-5, 2e-6, 4e-6, 0, 2, 2}", fmt::format("diag{{{:.3g}}}", fmt::join(a.gamma, ", ")), "-"},
+      {"ARC, DRC", "θ_min", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_min, ", ")), "-"},
+      {"ARC, DRC", "θ_max", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_max, ", ")), "-"},
+      {"ARC, DRC", "θ̂(0)", "[1.25, 68.75, 11.25, 0, 1.5e9, 0, 0]", fmt::format("[{:.4g}] (identified)", fmt::join(a.theta0, ", ")), "-"},
+      {"ARC, DRC", "ε of s(q̇) = tanh(q̇/ε)", "not stated", g(a.sign_smoothing_rad_s), "rad/s"},
+      {"PID", "Kp1", "0.013", tuned(d.kp_V_rad, nd.kp_V_rad), "V/rad"},
+      {"PID", "Ti1", g(1.2), tuned(d.ti_s, nd.ti_s), "s"},
+      {"PID", "Td1", g(0.03), tuned(d.td_s, nd.td_s), "s"},
+      {"FF-PID", "Kf", g(pf.kf_m2_rad), g(f.kf_m2_rad), "m^2/rad"},
+      {"FF-PID", "Kp2", g(pf.kp_m2_s_rad), tuned(f.kp_m2_s_rad, nf.kp_m2_s_rad), "m^2/(s rad)"},
+      {"FF-PID", "Ti2", g(pf.ti_s), tuned(f.ti_s, nf.ti_s), "s"},
+      {"FF-PID", "Td2", g(pf.td_s), tuned(f.td_s, nf.td_s), "s"},
+  };
+  t.rows.push_back({"PID (paper-gains study)", "Kp1 rescaled", "0.013", g(pd.kp_V_rad) + " (same bandwidth as the paper's FF-PID)", "V/rad"});
+  // Every other registered controller's table (built in or a plug-in's), with its own defaults.
+  StudyConfig rest = used;
+  for (const auto& e : Registry()) {
+    if (!e.make_table || IsPaperController(e.name)) continue;
+    if (ControllerTable* table = rest.controllers.Find(e.table)) {
+      GainRows rows(t, ControllerLabel(e) + " (not in the paper)");
+      table->visit(rows);
+    }
+  }
+  return t;
+}
+
+std::string NotInThePaperNote() {
+  // The paper's four were tuned by `hydroarc tune`; any other law brings its own defaults.
+  std::string own_defaults;
+  for (const auto& e : Registry())
+    if (!IsPaperController(e.name))
+      own_defaults += (own_defaults.empty() ? "" : ", ") + ControllerLabel(e);
+  return own_defaults.empty() ? "" : fmt::format("; {} (not in the paper) with its own defaults", own_defaults);
+}
+
 int Reproduce(const std::string& config_path, const std::filesystem::path& out, bool check, unsigned threads,
               std::size_t sweep_plants) {
   using Clock = std::chrono::steady_clock;
@@ -378,13 +387,7 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
     reports::StudyEntry entry;
   };
   const std::vector<std::string> bounds = {"1", "θ"};
-  // The paper's four were tuned by `hydroarc tune`; any other law brings its own defaults.
-  std::string own_defaults;
-  for (const auto& e : Registry())
-    if (!IsPaperController(e.name))
-      own_defaults += (own_defaults.empty() ? "" : ", ") + ControllerLabel(e);
-  if (!own_defaults.empty())
-    own_defaults = fmt::format("; {} (not in the paper) with its own defaults", own_defaults);
+  const std::string own_defaults = NotInThePaperNote();
   const std::vector<Planned> plan = {
       {&cfg, {fmt::format("Default study: {} profile, every family tuned over {} training plants by the same procedure "
                           "(bench/configs/population_tuned.toml){}",
