@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "hydroarc/bench/config_io.hpp"
+#include "hydroarc/bench/reproduce.hpp"
+#include "hydroarc/reports/report.hpp"
 #include "hydroarc/bench/runner.hpp"
 #include "hydroarc/bench/tuning.hpp"
 
@@ -195,6 +197,75 @@ TEST_F(Registered, AConfigMadeBeforeARegistrationIsRefusedNotCrashed) {
   // A worker that throws (here: a factory without its table) reaches the caller too.
   EXPECT_THROW(ParallelFor(8, 2, [&](std::size_t i) { if (i == 5) RunClosedLoop(before, 1, "late", false); }),
                std::logic_error);
+}
+
+// What an identification gives goes through each entry's own hook: ARC's θ̂(0) (and so DRC's,
+// which reads ARC's table), a registered model-based law's table, nothing of a law without one.
+TEST_F(Registered, TheSeedHookGivesTheIdentificationToEachControllerThatTakesIt) {
+  ControllerEntry seeded = Entry("seeded", "seeded_table");
+  seeded.tuning.clear();
+  seeded.seed = [](ControllerTable& t, const IdentifiedPlant& id) {
+    TableValue<GainParams>(t).gain_V_rad = 1.0 / id.theta[0];  // J, as a law with a model would take it
+  };
+  RegisterController(seeded);
+  StudyConfig c;
+  const StudyConfig before = c;
+  const IdentifiedPlant id{{2.0, 60.0, 10.0, 0.5, 1.4e9, 0.0, 0.0}};
+  SeedControllers(c.controllers, id);
+  EXPECT_EQ(c.controllers.Get<ArcParams>("arc").theta0, id.theta);
+  EXPECT_EQ(c.controllers.Get<GainParams>("seeded_table").gain_V_rad, 0.5);
+  EXPECT_EQ(c.controllers.Get<GainParams>("p_only").gain_V_rad, 50.0);  // no hook: untouched
+  EXPECT_EQ(c.controllers.Get<PidParams>("pid").kp_V_rad, before.controllers.Get<PidParams>("pid").kp_V_rad);
+  // DRC is ARC with Γ = 0 and ARC's table, so its seed is ARC's: the same first command.
+  const RunResult arc = RunClosedLoop(c, 1, "arc", true), drc = RunClosedLoop(c, 1, "drc", true);
+  EXPECT_EQ(arc.trace.front().u_V, drc.trace.front().u_V);
+  EXPECT_NE(arc.metrics.mu_rad, RunClosedLoop(before, 1, "arc", false).metrics.mu_rad);
+
+  // A config made before the entry lacks its table: skipped, not a crash.
+  const StudyConfig old = before;
+  RegisterController(Entry("seeded_late", "seeded_late_table"));
+  StudyConfig o = old;
+  EXPECT_NO_THROW(SeedControllers(o.controllers, id));
+
+  ControllerEntry reader = Entry("seed_reader", "seeded_table");
+  reader.make_table = nullptr;
+  reader.tuning.clear();
+  reader.seed = seeded.seed;
+  EXPECT_NE(Refusal({reader}).find("only the owner of a table can be seeded"), std::string::npos);
+}
+
+// A fifth law registered in the tree, as a built-in one would be: the report's gains table lists
+// its table's values under its label, marked "not in the paper", after the paper's four, and the
+// default study's title names it so; none of the paper's four is so marked.
+TEST_F(Registered, AFifthControllerIsInTheGainsTableAsNotInThePaper) {
+  ControllerEntry fifth = Entry("fifth", "fifth_table");
+  fifth.label = "Fifth";
+  RegisterController(fifth);
+  const StudyConfig c;
+  const reports::Table t = GainsTable(c, c, c);
+  std::size_t fifth_rows = 0, first_fifth = t.rows.size(), last_paper = 0;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const auto& row = t.rows[i];
+    ASSERT_EQ(row.size(), t.header.size());
+    if (row[0] == "Fifth (not in the paper)") {
+      ++fifth_rows;
+      first_fifth = std::min(first_fifth, i);
+      if (row[1] == "gain_V_rad") {
+        EXPECT_EQ(row[3], "50");  // its default, as the config holds it
+        EXPECT_EQ(row[4], "V/rad");
+      }
+      EXPECT_EQ(row[2], "-");  // the paper has no value for it
+    }
+    for (const char* paper : {"ARC", "DRC", "PID", "FF-PID"})
+      EXPECT_NE(row[0], std::string(paper) + " (not in the paper)");
+    if (row[0].starts_with("ARC") || row[0].starts_with("PID") || row[0].starts_with("FF-PID")) last_paper = i;
+  }
+  EXPECT_EQ(fifth_rows, 4u);  // gain_V_rad, spare, filter.wn_rad_s, filter.on
+  EXPECT_GT(first_fifth, last_paper);
+  const std::string note = NotInThePaperNote();
+  EXPECT_NE(note.find("Fifth"), std::string::npos) << note;
+  EXPECT_NE(note.find("(not in the paper) with its own defaults"), std::string::npos) << note;
+  EXPECT_EQ(note.find("ARC"), std::string::npos) << note;
 }
 
 TEST(NullFactory, IsRefusedWhenBuilt) {

@@ -8,7 +8,20 @@ namespace hydroarc {
 
 namespace {
 Theta ToTheta(const std::array<double, 7>& a) { return Eigen::Map<const Theta>(a.data()); }
-}
+
+constexpr LogChannel kThetaChannels[] = {
+    {"theta1", "1/(kg m^2)", "θ̂1 = 1/J"},
+    {"theta2", "1/s", "θ̂2 = D_f/J"},
+    {"theta3", "rad/s^2", "θ̂3 = f/J"},
+    {"theta4", "rad/s^2", "θ̂4 = D1n/J"},
+    {"theta5", "Pa", "θ̂5 = βe"},
+    {"theta6", "Pa m^3/s", "θ̂6 = βe D21n"},
+    {"theta7", "Pa m^3/s", "θ̂7 = βe D22n"},
+};
+static_assert(std::size(kThetaChannels) == Theta::RowsAtCompileTime && std::size(kThetaChannels) <= kMaxLogChannels);
+}  // namespace
+
+std::span<const LogChannel> ArcController::Channels() const { return kThetaChannels; }
 
 std::string CheckConsistency(const ArcParams& p) {
   for (int i = 0; i < 7; ++i) {
@@ -27,16 +40,15 @@ VirtualForce ComputeVirtualForce(const ArcParams& p, const ActuatorModel::Kinema
                                  double q, double qdot, const RefSample& r) {
   const double k1 = p.k1, k2 = p.k2s1, th1min = p.theta_min[0];
   const double xp = k.lever, xpp = k.lever_rate;
-  const double z1 = q - r.q, z1dot = qdot - r.qd, z2 = z1dot + k1 * z1;
-  const double qddeq = r.qdd - k1 * z1dot;
-  const double s = std::tanh(qdot / p.sign_smoothing_rad_s);
+  const VirtualForceTerms<double> terms = VirtualForceTermsOf(p, th, xp, q, qdot, r.q, r.qd, r.qdd);
+  const double s = terms.s;
   const double ds = (1.0 - s * s) / p.sign_smoothing_rad_s;
 
   VirtualForce f;
-  f.z2 = z2;
+  f.z2 = terms.z2;
   f.s = s;
-  f.FLda = (th[1] * qdot + th[2] * s - th[3] + qddeq) / (th[0] * xp);
-  f.FLds = -k2 * z2 / (th1min * xp);
+  f.FLda = terms.FLda;
+  f.FLds = terms.FLds;
   f.FLd = f.FLda + f.FLds;
   // Only x'(q), z1 and z2 depend on q; only q̇eq, q̈eq and z2 on t.
   f.dq = -(xpp / xp) * f.FLd - k1 * k2 / (th1min * xp);
@@ -100,7 +112,7 @@ double ArcController::Step(const ControlInput& in, ControlLog& log) noexcept {
   log.feedforward = QLda;
   log.feedback = QLds;
   log.qdot_est = qdot;
-  Eigen::Map<Theta>(log.theta.data()) = theta_;
+  Eigen::Map<Theta>(log.channels.data()) = theta_;
   return u;
 }
 
