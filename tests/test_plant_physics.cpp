@@ -1,5 +1,7 @@
 // Physics of the emulated joint: each test states the law it checks.
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <vector>
 
@@ -412,6 +414,35 @@ TEST(EndStop, HoldsTheCylinderNearEitherEndOfItsStroke) {
       EXPECT_NEAR(travel, end, 2e-3) << "u = " << u;
       EXPECT_LT(std::abs(s.x[kQdot]), 1e-2);
       EXPECT_GE(std::min(s.x[kP1], s.x[kP2]), 0.0);
+    }
+  }
+}
+
+// Drops from -4e7 to 4e7 Pa: both signs, zero, the transition, tiny and huge magnitudes.
+std::vector<double> Drops() {
+  std::vector<double> dp = {0.0, -0.0, 1e-300, -1e-300, 5e4, -5e4, 4e7, -4e7};
+  for (int i = -400; i <= 760; ++i) {
+    const double m = std::pow(10.0, i / 100.0);
+    dp.push_back(m);
+    dp.push_back(-m * 1.37);
+  }
+  return dp;
+}
+
+TEST(Valve, PairedRootsAndSlopeBoundsAreTheScalarOnesBitForBit) {
+  // The packed square roots and divisions round each lane as the scalar instructions do: the
+  // four-at-a-time forms must give the same doubles as the one-at-a-time ones, sign of zero
+  // included (one edge's drop in each lane).
+  const Valve valve(ValveParams{}, SpoolImperfectionParams{});
+  const std::vector<double> dp = Drops();
+  for (std::size_t i = 0; i + 3 < dp.size(); ++i) {
+    const std::array<double, 4> d = {dp[i], dp[i + 1], dp[i + 2], dp[i + 3]};
+    const std::array<double, 4> g = valve.OrificeRoots(d);
+    const std::array<double, 4> b = valve.OrificeSlopeBounds(d, 20e5);
+    for (int e = 0; e < 4; ++e) {
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(g[e]), std::bit_cast<std::uint64_t>(valve.OrificeRoot(d[e]))) << d[e];
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(b[e]), std::bit_cast<std::uint64_t>(valve.OrificeSlopeBound(d[e], 20e5)))
+          << d[e];
     }
   }
 }

@@ -1,8 +1,12 @@
 #include "hydroarc/plant/hydraulic_joint.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace hydroarc {
 
@@ -15,6 +19,18 @@ struct Volumes {
 };
 Volumes ClampedVolumes(const ActuatorModel& m, const ActuatorModel::Kinematics& k) {
   return {std::max(k.V1, 0.1 * m.Vh1 + 1e-9), std::max(k.V2, 1e-9)};
+}
+
+// {a1 / b1, a2 / b2} in one packed division: each lane rounds as divsd does (the same bits),
+// at the cost of one division of the right-hand side's chain instead of two.
+std::array<double, 2> Quotients(double a1, double b1, double a2, double b2) {
+#if defined(__SSE2__)
+  std::array<double, 2> r;
+  _mm_storeu_pd(r.data(), _mm_div_pd(_mm_set_pd(a2, a1), _mm_set_pd(b2, b1)));
+  return r;
+#else
+  return {a1 / b1, a2 / b2};
+#endif
 }
 }  // namespace
 
@@ -98,8 +114,9 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, c
     dx[kQLink] = x[kQLinkDot];
     dx[kQLinkDot] = dx[kQdot];
   }
-  dx[kP1] = BulkModulus(p1) / V1 * (Q1 - q_leak - m.A1 * travel_rate);
-  dx[kP2] = BulkModulus(p2) / V2 * (q_leak - Q2 + m.A2 * travel_rate);
+  const auto [stiffness1, stiffness2] = Quotients(BulkModulus(p1), V1, BulkModulus(p2), V2);  // β/V, Pa/m^3
+  dx[kP1] = stiffness1 * (Q1 - q_leak - m.A1 * travel_rate);
+  dx[kP2] = stiffness2 * (q_leak - Q2 + m.A2 * travel_rate);
   dx[kXv] = x[kXvDot];
   dx[kXvDot] = valve_.SpoolAcceleration(u, x[kXv], x[kXvDot]);
   dx[kZ] = fr.zdot;
@@ -134,10 +151,11 @@ HydraulicJoint::StiffnessSplit HydraulicJoint::StiffnessParts(const JointState& 
   const double ps = supply_.enabled() ? x[kPs] : ps_set_;
   const double leak = params_.cylinder.leakage_m3_s_Pa;
   const double k = valve_.edge_gain() * opening;
-  auto slope = [&](double dp) { return valve_.OrificeSlopeBound(dp, kPressureMargin_Pa); };
-  const double supply_1 = slope(ps - x[kP1]), supply_2 = slope(ps - x[kP2]);  // the P edges, shared with the supply
-  const double lambda1 = beta_over_min_V1_ * (k * (supply_1 + slope(x[kP1] - pt_)) + leak);
-  const double lambda2 = beta_over_min_V2_ * (k * (supply_2 + slope(x[kP2] - pt_)) + leak);
+  const std::array<double, 4> slope =
+      valve_.OrificeSlopeBounds({ps - x[kP1], x[kP1] - pt_, ps - x[kP2], x[kP2] - pt_}, kPressureMargin_Pa);
+  const double supply_1 = slope[0], supply_2 = slope[2];  // the P edges, shared with the supply
+  const double lambda1 = beta_over_min_V1_ * (k * (supply_1 + slope[1]) + leak);
+  const double lambda2 = beta_over_min_V2_ * (k * (supply_2 + slope[3]) + leak);
   const Friction::StiffRates f =
       friction_.StiffnessBound(x[kQdot], x[kZ], x[kAge], inv_inertia_, params_.sampling.period_s);
   StiffnessSplit r;

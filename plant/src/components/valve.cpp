@@ -31,6 +31,28 @@ double Valve::OrificeSlopeBound(double dp, double margin_Pa) const {
   return (0.5 * d * d + dp_t2_) / (s2 * std::sqrt(std::sqrt(s2)));
 }
 
+std::array<double, 4> Valve::OrificeSlopeBounds(const std::array<double, 4>& dp, double margin_Pa) const {
+#if defined(__SSE2__)
+  const __m128d t2 = _mm_set1_pd(dp_t2_), margin = _mm_set1_pd(margin_Pa), half = _mm_set1_pd(0.5);
+  const __m128d sign = _mm_set1_pd(-0.0);
+  auto pair = [&](const double* p) {
+    // std::max(|dp| − margin, 0) is (a < 0 ? 0 : a), which is maxpd(0, a), NaN included;
+    // |·| clears the sign bit, as std::abs does.
+    const __m128d d = _mm_max_pd(_mm_setzero_pd(), _mm_sub_pd(_mm_andnot_pd(sign, _mm_loadu_pd(p)), margin));
+    const __m128d dd = _mm_mul_pd(d, d), s2 = _mm_add_pd(dd, t2);
+    const __m128d num = _mm_add_pd(_mm_mul_pd(_mm_mul_pd(half, d), d), t2);
+    return _mm_div_pd(num, _mm_mul_pd(s2, _mm_sqrt_pd(_mm_sqrt_pd(s2))));
+  };
+  std::array<double, 4> r;
+  _mm_storeu_pd(&r[0], pair(&dp[0]));
+  _mm_storeu_pd(&r[2], pair(&dp[2]));
+  return r;
+#else
+  return {OrificeSlopeBound(dp[0], margin_Pa), OrificeSlopeBound(dp[1], margin_Pa), OrificeSlopeBound(dp[2], margin_Pa),
+          OrificeSlopeBound(dp[3], margin_Pa)};
+#endif
+}
+
 double Valve::OpeningBound(double xv, double u_V) const {
   return max_edge_gain_ * std::min(std::max(std::abs(xv), std::abs(u_V) * inv_command_limit_ + std::abs(null_offset_)), 1.0) +
          v_.null_leak_opening;

@@ -15,7 +15,11 @@
 // own; the orifices' conductance k · opening · g'(Δp) enters the chambers' and the supply's.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "hydroarc/common/param.hpp"
 
@@ -93,10 +97,11 @@ class Valve {
     xv = std::clamp(xv, -1.0, 1.0);  // the spool's stops
     const double on = std::max(xv - overlap_, 0.0) * inv_open_, off = std::max(-xv - overlap_, 0.0) * inv_open_;
     const double leak = v_.null_leak_opening;
-    return {edge_gain_ * (v_.gain_PA * on + leak) * OrificeRoot(ps - p1),
-            edge_gain_ * (v_.gain_AT * off + leak) * OrificeRoot(p1 - pt),
-            edge_gain_ * (v_.gain_PB * off + leak) * OrificeRoot(ps - p2),
-            edge_gain_ * (v_.gain_BT * on + leak) * OrificeRoot(p2 - pt)};
+    const std::array<double, 4> g = OrificeRoots({ps - p1, p1 - pt, ps - p2, p2 - pt});
+    return {edge_gain_ * (v_.gain_PA * on + leak) * g[0],
+            edge_gain_ * (v_.gain_AT * off + leak) * g[1],
+            edge_gain_ * (v_.gain_PB * off + leak) * g[2],
+            edge_gain_ * (v_.gain_BT * on + leak) * g[3]};
   }
 
   /// ẍv, 1/s², with the command u (V, after the D/A and the hysteresis) at the drive.
@@ -113,8 +118,28 @@ class Valve {
 
   /// The orifice law of one edge without its gain: g(dp) = dp / (dp^2 + dp_t^2)^(1/4).
   double OrificeRoot(double dp) const { return dp / std::sqrt(std::sqrt(dp * dp + dp_t2_)); }
+  /// OrificeRoot of four drops, two at a time. The four edges' eight square roots and four
+  /// divisions in a chain each were the right-hand side's longest latency; SSE2's packed
+  /// square root and division round every lane as the scalar instructions do (IEEE 754:
+  /// correctly rounded), so these are OrificeRoot's bits (test Valve.PairedRootsAreOrificeRoot).
+  std::array<double, 4> OrificeRoots(const std::array<double, 4>& dp) const {
+#if defined(__SSE2__)
+    const __m128d t2 = _mm_set1_pd(dp_t2_);
+    const __m128d lo = _mm_loadu_pd(&dp[0]), hi = _mm_loadu_pd(&dp[2]);
+    const __m128d g_lo = _mm_div_pd(lo, _mm_sqrt_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(lo, lo), t2))));
+    const __m128d g_hi = _mm_div_pd(hi, _mm_sqrt_pd(_mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(hi, hi), t2))));
+    std::array<double, 4> g;
+    _mm_storeu_pd(&g[0], g_lo);
+    _mm_storeu_pd(&g[2], g_hi);
+    return g;
+#else
+    return {OrificeRoot(dp[0]), OrificeRoot(dp[1]), OrificeRoot(dp[2]), OrificeRoot(dp[3])};
+#endif
+  }
   /// An upper bound of g'(Δ) for every |Δ| ≥ |dp| − margin (g' falls with |Δ|), 1/√Pa.
   double OrificeSlopeBound(double dp, double margin_Pa) const;
+  /// The same for four drops, two at a time (the same bits: see OrificeRoots).
+  std::array<double, 4> OrificeSlopeBounds(const std::array<double, 4>& dp, double margin_Pa) const;
   /// The largest metering opening (edge gain included) within a period: the spool at |xv| or
   /// driven to |u|.
   double OpeningBound(double xv, double u_V) const;
