@@ -447,5 +447,79 @@ TEST(Valve, PairedRootsAndSlopeBoundsAreTheScalarOnesBitForBit) {
   }
 }
 
+TEST(ExpNegative, IsWithinTwoUlpOfTheExponential) {
+  // e^(-y) over the range the plant asks (the knee to 38 knees, Gauss weights to 36) and the
+  // function's own, 0 to 44, against the exponential in long double (64-bit significand).
+  double worst = 0;
+  for (int i = 0; i <= 2000000; ++i) {
+    const double y = 44.0 * i / 2000000.0;
+    const long double exact = std::exp(-static_cast<long double>(y));
+    worst = std::max(worst, static_cast<double>(std::abs((ExpNegative(y) - exact) / exact)));
+  }
+  EXPECT_LE(worst, 2 * 0x1p-52) << worst / 0x1p-52 << " ulp";
+  EXPECT_EQ(ExpNegative(0.0), 1.0);
+  EXPECT_EQ(ExpNegative(50.0), std::exp(-50.0));  // beyond its range: libm's
+  EXPECT_TRUE(std::isnan(ExpNegative(std::nan(""))));
+}
+
+TEST(ExpNegative, TheKneeLawIsWithin1e13OfExpm1) {
+  // 1 - e^(-y) from y = p_g/p_k at its smallest (1 Pa over a 5 MPa knee: 2e-7) to 38 knees,
+  // relative to -expm1(-y) in long double; libm's 1 - exp(-y) is shown beside it (its
+  // cancellation, 1.1e-16/y, is what the series below ln2/128 removes).
+  double worst = 0, worst_libm = 0;
+  auto check = [&](double y) {
+    const long double exact = -std::expm1(-static_cast<long double>(y));
+    worst = std::max(worst, static_cast<double>(std::abs((OneMinusExpNegative(y) - exact) / exact)));
+    worst_libm = std::max(worst_libm, static_cast<double>(std::abs(((1.0 - std::exp(-y)) - exact) / exact)));
+  };
+  for (int i = 0; i <= 200000; ++i) check(2e-7 * std::pow(38.0 / 2e-7, i / 200000.0));
+  for (int i = 1; i <= 1000000; ++i) check(38.0 * i / 1000000.0);
+  EXPECT_LE(worst, 1e-13);
+  EXPECT_GT(worst_libm, 1e-11);  // the formula it replaces, at the smallest ratios
+  // Oil's law at the knees the parameters admit (1 kPa to 5 MPa), from p_g to 38 knees.
+  for (double knee : {1e3, 2e5, 5e6}) {
+    FluidParams f;
+    f.cavitation_knee_Pa = knee;
+    f.gas_law_pressure_Pa = std::min(1e5, knee);
+    const Oil oil(f);
+    for (int i = 0; i <= 20000; ++i) {
+      const double p = f.gas_law_pressure_Pa * std::pow(38.0 * knee / f.gas_law_pressure_Pa, i / 20000.0);
+      const long double exact = f.bulk_modulus_Pa * -std::expm1(-static_cast<long double>(p) / knee);
+      ASSERT_LE(std::abs((oil.BulkModulus(p) - exact) / exact), 1e-13) << p << " Pa, knee " << knee;
+    }
+  }
+}
+
+TEST(Gravity, FromTheJointsAngleItIsTheSineToAFewUlpOfItsAmplitude) {
+  // The right-hand side turns the cylinder's angle (from the step's start, AngleNear, as RK4's
+  // stages have it) by the links' twist and by the tilt's direction instead of taking
+  // sin(q_link - ψ): the torque may differ from the sine's by rounding, bounded here against
+  // the amplitude g sin(tilt) S, for every direction, angle and twist (twists past 0.01 rad
+  // take AngleNear's sincos).
+  PlantParams p = Quiet();
+  p.links.axis_tilt_rad = 0.05;
+  double worst = 0;
+  for (double psi : {-7.0, -2.1, 0.0, 0.4, 3.3, 7.0}) {
+    p.links.axis_tilt_direction_rad = psi;
+    const HydraulicJoint j(p, Posture::B);
+    const double amplitude = 9.81 * std::sin(0.05) * std::abs(j.load().first_moment_kgm);
+    for (int i = 0; i <= 4000; ++i) {
+      const double q = -3.2 + 6.4 * i / 4000.0;
+      for (double stage : {0.0, 3e-3, -8e-3}) {
+        const ActuatorModel::Angle joint = j.geometry().AngleNear(q, j.geometry().AngleAt(q + stage));
+        for (double twist : {0.0, 1e-6, -4e-4, 9e-3, -0.03}) {
+          const double fast = j.GravityTorque(q + twist, joint), exact = j.GravityTorque(q + twist);
+          worst = std::max(worst, std::abs(fast - exact) / amplitude);
+        }
+      }
+    }
+  }
+  // Each side rounds an angle of its own: the sine's argument q_link − ψ, the turn's φ0 + ψ,
+  // each by up to half an ulp of 8.6 rad (4 ulp of 1) at |ψ| = 7; the rotations add ~1 ulp.
+  // Measured: 5.3 ulp.
+  EXPECT_LE(worst, 8 * 0x1p-52) << worst / 0x1p-52 << " ulp of the amplitude";
+  EXPECT_GT(worst, 0.0);  // not the sine's bits: a trade, measured here
+}
+
 }  // namespace
 }  // namespace hydroarc

@@ -561,14 +561,15 @@ TEST(Supply, TheGasLawsTableIsPowToRounding) {
 }
 
 TEST(Oil, SkippingTheSaturatedExponentialChangesNoBit) {
-  // Past 38 knees BulkModulus returns β0 without the exp: the same double as the formula,
-  // at every pressure around that threshold (a lower threshold would differ here).
+  // Past 38 knees BulkModulus returns β0 without the exp: the same double as the knee law
+  // (as Oil computes it, OneMinusExpNegative), at every pressure around that threshold (a
+  // lower threshold would differ here).
   PlantParams p;
   const Oil oil(p.fluid);
   const double knee = p.fluid.cavitation_knee_Pa;
   for (int i = 0; i <= 20000; ++i) {
     const double pressure = knee * (30.0 + 12.0 * i / 20000.0);  // 30 to 42 knees
-    const double formula = p.fluid.bulk_modulus_Pa * (1.0 - std::exp(-pressure * (1.0 / knee)));
+    const double formula = p.fluid.bulk_modulus_Pa * OneMinusExpNegative(pressure * (1.0 / knee));
     ASSERT_EQ(oil.BulkModulus(pressure), formula) << pressure / knee << " knees";
   }
 }

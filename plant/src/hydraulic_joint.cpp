@@ -55,6 +55,9 @@ HydraulicJoint::HydraulicJoint(const PlantParams& params, Posture posture)
   beta_over_min_V2_ = params.fluid.bulk_modulus_Pa / (model_.Vh2 - model_.A2 * model_.stroke);
   // Once, not per right-hand side; the same product in the same order, so the same bits.
   gravity_moment_Nm_ = -kGravity * std::sin(params.links.axis_tilt_rad) * load_.first_moment_kgm;
+  const double downhill = model_.phi0 + params.links.axis_tilt_direction_rad;
+  downhill_cos_ = std::cos(downhill);
+  downhill_sin_ = std::sin(downhill);
 }
 
 double HydraulicJoint::ExternalTorque(double t) const {
@@ -70,6 +73,18 @@ double HydraulicJoint::GravityTorque(double q_link) const {
   // A tilted axis: gravity pulls the links' centre of mass (at azimuth q) downhill.
   const LinkParams& lp = params_.links;
   return lp.axis_tilt_rad == 0.0 ? 0.0 : gravity_moment_Nm_ * std::sin(q_link - lp.axis_tilt_direction_rad);
+}
+
+double HydraulicJoint::GravityTorque(double q_link, const ActuatorModel::Angle& joint) const {
+  if (params_.links.axis_tilt_rad == 0.0) return 0.0;
+  // The right-hand side has (cos, sin)(φ0 + q) of the joint; the links are twisted from it
+  // by T/k, within AngleNear's 0.01 rad at the torques of a run (beyond, it takes a sincos),
+  // so (cos, sin)(φ0 + q_link) follows without a sine, and the tilt's direction ψ turns it
+  // back: sin(q_link − ψ) = sin(φ0 + q_link) cos(φ0 + ψ) − cos(φ0 + q_link) sin(φ0 + ψ).
+  // Not the bits of the sine of q_link − ψ: within 8 ulp of 1 (absolute, so of the torque's
+  // amplitude m g r sin(tilt)), test Gravity.FromTheJointsAngleItIsTheSineToAFewUlpOfItsAmplitude.
+  const ActuatorModel::Angle a = model_.AngleNear(q_link, joint);
+  return gravity_moment_Nm_ * (a.s * downhill_cos_ - a.c * downhill_sin_);
 }
 
 JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, JointOutputs* out) const {
@@ -99,7 +114,7 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, c
   // Friction, hoses, gravity and the external load.
   const Friction::Result fr = friction_.Evaluate(qd, x[kZ], x[kAge]);
   const double T_hose = HoseTorque(q);
-  const double T_ext = ExternalTorque(t) + GravityTorque(flexible_ ? x[kQLink] : q);
+  const double T_ext = ExternalTorque(t) + GravityTorque(flexible_ ? x[kQLink] : q, angle);
 
   JointState dx;
   dx[kQ] = qd;

@@ -95,6 +95,9 @@ class HydraulicJoint {
   double HoseTorque(double q) const { return hoses_on_ ? hose_k_ * (q - params_.hoses.neutral_angle_rad) : 0.0; }
   /// Gravity's torque on the links (tilted axis) at the links' angle, N m.
   double GravityTorque(double q_link) const;
+  /// The same from the cylinder's angle at the joint's angle q (what the right-hand side
+  /// has): no sine per evaluation, within 8 ulp of the amplitude of GravityTorque(q_link).
+  double GravityTorque(double q_link, const ActuatorModel::Angle& joint) const;
 
   /// The stiffness holding the joint at rest at q (N m/rad): the oil column,
   /// β0 (A1²/V1 + A2²/V2) x'², plus the seals' pre-sliding σ0 (LuGre).
@@ -118,6 +121,7 @@ class HydraulicJoint {
   double inv_link_inertia_ = 0;               ///< 1/J2
   double beta_over_min_V1_ = 0, beta_over_min_V2_ = 0;  ///< β0 / V_min, Pa/m^3
   double gravity_moment_Nm_ = 0;  ///< −g sin(tilt) m r: the tilted axis's torque per sin(q − direction)
+  double downhill_cos_ = 1, downhill_sin_ = 0;  ///< cos, sin of φ0 + the tilt's direction: the cylinder's angle turned to it
 };
 
 }  // namespace hydroarc

@@ -13,6 +13,7 @@
 #include <numbers>
 
 #include "hydroarc/common/param.hpp"
+#include "hydroarc/plant/components/exp_negative.hpp"
 
 namespace hydroarc {
 
@@ -128,7 +129,9 @@ class Oil {
   double WatchedBelow() const { return watched_below_; }
 
  private:
-  double KneeLaw(double p) const { return beta0_ * (1.0 - std::exp(-p * inv_knee_)); }
+  // 1 − e^(−p/p_k) inline (exp_negative.hpp): within 1e-13 of the exact law, where libm's
+  // 1 − exp(−p/p_k) erred by 1.1e-16 p_k/p relative near p_g; no call in the chambers' rates.
+  double KneeLaw(double p) const { return beta0_ * OneMinusExpNegative(p * inv_knee_); }
   double beta0_, inv_knee_, p_gas_, beta_gas_, empty_chamber_, watched_below_;
 };
 

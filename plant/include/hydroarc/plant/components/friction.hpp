@@ -20,6 +20,7 @@
 #include <string>
 
 #include "hydroarc/common/param.hpp"
+#include "hydroarc/plant/components/exp_negative.hpp"
 
 namespace hydroarc {
 
@@ -115,8 +116,10 @@ class Friction {
   /// Contact age at the start of a run, s.
   double initial_age() const { return memory_ ? m_.initial_rest_s : 0.0; }
 
-  /// exp(-x^2), 0 beyond |x| = 6 (below 2e-16: the same to the last bit).
-  static double Gauss(double x) { return std::abs(x) > 6.0 ? 0.0 : std::exp(-x * x); }
+  /// exp(-x^2), 0 beyond |x| = 6 (below 2e-16: the same to the last bit). Inline
+  /// (exp_negative.hpp, within 2 ulp of libm's): the σ1 and Stribeck weights of every
+  /// evaluation at low speed, without a call.
+  static double Gauss(double x) { return std::abs(x) > 6.0 ? 0.0 : ExpNegative(x * x); }
 
  private:
   double StictionShare(double age) const { return memory_ ? age / (age + m_.ageing_time_s) : 1.0; }
