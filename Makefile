@@ -41,7 +41,8 @@ bench: build
 
 # The shipped population-tuned gains: every family by one procedure (the same training plants,
 # objective, optimiser and budget), assembled into bench/configs/population_tuned.toml.
-# Deterministic: a rerun writes the same bytes. About 20 min per family on 2 cores (40 min of CPU).
+# Deterministic: a rerun writes the same bytes. ARC took 11 min on 2 cores alone (a failing
+# candidate's runs stop at the bound); the three families well under an hour.
 TUNE_PLANTS ?= 96
 TUNE_SEED   ?= 101
 TUNE_BUDGET ?= 112
