@@ -29,6 +29,7 @@ TEST(ActuatorModel, KinematicsAtAgreesWithTheTemplatedFunctions) {
     EXPECT_NEAR(k.travel, m.Travel(q), 1e-15);
     EXPECT_NEAR(k.V1, m.V1(q), 1e-18);
     EXPECT_NEAR(k.V2, m.V2(q), 1e-18);
+    EXPECT_NEAR(m.StiffnessFactor(k), m.StiffnessFactor(q), 1e-12 * m.StiffnessFactor(q));  // m
   }
 }
 

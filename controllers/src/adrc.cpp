@@ -36,7 +36,7 @@ double AdrcController::Step(const ControlInput& in, ControlLog& log) noexcept {
   const double q = in.y.q_rad;
   eso_.Correct(q);
   const ActuatorModel::Kinematics kin = m_.KinematicsAt(q);
-  const double Kf = (m_.A1 * m_.A1 / kin.V1 + m_.A2 * m_.A2 / kin.V2) * kin.lever;  // m^2/rad
+  const double Kf = m_.StiffnessFactor(kin) * kin.lever;  // m^2/rad
   const double b0 = p_.b0_scale;
   const double v0 = in.ref.qd + p_.controller_bandwidth_rad_s * (in.ref.q - eso_.y());  // rad/s
   const double v = (v0 - eso_.f()) / b0;

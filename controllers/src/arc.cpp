@@ -92,7 +92,7 @@ double ArcController::Step(const ControlInput& in, ControlLog& log) noexcept {
 
   // Step 2: flow command (21) with the backstepping cross-term Υ_Q.
   const double B = m_.A1 / kin.V1, C = m_.A2 / kin.V2;
-  const double A = (m_.A1 * m_.A1 / kin.V1 + m_.A2 * m_.A2 / kin.V2) * xp * qdot;
+  const double A = m_.StiffnessFactor(kin) * xp * qdot;
   const double w12 = p_.omega1 / p_.omega2;
   const double upsilon = th[0] / th[4] * w12 * xp * z2;
   const double QLda = A - th[5] / th[4] * B - th[6] / th[4] * C + FLd_dot_c / th[4] - upsilon;

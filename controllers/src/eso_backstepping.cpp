@@ -67,7 +67,7 @@ double EsoBacksteppingController::Step(const ControlInput& in, ControlLog& log) 
   // Step 2: flow command. A − Kf z2 = Kf α1 (Kf = x'(A1²/V1 + A2²/V2)): the cross-term of
   // V = ½ J z2² + ½ z3² / (βe (A1²/V1 + A2²/V2)), the joint's kinetic and the oil's energy;
   // −δ̂/βe cancels the matched disturbance.
-  const double Kf = (m_.A1 * m_.A1 / kin.V1 + m_.A2 * m_.A2 / kin.V2) * xp;
+  const double Kf = m_.StiffnessFactor(kin) * xp;
   const double A = Kf * x2;
   const double QLda = Kf * alpha1 + (FLd_dot - delta) / beta_e;
   const double QLds = -p_.k3 * z3 / beta_e;

@@ -122,6 +122,8 @@ struct ActuatorModel {
     double V1, V2;     ///< m^3
   };
   Kinematics KinematicsAt(double q) const { return KinematicsAt(AngleAt(q)); }
+  /// StiffnessFactor(q) from the chambers' volumes at q, in the same operations (same bits).
+  double StiffnessFactor(const Kinematics& k) const { return A1 * A1 / k.V1 + A2 * A2 / k.V2; }
 
   /// The triangle's angle φ0 + q as cos and sin: what the geometry needs of q.
   struct Angle {
