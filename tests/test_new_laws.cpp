@@ -23,6 +23,7 @@
 #include "hydroarc/controllers/adrc.hpp"
 #include "hydroarc/controllers/eso_backstepping.hpp"
 #include "hydroarc/controllers/pressure_feedback.hpp"
+#include "hydroarc/trajectories/trajectory.hpp"
 
 namespace hydroarc {
 namespace {
@@ -115,6 +116,36 @@ double MeanOf(const HoldRun& r, double from, double to, int channel) {
   for (std::size_t k = 0; k < r.t.size(); ++k)
     if (r.t[k] >= from && r.t[k] < to) sum += r.logs[k].channels[channel], ++n;
   return sum / n;
+}
+
+TEST(EsoBackstepping, VirtualForceDerivativeIsTheCentralDifferenceAlongTheModel) {
+  // Along a motion on which the model holds (q̇ = x̂2, q̈ = (x'/J) F_L − (D_f/J) x̂2 + d̂, d̂
+  // constant), F_Ld's computable derivative is its total time derivative: checked against a
+  // central difference of F_Ld(t). A wrong sign of the lever term or a missing k-term fails.
+  const EsoBacksteppingParams p;
+  const ActuatorModel m = ActuatorModel::FromParams(PlantParams{});
+  const auto ref = MakeP2P({});
+  const double d = 3.0;  // rad/s^2
+  // The joint a little off the reference, with its own wobble: q(t) = q_d(t) + 2e-3 sin(7t) rad.
+  struct Motion {
+    double q, qdot, qddot;
+  };
+  auto motion = [&](double t) {
+    const RefSample r = ref->Evaluate(t);
+    return Motion{r.q + 2e-3 * std::sin(7 * t), r.qd + 14e-3 * std::cos(7 * t), r.qdd - 98e-3 * std::sin(7 * t)};
+  };
+  auto force_at = [&](double t) {
+    const Motion x = motion(t);
+    const ActuatorModel::Kinematics kin = m.KinematicsAt(x.q);
+    const double FL = (x.qddot + p.viscous_1_s * x.qdot - d) * p.inertia_kg_m2 / kin.lever;  // N
+    return ComputeEsoVirtualForce(p, kin, x.q, x.qdot, d, FL, ref->Evaluate(t));
+  };
+  const double h = 1e-5;  // s
+  for (double t : {0.7, 1.5, 2.2, 3.1}) {
+    const double numeric = (force_at(t + h).FLd - force_at(t - h).FLd) / (2 * h);
+    const double analytic = force_at(t).FLd_dot;
+    EXPECT_NEAR(analytic, numeric, 1e-5 * std::abs(analytic) + 1.0) << "t = " << t << " s";
+  }
 }
 
 TEST(EsoBackstepping, DisturbanceEstimateConvergesToAConstantLoadTorque) {

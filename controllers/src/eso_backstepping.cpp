@@ -24,6 +24,25 @@ std::string CheckConsistency(const EsoBacksteppingParams& p, double period_s) {
   return {};
 }
 
+EsoVirtualForce ComputeEsoVirtualForce(const EsoBacksteppingParams& p, const ActuatorModel::Kinematics& kin,
+                                       double q, double x2, double d, double FL, const RefSample& r) {
+  const double xp = kin.lever, c = p.viscous_1_s;
+  const double b = xp / p.inertia_kg_m2;  // rad/s^2 per N
+  EsoVirtualForce f;
+  const double z1 = q - r.q;
+  f.alpha1 = r.qd - p.k1 * z1;
+  f.z2 = x2 - f.alpha1;
+  const double N = r.qdd - p.k1 * (x2 - r.qd) + c * x2 - d - p.k2 * f.z2;  // rad/s^2, the wanted b F_L
+  f.FLd = N / b;
+  // Its computable derivative: q̈ by the model with the estimated disturbance, ḋ = 0 (what the
+  // observer's innovation adds is left to k3, as ARC leaves Ḟ_Ldu to its robust term); 1/b
+  // moves with the lever, d(1/x')/dt = −(x''/x'^2) q̇.
+  const double a_hat = b * FL - c * x2 + d;
+  const double Ndot = r.qddd - p.k1 * (a_hat - r.qdd) + c * a_hat - p.k2 * (a_hat - r.qdd + p.k1 * (x2 - r.qd));
+  f.FLd_dot = Ndot / b - f.FLd * (kin.lever_rate / xp) * x2;
+  return f;
+}
+
 EsoBacksteppingController::EsoBacksteppingController(const EsoBacksteppingParams& p, const ActuatorModel& model,
                                                      double command_limit_V, double period_s)
     : p_(p),
@@ -52,16 +71,8 @@ double EsoBacksteppingController::Step(const ControlInput& in, ControlLog& log) 
   const RefSample& r = in.ref;
 
   // Step 1: virtual velocity α1 and virtual force F_Ld, from the observer's states.
-  const double z1 = q - r.q;
-  const double alpha1 = r.qd - p_.k1 * z1;
-  const double z2 = x2 - alpha1;
-  const double N = r.qdd - p_.k1 * (x2 - r.qd) + c * x2 - d - p_.k2 * z2;  // rad/s^2, the wanted b F_L
-  const double FLd = N / b;
-  // Its computable derivative: q̈ by the model with the estimated disturbance, ḋ = 0 (what the
-  // observer's innovation adds is left to k3, as ARC leaves Ḟ_Ldu to its robust term).
-  const double a_hat = b * FL - c * x2 + d;
-  const double Ndot = r.qddd - p_.k1 * (a_hat - r.qdd) + c * a_hat - p_.k2 * (a_hat - r.qdd + p_.k1 * (x2 - r.qd));
-  const double FLd_dot = Ndot / b - FLd * (kin.lever_rate / xp) * x2;
+  const EsoVirtualForce f = ComputeEsoVirtualForce(p_, kin, q, x2, d, FL, r);
+  const double alpha1 = f.alpha1, FLd = f.FLd, FLd_dot = f.FLd_dot;
   const double z3 = FL - FLd;
 
   // Step 2: flow command. A − Kf z2 = Kf α1 (Kf = x'(A1²/V1 + A2²/V2)): the cross-term of

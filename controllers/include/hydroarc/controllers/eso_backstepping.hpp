@@ -44,6 +44,18 @@ struct EsoBacksteppingParams {
   }
 };
 
+/// Step 1 of the law: the virtual velocity α1 = q̇_d − k1 z1, z2 = x̂2 − α1, the virtual force
+/// F_Ld (N) that would make the mechanics follow, and its computable time derivative (N/s),
+/// along q̇ = x̂2, q̈ = (x'/J) F_L − (D_f/J) x̂2 + d̂ and ḋ = 0. Public for the derivative's test.
+struct EsoVirtualForce {
+  double alpha1 = 0;   ///< rad/s
+  double z2 = 0;       ///< rad/s
+  double FLd = 0;      ///< N
+  double FLd_dot = 0;  ///< N/s
+};
+EsoVirtualForce ComputeEsoVirtualForce(const EsoBacksteppingParams& p, const ActuatorModel::Kinematics& kin,
+                                       double q, double x2, double d, double FL, const RefSample& r);
+
 /// "key: reason" when the observer's bandwidth is not below the Nyquist rate π/T.
 std::string CheckConsistency(const EsoBacksteppingParams& p, double period_s);
 
