@@ -15,21 +15,11 @@
 #include "hydroarc/bench/study_config.hpp"
 #include "hydroarc/bench/sweep.hpp"
 #include "hydroarc/bench/sweep_ranges.hpp"
+#include "config_error_of.hpp"
 #include "../bench/src/cli/options.hpp"  // the programs' option checks (private to them)
 
 namespace hydroarc {
 namespace {
-
-std::string ErrorOf(const std::string& toml_text) {
-  try {
-    StudyConfig c;
-    ApplyToml(toml::parse(toml_text), "my.toml", c);
-    CheckStudyConfig(c, "my.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return {};
-}
 
 TEST(Config, DefaultsAreValid) { EXPECT_NO_THROW(LoadStudyConfig("")); }
 

@@ -16,6 +16,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "test_util.hpp"
+#include "config_error_of.hpp"
 
 #include "hydroarc/bench/config_io.hpp"
 #include "hydroarc/bench/runner.hpp"
@@ -207,17 +208,6 @@ TEST(PressureFeedback, DampsTheHydraulicModeThatTheSamePiLeavesRinging) {
   std::printf("load-force overshoot: %.3f without, %.3f with pressure feedback\n", o_without, o_with);
   EXPECT_GT(o_without, 0.2);
   EXPECT_LT(o_with, 0.6 * o_without);
-}
-
-std::string ErrorOf(const std::string& toml_text) {
-  try {
-    StudyConfig c;
-    ApplyToml(toml::parse(toml_text), "my.toml", c);
-    CheckStudyConfig(c, "my.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return {};
 }
 
 TEST(NewLaws, ConfigsThatCannotWorkAreRefusedWithKeyAndReason) {
