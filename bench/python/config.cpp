@@ -15,50 +15,20 @@ namespace hydroarc::python {
 
 namespace {
 
-// A config's field by its dotted key, of any kind (FieldFinder returns only a real number's).
+// A config's field by its dotted key: a pointer to it if it is a real number, an integer or a
+// switch, and what it is ("" for no such key).
 struct Field {
   double* real = nullptr;
   int* integer = nullptr;
   bool* flag = nullptr;
-  std::string kind;  // "" for no such key
-};
-class AnyFieldFinder {
- public:
-  explicit AnyFieldFinder(std::string key, std::string prefix = {}) : key_(std::move(key)), prefix_(std::move(prefix)) {}
-  template <class T> void section(std::string_view key, T& sub) {
-    const std::string path = prefix_ + std::string(key) + ".";
-    if (key_.compare(0, path.size(), path) != 0) return;
-    AnyFieldFinder inner(key_, path);
-    sub.visit(inner);
-    if (!inner.field.kind.empty()) field = inner.field;
-  }
-  void operator()(std::string_view key, double& v, const ParamMeta&) {
-    if (Is(key)) field = {&v, nullptr, nullptr, "a real number"};
-  }
-  void operator()(std::string_view key, int& v, const ParamMeta&) {
-    if (Is(key)) field = {nullptr, &v, nullptr, "an integer"};
-  }
-  void operator()(std::string_view key, bool& v, const ParamMeta&) {
-    if (Is(key)) field = {nullptr, nullptr, &v, "a switch (true/false)"};
-  }
-  void operator()(std::string_view key, std::string&, const ParamMeta&) {
-    if (Is(key)) field = {nullptr, nullptr, nullptr, "a string"};
-  }
-  void operator()(std::string_view key, std::span<double>, const ParamMeta&) {
-    if (Is(key)) field = {nullptr, nullptr, nullptr, "an array"};
-  }
-  Field field;
-
- private:
-  bool Is(std::string_view key) const { return key_ == prefix_ + std::string(key); }
-  std::string key_, prefix_;
+  std::string kind;
 };
 
 // A real number, an integer or a switch of the config, or KeyError naming the key.
 Field FindField(StudyConfig& c, const std::string& key) {
-  AnyFieldFinder finder(key);
+  FieldFinder finder(key);
   c.visit(finder);
-  const Field& f = finder.field;
+  const Field f{finder.number(), finder.integer(), finder.flag(), finder.kind()};
   if (f.kind.empty()) {
     std::string hint;
     if (key.rfind("controllers.", 0) == 0) {

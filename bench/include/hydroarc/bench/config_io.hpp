@@ -85,8 +85,9 @@ class RangeChecker {
   std::string key_, reason_;
 };
 
-/// Finds a field by its dotted key ("plant.valve.natural_frequency_Hz"): `number()` points at
-/// it if it is a real number; otherwise `kind()` says what it is ("" if no such key).
+/// Finds a field by its dotted key ("plant.valve.natural_frequency_Hz"): `number()`,
+/// `integer()` or `flag()` points at it if it is a real number, an integer or a switch;
+/// `kind()` says what it is ("" if no such key).
 class FieldFinder {
  public:
   explicit FieldFinder(std::string key, std::string prefix = {}) : key_(std::move(key)), prefix_(std::move(prefix)) {}
@@ -95,18 +96,25 @@ class FieldFinder {
     if (key_.compare(0, path.size(), path) != 0) return;
     FieldFinder inner(key_, path);
     sub.visit(inner);
-    if (!inner.kind_.empty()) number_ = inner.number_, meta_ = inner.meta_, kind_ = inner.kind_;
+    if (!inner.kind_.empty())
+      number_ = inner.number_, integer_ = inner.integer_, flag_ = inner.flag_, meta_ = inner.meta_, kind_ = inner.kind_;
   }
   void operator()(std::string_view key, double& v, const ParamMeta& m) {
     if (Is(key)) number_ = &v, meta_ = m, kind_ = "a real number";
   }
-  void operator()(std::string_view key, int&, const ParamMeta&) { if (Is(key)) kind_ = "an integer"; }
-  void operator()(std::string_view key, bool&, const ParamMeta&) { if (Is(key)) kind_ = "a switch (true/false)"; }
+  void operator()(std::string_view key, int& v, const ParamMeta& m) {
+    if (Is(key)) integer_ = &v, meta_ = m, kind_ = "an integer";
+  }
+  void operator()(std::string_view key, bool& v, const ParamMeta& m) {
+    if (Is(key)) flag_ = &v, meta_ = m, kind_ = "a switch (true/false)";
+  }
   void operator()(std::string_view key, std::string&, const ParamMeta&) { if (Is(key)) kind_ = "a string"; }
   void operator()(std::string_view key, std::span<double>, const ParamMeta&) {
     if (Is(key)) kind_ = "an array";
   }
   double* number() const { return number_; }
+  int* integer() const { return integer_; }
+  bool* flag() const { return flag_; }
   const ParamMeta& meta() const { return meta_; }
   const std::string& kind() const { return kind_; }
 
@@ -114,6 +122,8 @@ class FieldFinder {
   bool Is(std::string_view key) const { return key_ == prefix_ + std::string(key); }
   std::string key_, prefix_;
   double* number_ = nullptr;
+  int* integer_ = nullptr;
+  bool* flag_ = nullptr;
   ParamMeta meta_;
   std::string kind_;
 };
