@@ -2,6 +2,7 @@
 #include "hydroarc/reports/sweep.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <tuple>
@@ -94,6 +95,8 @@ std::string Figure(const std::string& name, const std::string& caption) {
 }
 
 }  // namespace
+
+std::string SciOrDiverged(double v) { return std::isfinite(v) ? fmt::format("{:.2e}", v) : "diverged"; }
 
 std::string MarkdownTable(const Table& t) {
   auto esc = [](std::string s) {

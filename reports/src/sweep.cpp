@@ -77,6 +77,7 @@ double Quantile(std::vector<double>& v, double q) {
   const double h = q * static_cast<double>(v.size() - 1);
   const auto lo = static_cast<std::size_t>(std::floor(h));
   const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  if (v[hi] == v[lo]) return v[lo];  // and between two infinities (diverged runs), not NaN
   return v[lo] + (h - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
@@ -268,15 +269,22 @@ SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
     BoundRate b;
     b.controller = d.controllers[ci];
     std::map<std::uint64_t, bool> failed;  // plant -> failed
+    std::vector<double> mu, max;  // every run of the controller, a diverged one as +∞
     for (const SweepRun& r : d.runs) {
       if (r.controller != ci) continue;
       bool& f = failed[r.plant];
       f = f || BreaksBound(r.ok, r.max);
+      mu.push_back(r.ok ? r.mu : kInf);
+      max.push_back(r.ok ? r.max : kInf);
+      b.limit_cycles += r.ok && r.limit_cycle;
     }
     b.plants = failed.size();
     for (const auto& [plant, f] : failed)
       if (f) ++b.failing, b.failing_plants.push_back(plant);
     b.upper99 = ClopperPearsonUpper(b.failing, b.plants);
+    b.mu_p50 = Quantile(mu, 0.5);
+    b.max_p50 = Quantile(max, 0.5);
+    b.max_p95 = Quantile(max, 0.95);
     s.bound.push_back(std::move(b));
   }
 
@@ -348,7 +356,7 @@ void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir) 
 }
 
 namespace {
-std::string Sci(double v) { return std::isfinite(v) ? fmt::format("{:.2e}", v) : "diverged"; }
+std::string Sci(double v) { return SciOrDiverged(v); }
 }  // namespace
 
 std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::filesystem::path& figures_dir,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include <fmt/format.h>
 
@@ -59,6 +60,41 @@ Reading Read(const ReportInputs& in, const std::vector<std::vector<Claim>>& clai
   return r;
 }
 
+// Choosing a controller: every family over the held-out plants, ranked by the share of plants
+// on which the paper's bound breaks (what a guarantee is about), then by the median M.
+std::string RankingTable(const SweepData& data, const SweepSummary& sweep) {
+  std::vector<const BoundRate*> rows;
+  for (const BoundRate& b : sweep.bound) rows.push_back(&b);
+  auto rate = [](const BoundRate& b) {
+    return b.plants ? static_cast<double>(b.failing) / static_cast<double>(b.plants) : 1.0;
+  };
+  std::stable_sort(rows.begin(), rows.end(), [&](const BoundRate* a, const BoundRate* b) {
+    return rate(*a) != rate(*b) ? rate(*a) < rate(*b) : a->max_p50 < b->max_p50;
+  });
+  const std::set<std::string> paper = {"arc", "drc", "pid", "ffpid"};
+  Table t;
+  t.header = {"rank", "controller", fmt::format("plants with M > {:.0e} rad or diverged", kPaperBound_rad),
+              "99% Clopper-Pearson bound", "median μ (rad)", "median M (rad)", "95th percentile of M (rad)",
+              "limit-cycling runs"};
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const BoundRate& b = *rows[k];
+    t.rows.push_back({fmt::format("{}", k + 1),
+                      data.labels(b.controller) + (paper.count(b.controller) ? "" : " (not in the paper)"),
+                      fmt::format("{} of {} ({:.1f}%)", b.failing, b.plants, 100 * rate(b)),
+                      fmt::format("{:.2f}%", 100 * b.upper99), SciOrDiverged(b.mu_p50), SciOrDiverged(b.max_p50), SciOrDiverged(b.max_p95),
+                      fmt::format("{} of {}", b.limit_cycles, 4 * b.plants)});
+  }
+  return fmt::format("**Choosing a controller.** Over the {} held-out plants, every family ranked by the share of "
+                     "plants on which the paper's bound breaks (a plant fails if any of its four runs diverged or "
+                     "exceeds it), then by the median M. The 99% bound is the failure rate that such rigs exceed "
+                     "with at most 1% probability; where two bounds overlap, the plants cannot tell the two families "
+                     "apart. Medians and the 95th percentile pool the four sets' runs (a diverged run counts as "
+                     "infinite). The paper's claims above stay about the paper's four; a ranking on the nominal plant "
+                     "alone (section 3) is one plant's.\n\n",
+                     sweep.plants) +
+         MarkdownTable(t) + "\n";
+}
+
 }  // namespace
 
 std::string VerdictSection(const ReportInputs& in, const std::vector<std::vector<Claim>>& claims,
@@ -84,37 +120,7 @@ std::string VerdictSection(const ReportInputs& in, const std::vector<std::vector
   }
   md += MarkdownTable(t);
 
-  if (sweep && data && !sweep->bound.empty()) {
-    // Choosing a controller: the bound's failures first (a guarantee), then the typical error.
-    struct Row {
-      std::string name;
-      double rate, upper, median_M;
-      std::size_t cycles;
-    };
-    std::vector<Row> rows;
-    for (const BoundRate& b : sweep->bound) {
-      double m = 0;
-      int n = 0;
-      std::size_t cycles = 0;
-      for (const SweepCell& cell : sweep->cells)
-        if (cell.controller == b.controller) m += cell.max.p50, ++n, cycles += cell.limit_cycles;
-      rows.push_back({b.controller, b.plants ? static_cast<double>(b.failing) / static_cast<double>(b.plants) : 1.0,
-                      b.upper99, n ? m / n : 0.0, cycles});
-    }
-    std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
-      return a.rate != b.rate ? a.rate < b.rate : a.median_M < b.median_M;
-    });
-    md += fmt::format("**Choosing a controller.** Over the {} held-out plants, ranked by the share of plants on which "
-                      "the paper's bound breaks (then by the median M, averaged over the four sets):", sweep->plants);
-    for (std::size_t k = 0; k < rows.size(); ++k)
-      md += fmt::format("{} {} breaks it on {:.1f}% (99% bound {:.1f}%), median M {:.2e} rad, {} limit-cycling run{}",
-                        k ? ";" : "", data->labels(rows[k].name), 100 * rows[k].rate, 100 * rows[k].upper,
-                        rows[k].median_M, rows[k].cycles, rows[k].cycles == 1 ? "" : "s");
-    md += fmt::format(". On a rig known only to these ranges, {} has the lowest observed rate (where two 99% bounds "
-                      "overlap, the plants cannot tell the two apart); a ranking on the nominal plant alone (section 3) "
-                      "is one plant's.\n\n",
-                      data->labels(rows.front().name));
-  }
+  if (sweep && data && !sweep->bound.empty()) md += RankingTable(*data, *sweep);
   return md;
 }
 

@@ -64,5 +64,7 @@ struct ReportResult {
 ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& out_dir);
 
 std::string MarkdownTable(const Table& t);
+/// An error in rad as the report's tables print it (2 decimals, exponent); "diverged" if not finite.
+std::string SciOrDiverged(double v);
 
 }  // namespace hydroarc::reports

@@ -70,6 +70,10 @@ struct BoundRate {
   std::size_t plants = 0, failing = 0;
   double upper99 = 0;                ///< one-sided 99% Clopper-Pearson bound of the failure rate
   std::vector<std::uint64_t> failing_plants;  ///< all of them, in plant order
+  /// Over all of the controller's runs, the four sets pooled (a diverged run as +∞): the median
+  /// μ and M and the 95th percentile of M (rad), and the runs that hold a limit cycle.
+  double mu_p50 = 0, max_p50 = 0, max_p95 = 0;
+  std::size_t limit_cycles = 0;
 };
 struct Sensitivity {
   std::string controller, parameter;
