@@ -1,5 +1,12 @@
 # Unit, physics and property tests (GoogleTest, discovered by CTest), plus CLI checks.
 include(GoogleTest)
+# The test programs link the libraries' machine code (their fat LTO objects) without a
+# link-time optimisation of their own: the same code less the cross-file inlining, linked in
+# a second instead of 20-40 s each (GCC runs LTO on IR objects unless told -fno-lto). The
+# programs a user runs (hydroarc, hydroarc_mpi, the Python module, the benchmarks) keep it, and
+# the CLI tests and reproduce_check run those.
+set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+add_link_options($<$<CXX_COMPILER_ID:GNU>:-fno-lto>)
 add_compile_definitions(HYDROARC_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 function(hydroarc_test name)
