@@ -71,7 +71,7 @@ std::deque<ControllerEntry> BuiltIns() {
                // k1, k2, k3 (1/s), ω_o (rad/s)
                {{"k1", {5, 10, 20, 40, 80, 160, 320}},
                 {"k2", {10, 20, 40, 80, 160, 320, 640}},
-                {"k3", {10, 20, 40, 80, 160, 320}},
+                {"k3", {10, 20, 40, 80, 160, 320, 640, 1280}},  // widened: the first round's optimum sat at 320
                 {"observer_bandwidth_rad_s", {25, 50, 100, 200, 400, 800}}},
                // J, D_f/J and βe from the identification, as ARC's θ̂(0).
                [](ControllerTable& t, const IdentifiedPlant& id) {
