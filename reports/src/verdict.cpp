@@ -86,9 +86,9 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep) {
   }
   return fmt::format("**Choosing a controller.** Over the {} held-out plants, every family ranked by the share of "
                      "plants on which the paper's bound breaks (a plant fails if any of its four runs diverged or "
-                     "exceeds it), then by the median M. The 99% bound is the failure rate that such rigs exceed "
-                     "with at most 1% probability; where two bounds overlap, the plants cannot tell the two families "
-                     "apart. Medians and the 95th percentile pool the four sets' runs (a diverged run counts as "
+                     "exceeds it), then by the median M. With 99% confidence, the share of rigs drawn like these on "
+                     "which a family breaks the bound is at most its 99% bound (one-sided Clopper-Pearson); where two "
+                     "families' bounds overlap, the plants cannot tell them apart. Medians and the 95th percentile pool the four sets' runs (a diverged run counts as "
                      "infinite). The paper's claims above stay about the paper's four; a ranking on the nominal plant "
                      "alone (section 3) is one plant's.\n\n",
                      sweep.plants) +
