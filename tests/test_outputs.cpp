@@ -288,6 +288,7 @@ class ObserverLike final : public Controller {
     return 0.0;
   }
   std::span<const LogChannel> Channels() const override { return channels_; }
+  long steps() const { return k_; }
 
  private:
   std::span<const LogChannel> channels_;
@@ -323,11 +324,17 @@ TEST(TraceFiles, AControllersOwnChannelsAreColumnsOfItsNames) {
   const std::string header = Read(dir / "arc.csv").substr(0, Read(dir / "arc.csv").find('\n'));
   EXPECT_TRUE(header.ends_with(",theta6,theta7,q_hat,steps")) << header;
 
-  // A channel cannot shadow a column every trace has, nor can a step carry more than the log holds.
+  // Refused before the first step, not when the trace is written: a channel that shadows a
+  // column every trace has, one declared twice, more than a step can carry.
   constexpr LogChannel kShadow[] = {{"e_rad", "rad", "shadows the error"}, {"x", "-", ""}};
   ObserverLike shadow(kShadow);
-  const RunResult s = RunClosedLoop(c, 2, "shadow", shadow, true);
-  EXPECT_NE(ThrownBy([&] { WriteTraceNpy(dir / "shadow.npy", s); }).find("log channel 'e_rad' is a trace column"),
+  EXPECT_NE(ThrownBy([&] { RunClosedLoop(c, 2, "shadow", shadow, true); })
+                .find("controller 'shadow': log channel 'e_rad' is a trace column of every run"),
+            std::string::npos);
+  EXPECT_EQ(shadow.steps(), 0);
+  constexpr LogChannel kTwice[] = {{"q_hat", "rad", ""}, {"q_hat", "rad", ""}};
+  ObserverLike twice(kTwice);
+  EXPECT_NE(ThrownBy([&] { RunClosedLoop(c, 2, "twice", twice, false); }).find("log channel 'q_hat' is declared twice"),
             std::string::npos);
   std::vector<LogChannel> many(kMaxLogChannels + 1, LogChannel{"x", "-", ""});
   ObserverLike too_many(many);

@@ -18,19 +18,14 @@ namespace hydroarc {
 
 namespace {
 
-// The columns every trace has, in the order of both formats (the CSV header and the .npy
-// fields); the channel columns follow them.
-constexpr std::string_view kTraceColumns[] = {
-    "t_s",   "qd_rad", "q_rad",   "q_meas_rad", "e_rad",  "e_true_rad", "u_V",    "p1_Pa",  "p2_Pa",  "ps_Pa",  "xv",
-    "q_link_rad", "ff_m2_s", "fb_m2_s"};
 
 // For each channel column, the index of that channel in run.channels, or -1: the run's
-// controller has none of that name and the column holds zeros.
+// controller has none of that name and the column holds zeros. (A channel named like a trace
+// column was refused when the run started: CheckLogChannels.)
 std::vector<int> ChannelSlots(const RunResult& run, std::span<const std::string> columns) {
   for (const std::string& c : columns)
     if (std::find(std::begin(kTraceColumns), std::end(kTraceColumns), c) != std::end(kTraceColumns))
-      throw std::invalid_argument(fmt::format("controller '{}': log channel '{}' is a trace column of every run",
-                                              run.controller, c));
+      throw std::logic_error(fmt::format("trace of '{}': channel column '{}' is a trace column", run.controller, c));
   for (const std::string& c : run.channels)
     if (std::find(columns.begin(), columns.end(), c) == columns.end())
       throw std::logic_error(fmt::format("trace of '{}': its channel '{}' has no column", run.controller, c));

@@ -53,6 +53,22 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& con
   return RunClosedLoop(c, set_id, controller, *ctrl, keep_trace, stop_beyond_rad);
 }
 
+void CheckLogChannels(const std::string& controller, std::span<const LogChannel> channels) {
+  if (channels.size() > kMaxLogChannels)
+    throw std::invalid_argument(fmt::format("controller '{}' declares {} log channels, more than the {} a step can carry",
+                                            controller, channels.size(), kMaxLogChannels));
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    const std::string_view n = channels[i].name;
+    if (n.empty()) throw std::invalid_argument(fmt::format("controller '{}': log channel {} has no name", controller, i));
+    if (std::find(std::begin(kTraceColumns), std::end(kTraceColumns), n) != std::end(kTraceColumns))
+      throw std::invalid_argument(
+          fmt::format("controller '{}': log channel '{}' is a trace column of every run", controller, n));
+    for (std::size_t j = 0; j < i; ++j)
+      if (channels[j].name == n)
+        throw std::invalid_argument(fmt::format("controller '{}': log channel '{}' is declared twice", controller, n));
+  }
+}
+
 RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& name, Controller& controller,
                         bool keep_trace, double stop_beyond_rad) {
   const ExperimentSet& set = SetById(set_id);
@@ -70,9 +86,7 @@ RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& nam
   errors.reserve(static_cast<std::size_t>(n));
 
   const std::span<const LogChannel> channels = controller.Channels();
-  if (channels.size() > kMaxLogChannels)
-    throw std::invalid_argument(fmt::format("controller '{}' declares {} log channels, more than the {} a step can carry",
-                                            name, channels.size(), kMaxLogChannels));
+  CheckLogChannels(name, channels);
   for (const LogChannel& ch : channels) r.channels.emplace_back(ch.name);
 
   SampledState s;

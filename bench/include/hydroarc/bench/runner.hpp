@@ -5,7 +5,9 @@
 #include <array>
 #include <functional>
 #include <limits>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hydroarc/bench/metrics.hpp"
@@ -16,6 +18,12 @@
 namespace hydroarc {
 
 /// One logged sample of a closed-loop run.
+/// The columns every trace has, in TraceRow's order (the CSV header and the .npy fields); a
+/// controller's log channels follow them, so no channel may take one of these names.
+inline constexpr std::string_view kTraceColumns[] = {
+    "t_s",   "qd_rad", "q_rad",   "q_meas_rad", "e_rad",  "e_true_rad", "u_V",    "p1_Pa",  "p2_Pa",  "ps_Pa",  "xv",
+    "q_link_rad", "ff_m2_s", "fb_m2_s"};
+
 struct TraceRow {
   double t = 0, qd = 0, q = 0, q_meas = 0, e = 0, e_true = 0;
   double u_V = 0, p1 = 0, p2 = 0, ps = 0, xv = 0;
@@ -71,6 +79,11 @@ RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& c
 /// `name` in the result. It is Reset() at the first sample.
 RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& name, Controller& controller,
                         bool keep_trace, double stop_beyond_rad = kRunToTheEnd);
+
+/// Throws std::invalid_argument naming the controller if its log channels cannot be traced:
+/// more than kMaxLogChannels, an empty name, a name of kTraceColumns or one declared twice.
+/// RunClosedLoop checks it before the first step.
+void CheckLogChannels(const std::string& controller, std::span<const LogChannel> channels);
 
 /// Throws std::invalid_argument, naming it, for a controller that is not registered or whose
 /// table the config lacks (a config made before a plug-in was loaded).
