@@ -5,9 +5,9 @@ cmake_minimum_required(VERSION 3.25)
 # Of plant/, a controller knows only its nominal model (plant/actuator_model.hpp, the data sheet
 # of the actuator), never the simulation (sensors, state, joint, components): what it measures
 # comes as common/measurement.hpp. Plug-ins (examples/, tests/plugins/) are held to the same.
-# The rule is on a file's own includes: actuator_model.hpp itself still reaches params.hpp, and
-# through it sensors.hpp, because ModelParams' defaults are read from the plant's structs (a seam
-# of plant/ to cut there, not here).
+# The rule is on a file's own includes: actuator_model.hpp itself still reaches params.hpp (and
+# through it the components' and sensors' parameter structs, sensor_params.hpp, not the sensors'
+# simulation), because ModelParams' defaults are read from the plant's structs.
 # Run by CTest: cmake -DSOURCE_DIR=... -P check_layering.cmake
 set(allowed_common "common")
 set(allowed_plant "common;plant")

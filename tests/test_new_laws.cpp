@@ -24,6 +24,7 @@
 #include "hydroarc/controllers/adrc.hpp"
 #include "hydroarc/controllers/eso_backstepping.hpp"
 #include "hydroarc/controllers/pressure_feedback.hpp"
+#include "hydroarc/plant/sensors.hpp"
 #include "hydroarc/trajectories/trajectory.hpp"
 
 namespace hydroarc {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "hydroarc/bench/runner.hpp"
+#include "hydroarc/plant/sensors.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};

@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include "hydroarc/plant/sensors.hpp"
+
 namespace hydroarc {
 
 namespace {

@@ -15,7 +15,7 @@
 #include "hydroarc/plant/components/supply.hpp"
 #include "hydroarc/plant/components/valve.hpp"
 #include "hydroarc/common/param.hpp"
-#include "hydroarc/plant/sensors.hpp"
+#include "hydroarc/plant/sensor_params.hpp"
 
 namespace hydroarc {
 
