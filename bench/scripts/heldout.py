@@ -70,7 +70,7 @@ def summarise(directory):
         p95 = [quantile([sets[s][0] for sets in plants.values() if s in sets and sets[s][1]], 0.95)
                for s in (1, 2, 3, 4)]
         rows.append((controller, n, len(failed), clopper_pearson_upper(len(failed), n),
-                     quantile(all_m, 0.5), p95, sorted(failed)[:10], quantile(mus[controller], 0.5)))
+                     quantile(all_m, 0.5), p95, sorted(failed), quantile(mus[controller], 0.5)))
     return rows
 
 
@@ -80,7 +80,7 @@ def main(dirs):
     for d in dirs:
         for c, n, k, ub, med, p95, failed, med_mu in summarise(d):
             print(f"| {d} | {c} | {n} | {k} | {100 * k / n:.1f}% | {100 * ub:.2f}% | {med_mu:.3g} | {med:.3g} | "
-                  + " | ".join(f"{x:.3g}" for x in p95) + f" | {', '.join(map(str, failed))} |")
+                  + " | ".join(f"{x:.3g}" for x in p95) + f" | {', '.join(map(str, failed[:10]))} |")
 
 
 if __name__ == "__main__":

@@ -60,15 +60,6 @@ def with_gains(base_text, table, gains):
     return "\n".join(out) + "\n"
 
 
-def failing_plants(directory, controller):
-    failed = set()
-    with open(os.path.join(directory, "runs.csv")) as f:
-        for r in csv.DictReader(f):
-            if r["controller"] == controller and (r["status"] != "ok" or float(r["max_rad"]) > heldout.BOUND):
-                failed.add(int(r["plant"]))
-    return failed
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--search", required=True, help="a tune's search.csv")
@@ -101,8 +92,8 @@ def main():
             subprocess.run([a.cli, "sweep", "--plants", str(a.plants), "--seed", str(a.seed), "--config", cfg,
                             "--threads", str(a.threads), "--quiet", "--out", d], check=True)
         row = next(x for x in heldout.summarise(d) if x[0] == a.family)
-        _, n, k, ub, med, _, _, _ = row
-        failed = failing_plants(d, a.family)
+        _, n, k, ub, med, _, failing, _ = row
+        failed = set(failing)
         never_held = failed if never_held is None else never_held & failed
         print(f"| {rank} | {r['evaluation']} | " + " | ".join(f"{float(r[x]):.4g}" for x in keys)
               + f" | {float(r['robust_cost_rad']):.4g} | {k} ({100 * k / n:.1f}%) | {100 * ub:.2f}% | {med:.3g} |")

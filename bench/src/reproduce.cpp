@@ -284,11 +284,9 @@ std::vector<std::string> Differences(const StudyConfig& c) {
   };
 }
 
-// Γ as the controller forms it (ArcController's constructor), with the tuning's two scales.
+// Γ as the controller runs it, with the tuning's two scales.
 std::string EffectiveGamma(const ArcParams& a) {
-  std::array<double, 7> gamma{};
-  for (std::size_t i = 0; i < gamma.size(); ++i)
-    gamma[i] = a.gamma_scale * a.gamma[i] * (i < 4 ? a.gamma_mech_scale : 1.0);
+  const Theta gamma = AdaptationGains(a);
   return fmt::format("diag{{{:.3g}}} (gamma × {:.3g}, Γ1..Γ4 × {:.3g} more)", fmt::join(gamma, ", "), a.gamma_scale,
                      a.gamma_mech_scale);
 }

@@ -58,6 +58,12 @@ VirtualForce ComputeVirtualForce(const ArcParams& p, const ActuatorModel::Kinema
   return f;
 }
 
+Theta AdaptationGains(const ArcParams& p) {
+  Theta gamma = p.gamma_scale * ToTheta(p.gamma);
+  gamma.head<4>() *= p.gamma_mech_scale;
+  return gamma;
+}
+
 ArcController::ArcController(const ArcParams& params, const ActuatorModel& model, double period_s)
     : p_(params),
       m_(model),
@@ -66,9 +72,7 @@ ArcController::ArcController(const ArcParams& params, const ActuatorModel& model
       theta_(ToTheta(params.theta0)),
       theta_min_(ToTheta(params.theta_min)),
       theta_max_(ToTheta(params.theta_max)),
-      gamma_(params.gamma_scale * ToTheta(params.gamma)) {
-  gamma_.head<4>() *= params.gamma_mech_scale;
-}
+      gamma_(AdaptationGains(params)) {}
 
 void ArcController::Reset(const ControlInput& first) {
   filter_.Reset(first.y.q_rad);

@@ -204,6 +204,7 @@ void SeedControllers(ControllerParams& params, const IdentifiedPlant& identified
 
 bool IsPaperController(std::string_view name) {
   // By name, not by "registered here": a law added to BuiltIns() is still not the paper's.
+  // (reports/claims.hpp's IsPaperFamily is the report's copy: reports/ may not include this.)
   return name == "arc" || name == "drc" || name == "pid" || name == "ffpid";
 }
 

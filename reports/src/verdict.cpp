@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
 
 #include <fmt/format.h>
 
@@ -71,7 +70,6 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep) {
   std::stable_sort(rows.begin(), rows.end(), [&](const BoundRate* a, const BoundRate* b) {
     return rate(*a) != rate(*b) ? rate(*a) < rate(*b) : a->max_p50 < b->max_p50;
   });
-  const std::set<std::string> paper = {"arc", "drc", "pid", "ffpid"};
   Table t;
   t.header = {"rank", "controller", fmt::format("plants with M > {:.0e} rad or diverged", kPaperBound_rad),
               "99% Clopper-Pearson bound", "median μ (rad)", "median M (rad)", "95th percentile of M (rad)",
@@ -79,7 +77,7 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep) {
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const BoundRate& b = *rows[k];
     t.rows.push_back({fmt::format("{}", k + 1),
-                      data.labels(b.controller) + (paper.count(b.controller) ? "" : " (not in the paper)"),
+                      data.labels(b.controller) + (IsPaperFamily(b.controller) ? "" : " (not in the paper)"),
                       fmt::format("{} of {} ({:.1f}%)", b.failing, b.plants, 100 * rate(b)),
                       fmt::format("{:.2f}%", 100 * b.upper99), SciOrDiverged(b.mu_p50), SciOrDiverged(b.max_p50), SciOrDiverged(b.max_p95),
                       fmt::format("{} of {}", b.limit_cycles, 4 * b.plants)});

@@ -53,7 +53,8 @@ inline constexpr std::size_t kDefaultBudget = 112;
 /// held-out sweep: the training seed and the held-out seed differ, so no claim of the report
 /// is judged on a plant that chose the gains. A seed whose plants shaped a design decision is
 /// spent: ARC's Γ axis was designed from seed 2027's failing plants, its Γ1..Γ4 axis from seed
-/// 2029's, so the held-out seed is now 2031 (controllers/README.md).
+/// 2029's, so the held-out seed is now 2031 (controllers/README.md). Seed 2033 judged a trial
+/// objective (a limit cycle as a failure); the round that ships it is judged on 2035.
 inline constexpr std::size_t kTuningPlants = 96;
 inline constexpr std::uint64_t kTuningSeed = 101;
 inline constexpr std::uint64_t kHeldOutSeed = 2031;

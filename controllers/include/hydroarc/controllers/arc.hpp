@@ -58,6 +58,10 @@ struct ArcParams {
   }
 };
 
+/// The adaptation rates the law runs with: Γ = gamma_scale diag(gamma), Γ1..Γ4 times
+/// gamma_mech_scale once more (what the report's gains table prints).
+Theta AdaptationGains(const ArcParams& p);
+
 /// "key: reason" if θ0 lies outside [θ_min, θ_max] or a bound is inverted or θ1, θ5 bounds
 /// are not positive; empty otherwise.
 std::string CheckConsistency(const ArcParams& p);

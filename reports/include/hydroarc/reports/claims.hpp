@@ -9,6 +9,7 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hydroarc/reports/noise_floor.hpp"
@@ -22,6 +23,13 @@ inline constexpr double kPaperBound_rad = 5e-3;
 /// The one test of the bound, wherever it is counted (claim 1, the sweep, the tuning): a run
 /// breaks it when it did not end "ok" or its M is not at or below the bound (a NaN M breaks it).
 inline bool BreaksBound(bool ok, double max_rad) { return !ok || !(max_rad <= kPaperBound_rad); }
+
+/// The controllers the paper's claims are about (ARC, DRC, PID, FF-PID), by name; any other is
+/// marked "not in the paper". reports/ may not include controllers/, whose IsPaperController
+/// says the same for the registry.
+inline bool IsPaperFamily(std::string_view name) {
+  return name == "arc" || name == "drc" || name == "pid" || name == "ffpid";
+}
 
 /// A claim's outcome on one study. A *tie*: no comparison contradicts the claim, but at least
 /// one lies inside the noise floor, so the data cannot say it holds. *Not testable*: the plant
