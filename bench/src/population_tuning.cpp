@@ -72,9 +72,13 @@ PlantCost CostOn(const StudyConfig& c, const std::string& controller) {
   PlantCost p;
   for (int set = 1; set <= kNumSets; ++set) {
     // A run stops at the first sample beyond the bound: the plant has failed there (as the
-    // report counts it), and its remaining sets cannot change that.
+    // report counts it), and its remaining sets cannot change that. A run that holds a limit
+    // cycle fails the plant too, below the bound: every held-out failure seen was a plant
+    // that cycles (controllers/README.md), and cycles are ten times as common as failures,
+    // so counting them shows the search the tail that the bound alone hides on N plants.
     const RunResult r = RunClosedLoop(c, set, controller, false, reports::kPaperBound_rad);
-    if (r.divergence.diverged || reports::BreaksBound(true, r.metrics.max_rad)) return {kFailedPlantCost_rad, true};
+    if (r.divergence.diverged || reports::BreaksBound(true, r.metrics.max_rad) || r.oscillation.limit_cycle)
+      return {kFailedPlantCost_rad, true};
     p.cost += r.metrics.mu_rad + r.metrics.sigma_rad + r.metrics.max_rad;
   }
   return p;

@@ -7,9 +7,10 @@
 //   every candidate meets the same plants and the same noise (common random numbers): two
 //   candidates differ only by their gains.
 // - Per-plant cost: Σ over Sets 1-4 of (μ + σ + M), rad (today's one-plant cost). The plant
-//   *fails* if a run diverges or its M exceeds the paper's 5e-3 rad in any set; a failing
-//   plant costs kFailedPlantCost, whatever its error did next, and its runs stop at the first
-//   sample beyond the bound (a limit cycle no longer costs the search its full duration).
+//   *fails* if a run diverges, its M exceeds the paper's 5e-3 rad or it holds a limit cycle
+//   (bench/oscillation.hpp) in any set; a failing plant costs kFailedPlantCost, whatever its
+//   error did next, and its runs stop at the first sample beyond the bound (a cycle that
+//   grows past it no longer costs the search its full duration).
 // - Robust cost: CVaR 0.9 of the per-plant costs (the mean of the worst ⌈N/10⌉ plants) plus
 //   kFailurePenalty × (failing plants / N). The CVaR looks at the tail the paper's bound is
 //   about, not at the median plant; the penalty keeps counting failures beyond the tail.
