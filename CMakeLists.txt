@@ -67,7 +67,7 @@ find_package(NLopt REQUIRED)   # Subplex, its local alternative (libnlopt-cxx-de
 
 # hydroarc/version.hpp: the version and a digest of every public header, the compiler and the
 # instruction set, so that a plug-in built against other headers is refused
-# (bench/src/plugins.cpp). configure_file rewrites it only when it changes.
+# (bench/src/core/plugins.cpp). configure_file rewrites it only when it changes.
 set(hydroarc_public_headers "")
 foreach(lib common plant trajectories controllers identification reports bench)
   file(GLOB_RECURSE headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${lib}/include/*.hpp)
@@ -113,7 +113,8 @@ add_subdirectory(bench)
 
 # The installed package: `cmake --install build --prefix DIR`, then find_package(hydroarc CONFIG)
 # with -DCMAKE_PREFIX_PATH=DIR gives hydroarc::common, ::plant, ::trajectories, ::controllers,
-# ::identification, ::reports, ::bench (examples/ builds a plug-in that way).
+# ::identification, ::reports, ::bench, ::population, ::reproduce (examples/ builds a plug-in
+# that way).
 include(CMakePackageConfigHelpers)
 set(hydroarc_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/hydroarc)
 install(FILES ${HYDROARC_GENERATED_INCLUDE}/hydroarc/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hydroarc)
@@ -122,7 +123,8 @@ install(EXPORT hydroarcTargets NAMESPACE hydroarc:: DESTINATION ${hydroarc_cmake
 file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/hydroarcConfig.cmake.in CONTENT [=[
 @PACKAGE_INIT@
 # hydroarc's libraries as imported targets: hydroarc::common, ::plant, ::trajectories,
-# ::controllers, ::identification, ::reports, ::bench. A plug-in links hydroarc::controllers.
+# ::controllers, ::identification, ::reports, ::bench (one plant), ::population (many: sweep,
+# population tuning), ::reproduce (the study end to end). A plug-in links hydroarc::controllers.
 include(CMakeFindDependencyMacro)
 find_dependency(Eigen3 3.4 NO_MODULE)
 find_dependency(Ceres)

@@ -1,22 +1,37 @@
-# bench: configuration I/O, the closed-loop runner and study, metrics, outputs, the CLI.
+# bench: what runs the study, in three layers, each a library that knows only those below it
+# (tests/check_layering.cmake checks the includes):
+#   core/        one plant: configuration I/O, the closed loop, metrics, limit cycles, the
+#                identification as the study uses it, outputs, plug-ins, the one-plant tuning
+#   population/  many plants: the ranges file, the sweep (shards, merge, replay), the
+#                population tuning (pagmo2, NLopt)
+#   reproduce/   the study end to end: identification, studies, held-out sweep, report
+# and src/programs/ (the CLI, hydroarc_mpi, the benchmarks) and python/ on top of them all.
 add_library(hydroarc_bench
-  src/files.cpp
-  src/identify.cpp
-  src/metrics.cpp
-  src/oscillation.cpp
-  src/outputs.cpp
-  src/plugins.cpp
-  src/population_tuning.cpp
-  src/reproduce.cpp
-  src/runner.cpp
-  src/study_config.cpp
-  src/sweep.cpp
-  src/sweep_ranges.cpp
-  src/tuning.cpp)
-target_include_directories(hydroarc_bench PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>
-  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  src/core/files.cpp
+  src/core/identify.cpp
+  src/core/metrics.cpp
+  src/core/oscillation.cpp
+  src/core/outputs.cpp
+  src/core/plugins.cpp
+  src/core/runner.cpp
+  src/core/study_config.cpp
+  src/core/tuning.cpp)
+target_include_directories(hydroarc_bench PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 hydroarc_library(hydroarc_bench bench)
-target_link_libraries(hydroarc_bench PRIVATE hydroarc_reports Pagmo::pagmo NLopt::nlopt)
+target_link_libraries(hydroarc_bench PRIVATE hydroarc_reports)
+target_link_libraries(hydroarc_bench PUBLIC hydroarc_identification hydroarc_controllers hydroarc_plant hydroarc_trajectories
+  tomlplusplus::tomlplusplus fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
+
+add_library(hydroarc_population src/population/population_tuning.cpp src/population/sweep.cpp
+  src/population/sweep_ranges.cpp)
+target_include_directories(hydroarc_population PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+hydroarc_library(hydroarc_population population)
+target_link_libraries(hydroarc_population PUBLIC hydroarc_bench PRIVATE hydroarc_reports Pagmo::pagmo NLopt::nlopt)
+
+add_library(hydroarc_reproduce src/reproduce/reproduce.cpp)
+target_include_directories(hydroarc_reproduce PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+hydroarc_library(hydroarc_reproduce reproduce)
+target_link_libraries(hydroarc_reproduce PUBLIC hydroarc_population PRIVATE hydroarc_reports)
 
 # The configs the report runs ship as TOML files; the program embeds them so it runs from
 # anywhere. configure_file rewrites the header only when a config changed (no relink else).
@@ -36,32 +51,30 @@ execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty -
 if(NOT HYDROARC_COMMIT)
   set(HYDROARC_COMMIT "unknown")
 endif()
-set_source_files_properties(src/reproduce.cpp PROPERTIES COMPILE_DEFINITIONS HYDROARC_COMMIT="${HYDROARC_COMMIT}")
-set_source_files_properties(src/sweep.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(src/reproduce/reproduce.cpp PROPERTIES COMPILE_DEFINITIONS HYDROARC_COMMIT="${HYDROARC_COMMIT}")
+set_source_files_properties(src/population/sweep.cpp PROPERTIES COMPILE_DEFINITIONS
   HYDROARC_BUILD="${HYDROARC_COMMIT}$<$<BOOL:${HYDROARC_ARCH}>: -march=${HYDROARC_ARCH}>")
-target_link_libraries(hydroarc_bench PUBLIC hydroarc_identification hydroarc_controllers hydroarc_plant hydroarc_trajectories
-  tomlplusplus::tomlplusplus fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
-
-# The command line: one file per subcommand (src/cli/), private to the program.
-add_executable(hydroarc src/cli/main.cpp src/cli/common.cpp src/cli/config_command.cpp src/cli/simulate_command.cpp
-  src/cli/run_command.cpp src/cli/sweep_command.cpp src/cli/study_command.cpp src/cli/identify_command.cpp
-  src/cli/tune_command.cpp src/cli/reproduce_command.cpp)
-target_include_directories(hydroarc PRIVATE src)
-target_link_libraries(hydroarc PRIVATE hydroarc_bench CLI11::CLI11)
+# The command line: one file per subcommand (src/programs/cli/), private to the program.
+set(cli src/programs/cli)
+add_executable(hydroarc ${cli}/main.cpp ${cli}/common.cpp ${cli}/config_command.cpp ${cli}/simulate_command.cpp
+  ${cli}/run_command.cpp ${cli}/sweep_command.cpp ${cli}/study_command.cpp ${cli}/identify_command.cpp
+  ${cli}/tune_command.cpp ${cli}/reproduce_command.cpp)
+target_include_directories(hydroarc PRIVATE src/programs)
+target_link_libraries(hydroarc PRIVATE hydroarc_reproduce CLI11::CLI11)
 
 # The sweep over the ranks of an MPI job, where OpenMPI (or another MPI) is installed.
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
-  add_executable(hydroarc_mpi src/mpi_main.cpp)
-  target_link_libraries(hydroarc_mpi PRIVATE hydroarc_bench CLI11::CLI11 MPI::MPI_CXX)
+  add_executable(hydroarc_mpi src/programs/mpi_main.cpp)
+  target_link_libraries(hydroarc_mpi PRIVATE hydroarc_population CLI11::CLI11 MPI::MPI_CXX)
 else()
   message(STATUS "MPI not found: hydroarc_mpi is not built (Debian: libopenmpi-dev openmpi-bin)")
 endif()
 
 if(HYDROARC_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  add_executable(hydroarc_benchmarks src/benchmarks.cpp)
-  target_link_libraries(hydroarc_benchmarks PRIVATE hydroarc_bench benchmark::benchmark)
+  add_executable(hydroarc_benchmarks src/programs/benchmarks.cpp)
+  target_link_libraries(hydroarc_benchmarks PRIVATE hydroarc_population benchmark::benchmark)
 endif()
 
 # The Python module `hydroarc` (pybind11), for the Python that Debian's python3-numpy and
@@ -78,7 +91,7 @@ if(pybind11_FOUND)
     python/runs.cpp)
   set_target_properties(hydroarc_python PROPERTIES OUTPUT_NAME hydroarc
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-  target_link_libraries(hydroarc_python PRIVATE hydroarc_bench hydroarc_reports)
+  target_link_libraries(hydroarc_python PRIVATE hydroarc_reproduce hydroarc_reports)
   target_link_options(hydroarc_python PRIVATE -Wl,--exclude-libs,ALL)  # only PyInit_hydroarc is exported
   set(HYDROARC_PYTHON_MODULE_DIR ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
 else()

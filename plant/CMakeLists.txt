@@ -6,6 +6,7 @@ add_library(hydroarc_plant
   src/components/supply.cpp
   src/components/valve.cpp
   src/consistency.cpp
+  src/effects.cpp
   src/hydraulic_joint.cpp
   src/profiles.cpp
   src/posture.cpp

@@ -18,15 +18,16 @@ endfunction()
 hydroarc_test(test_actuator_model hydroarc_plant Ceres::ceres)
 hydroarc_test(test_plant_physics hydroarc_plant)
 hydroarc_test(test_rig_effects hydroarc_plant)
+hydroarc_test(test_plant_effects hydroarc_plant)
 hydroarc_test(test_sensors hydroarc_plant)
 hydroarc_test(test_trajectories hydroarc_trajectories)
-hydroarc_test(test_config hydroarc_bench CLI11::CLI11)
+hydroarc_test(test_config hydroarc_population CLI11::CLI11)
 hydroarc_test(test_integration hydroarc_bench)
 hydroarc_test(test_controllers hydroarc_bench Ceres::ceres)
 hydroarc_test(test_new_laws hydroarc_bench)
 hydroarc_test(test_identification hydroarc_bench)
-hydroarc_test(test_registry hydroarc_bench hydroarc_reports)  # reports: the gains table's type
-hydroarc_test(test_population_tuning hydroarc_bench)
+hydroarc_test(test_registry hydroarc_reproduce hydroarc_reports)  # reports: the gains table's type
+hydroarc_test(test_population_tuning hydroarc_population)
 
 # The command line: bad input gives a clear message and a non-zero exit.
 set(cli $<TARGET_FILE:hydroarc>)
@@ -115,7 +116,7 @@ endif()
 hydroarc_test(test_oscillation hydroarc_bench)
 hydroarc_test(test_limit_cycles hydroarc_bench)
 hydroarc_test(test_study hydroarc_bench)
-hydroarc_test(test_sweep hydroarc_bench hydroarc_reports)
+hydroarc_test(test_sweep hydroarc_population hydroarc_reports)
 hydroarc_test(test_claims hydroarc_reports)
 hydroarc_test(test_no_allocation hydroarc_bench)
 
@@ -248,7 +249,7 @@ endif()
 
 # How outputs are written (issue 21): a device node or a FIFO as --out is refused and kept, a
 # directory held by another hydroarc is refused, a full disk leaves nothing empty or partial.
-hydroarc_test(test_outputs hydroarc_bench hydroarc_reports)
+hydroarc_test(test_outputs hydroarc_population hydroarc_reports)
 # Standard output is an output too: a full one fails the command (/dev/full: ENOSPC).
 add_test(NAME cli_stdout_full COMMAND sh -c "'$<TARGET_FILE:hydroarc>' config > /dev/full")
 set_tests_properties(cli_stdout_full PROPERTIES PASS_REGULAR_EXPRESSION

@@ -8,7 +8,7 @@ cmake_minimum_required(VERSION 3.25)
 # The rule is on a file's own includes: actuator_model.hpp itself still reaches params.hpp (and
 # through it the components' and sensors' parameter structs, sensor_params.hpp, not the sensors'
 # simulation), because ModelParams' defaults are read from the plant's structs.
-# Run by CTest: cmake -DSOURCE_DIR=... -P check_layering.cmake
+# Within bench/, its layers (below). Run by CTest: cmake -DSOURCE_DIR=... -P check_layering.cmake
 set(allowed_common "common")
 set(allowed_plant "common;plant")
 set(allowed_trajectories "common;trajectories")
@@ -49,6 +49,49 @@ foreach(lib common plant trajectories controllers identification reports bench e
     endforeach()
   endforeach()
 endforeach()
+# Inside bench/, three layers, each knowing only those below it: core (one plant) <- population
+# (many plants: sweep, population tuning) <- reproduce (the study end to end); the programs
+# (src/programs/) and the Python module (python/) sit on top of all three. Every source of
+# bench/src and every header of bench/include is in one of these folders.
+set(bench_layers_core "core")
+set(bench_layers_population "core;population")
+set(bench_layers_reproduce "core;population;reproduce")
+foreach(layer core population reproduce)
+  file(GLOB_RECURSE sources ${SOURCE_DIR}/bench/include/hydroarc/bench/${layer}/* ${SOURCE_DIR}/bench/src/${layer}/*)
+  foreach(f IN LISTS sources)
+    file(STRINGS ${f} includes REGEX "^[ \t]*#[ \t]*include[ \t]*([\"<]hydroarc/bench/|\"[^\"]*\\.\\.)")
+    foreach(line IN LISTS includes)
+      file(RELATIVE_PATH rel ${SOURCE_DIR} ${f})
+      if(line MATCHES "\\.\\.")
+        string(APPEND failures "\n  ${rel}: a relative include past its folder escapes the layer rule: ${line}")
+        continue()
+      endif()
+      if(line MATCHES "hydroarc/bench/([a-z_]+)/")
+        if(NOT CMAKE_MATCH_1 IN_LIST bench_layers_${layer})
+          string(APPEND failures "\n  ${rel}: bench's ${layer} layer includes hydroarc/bench/${CMAKE_MATCH_1}/ "
+                                 "(allowed: ${bench_layers_${layer}})")
+        endif()
+      else()
+        string(APPEND failures "\n  ${rel}: includes a bench header outside the layers: ${line}")
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+file(GLOB bench_sources ${SOURCE_DIR}/bench/src/*)
+file(GLOB bench_headers ${SOURCE_DIR}/bench/include/hydroarc/bench/*)
+foreach(f IN LISTS bench_sources bench_headers)
+  get_filename_component(name ${f} NAME)
+  set(folders "core|population|reproduce")
+  if(f IN_LIST bench_sources)
+    set(folders "${folders}|programs")  # the programs have no public headers
+  endif()
+  if(NOT IS_DIRECTORY ${f} OR NOT name MATCHES "^(${folders})$")
+    file(RELATIVE_PATH rel ${SOURCE_DIR} ${f})
+    string(APPEND failures "\n  ${rel}: bench's sources sit in core/, population/, reproduce/ or programs/, its headers in "
+                           "core/, population/ or reproduce/")
+  endif()
+endforeach()
+
 if(failures)
   message(FATAL_ERROR "dependencies against the design:${failures}")
 endif()

@@ -6,8 +6,8 @@
 
 #include <toml++/toml.h>
 
-#include "hydroarc/bench/config_io.hpp"
-#include "hydroarc/bench/study_config.hpp"
+#include "hydroarc/bench/core/config_io.hpp"
+#include "hydroarc/bench/core/study_config.hpp"
 
 namespace hydroarc {
 

@@ -10,13 +10,13 @@
 #include <utility>
 #include <vector>
 
-#include "hydroarc/bench/config_io.hpp"
-#include "hydroarc/bench/integers.hpp"
-#include "hydroarc/bench/study_config.hpp"
-#include "hydroarc/bench/sweep.hpp"
-#include "hydroarc/bench/sweep_ranges.hpp"
+#include "hydroarc/bench/core/config_io.hpp"
+#include "hydroarc/bench/core/integers.hpp"
+#include "hydroarc/bench/core/study_config.hpp"
+#include "hydroarc/bench/population/sweep.hpp"
+#include "hydroarc/bench/population/sweep_ranges.hpp"
 #include "config_error_of.hpp"
-#include "../bench/src/cli/options.hpp"  // the programs' option checks (private to them)
+#include "../bench/src/programs/cli/options.hpp"  // the programs' option checks (private to them)
 
 namespace hydroarc {
 namespace {

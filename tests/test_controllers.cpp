@@ -10,7 +10,7 @@
 
 #include "test_util.hpp"
 
-#include "hydroarc/bench/runner.hpp"
+#include "hydroarc/bench/core/runner.hpp"
 #include "hydroarc/controllers/arc.hpp"
 #include "hydroarc/controllers/pid.hpp"
 #include "hydroarc/plant/hydraulic_joint.hpp"

@@ -7,8 +7,8 @@
 
 #include "test_util.hpp"
 
-#include "hydroarc/bench/files.hpp"
-#include "hydroarc/bench/identify.hpp"
+#include "hydroarc/bench/core/files.hpp"
+#include "hydroarc/bench/core/identify.hpp"
 
 namespace hydroarc {
 namespace {

@@ -9,9 +9,9 @@
 
 #include "test_util.hpp"
 
-#include "hydroarc/bench/outputs.hpp"
-#include "hydroarc/bench/runner.hpp"
-#include "hydroarc/bench/study_config.hpp"
+#include "hydroarc/bench/core/outputs.hpp"
+#include "hydroarc/bench/core/runner.hpp"
+#include "hydroarc/bench/core/study_config.hpp"
 
 namespace hydroarc {
 namespace {

@@ -3,9 +3,9 @@
 // gains on the nominal plant do not.
 #include <gtest/gtest.h>
 
-#include "hydroarc/bench/config_io.hpp"
-#include "hydroarc/bench/identify.hpp"
-#include "hydroarc/bench/runner.hpp"
+#include "hydroarc/bench/core/config_io.hpp"
+#include "hydroarc/bench/core/identify.hpp"
+#include "hydroarc/bench/core/runner.hpp"
 
 namespace hydroarc {
 namespace {

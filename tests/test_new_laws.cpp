@@ -18,13 +18,12 @@
 #include "test_util.hpp"
 #include "config_error_of.hpp"
 
-#include "hydroarc/bench/config_io.hpp"
-#include "hydroarc/bench/runner.hpp"
-#include "hydroarc/bench/study_config.hpp"
+#include "hydroarc/bench/core/config_io.hpp"
+#include "hydroarc/bench/core/runner.hpp"
+#include "hydroarc/bench/core/study_config.hpp"
 #include "hydroarc/controllers/adrc.hpp"
 #include "hydroarc/controllers/eso_backstepping.hpp"
 #include "hydroarc/controllers/pressure_feedback.hpp"
-#include "hydroarc/plant/sensors.hpp"
 #include "hydroarc/trajectories/trajectory.hpp"
 
 namespace hydroarc {
@@ -84,39 +83,31 @@ TEST(Adrc, ObserverConvergesToAConstantVelocityDisturbanceAtItsPoles) {
   EXPECT_NEAR(eso.f(), f, 0.02 * f);
 }
 
-// A run that holds q_d = 0 on the plant, with whatever torque the config's disturbance puts
-// on the joint; returns every step's log and measurement.
-struct HoldRun {
-  std::vector<ControlLog> logs;
-  std::vector<Measurement> y;
-  std::vector<double> t;
+// q_d = 0 held for a while: the reference of a test that loads the joint at rest.
+class HoldAtZero final : public Trajectory {
+ public:
+  explicit HoldAtZero(double duration_s) : duration_s_(duration_s) {}
+  RefSample Evaluate(double) const override { return {}; }
+  double duration() const override { return duration_s_; }
+  std::string name() const override { return "hold"; }
+
+ private:
+  double duration_s_;
 };
-HoldRun Hold(const StudyConfig& c, Controller& ctrl, double duration_s) {
-  const SampledPlant plant(c.plant, Posture::B);
-  Sensors sensors(c.plant.sensors);
-  SampledState s;
-  s.x = plant.joint().RestState(0.0);
-  const RefSample ref{};
-  ControlInput in{0.0, sensors.Sample(s.x), ref};
-  ctrl.Reset(in);
-  HoldRun r;
-  while (s.t < duration_s) {
-    in = {s.t, sensors.Sample(s.x), ref};
-    ControlLog log;
-    const double u = ctrl.Step(in, log);
-    r.logs.push_back(log);
-    r.y.push_back(in.y);
-    r.t.push_back(s.t);
-    plant.Step(s, u);
-  }
+
+// The runner's closed loop holding q_d = 0 in Posture B, with whatever torque the config's
+// disturbance puts on the joint; every sample traced (the law's log channels with it).
+RunResult Hold(const StudyConfig& c, Controller& ctrl, double duration_s) {
+  RunResult r = RunClosedLoopOn(c, Posture::B, HoldAtZero(duration_s), 0, "hold", ctrl, true);
+  EXPECT_FALSE(r.divergence.diverged) << r.divergence.reason;
   return r;
 }
 
-double MeanOf(const HoldRun& r, double from, double to, int channel) {
+double MeanOf(const RunResult& r, double from, double to, int channel) {
   double sum = 0;
   int n = 0;
-  for (std::size_t k = 0; k < r.t.size(); ++k)
-    if (r.t[k] >= from && r.t[k] < to) sum += r.logs[k].channels[channel], ++n;
+  for (const TraceRow& row : r.trace)
+    if (row.t >= from && row.t < to) sum += row.channels[channel], ++n;
   return sum / n;
 }
 
@@ -160,7 +151,7 @@ TEST(EsoBackstepping, DisturbanceEstimateConvergesToAConstantLoadTorque) {
   c.plant.disturbance.step_time_s = 1.0;
   const ActuatorModel model = ActuatorModel::FromModel(c.model);
   EsoBacksteppingController ctrl(EsoBacksteppingParams{}, model, c.model.command_limit_V, c.plant.sampling.period_s);
-  const HoldRun r = Hold(c, ctrl, 2.5);
+  const RunResult r = Hold(c, ctrl, 2.5);
   const int torque = 3;  // eso_torque
   ASSERT_EQ(ctrl.Channels()[torque].name, "eso_torque");
   const double before = MeanOf(r, 0.8, 1.0, torque);
@@ -169,8 +160,8 @@ TEST(EsoBackstepping, DisturbanceEstimateConvergesToAConstantLoadTorque) {
   EXPECT_NEAR(late - before, 200.0, 20.0);
   // And the law holds the angle against it: the error returns to the encoder's scale.
   double worst_late = 0;
-  for (std::size_t k = 0; k < r.t.size(); ++k)
-    if (r.t[k] > 2.0) worst_late = std::max(worst_late, std::abs(r.y[k].q_rad));
+  for (const TraceRow& row : r.trace)
+    if (row.t > 2.0) worst_late = std::max(worst_late, std::abs(row.q_meas));
   EXPECT_LT(worst_late, 1e-3);
 }
 
@@ -179,14 +170,15 @@ TEST(EsoBackstepping, DisturbanceEstimateConvergesToAConstantLoadTorque) {
 double ForceOvershoot(const StudyConfig& c, const PressureFeedbackParams& p) {
   const ActuatorModel model = ActuatorModel::FromModel(c.model);
   PressureFeedbackController ctrl(p, model, c.model.command_limit_V, c.plant.sampling.period_s);
-  const HoldRun r = Hold(c, ctrl, 1.5);
-  auto force = [&](std::size_t k) { return r.y[k].p1_Pa * model.A1 - r.y[k].p2_Pa * model.A2; };
+  const RunResult r = Hold(c, ctrl, 1.5);
+  auto force = [&](std::size_t k) { return r.trace[k].p1 * model.A1 - r.trace[k].p2 * model.A2; };
   double before = 0, final = 0, peak = -1e300;
   int nb = 0, nf = 0;
-  for (std::size_t k = 0; k < r.t.size(); ++k) {
-    if (r.t[k] >= 0.4 && r.t[k] < 0.5) before += force(k), ++nb;
-    if (r.t[k] >= 1.3) final += force(k), ++nf;
-    if (r.t[k] >= 0.5 && r.t[k] < 0.8) peak = std::max(peak, force(k));
+  for (std::size_t k = 0; k < r.trace.size(); ++k) {
+    const double t = r.trace[k].t;
+    if (t >= 0.4 && t < 0.5) before += force(k), ++nb;
+    if (t >= 1.3) final += force(k), ++nf;
+    if (t >= 0.5 && t < 0.8) peak = std::max(peak, force(k));
   }
   before /= nb;
   final /= nf;

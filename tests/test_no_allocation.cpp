@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hydroarc/bench/runner.hpp"
+#include "hydroarc/bench/core/runner.hpp"
 #include "hydroarc/plant/sensors.hpp"
 
 namespace {

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "hydroarc/bench/oscillation.hpp"
+#include "hydroarc/bench/core/oscillation.hpp"
 
 namespace hydroarc {
 namespace {

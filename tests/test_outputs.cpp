@@ -16,9 +16,9 @@
 
 #include <gtest/gtest.h>
 
-#include "hydroarc/bench/files.hpp"
-#include "hydroarc/bench/sweep.hpp"
-#include "hydroarc/bench/outputs.hpp"
+#include "hydroarc/bench/core/files.hpp"
+#include "hydroarc/bench/core/outputs.hpp"
+#include "hydroarc/bench/population/sweep.hpp"
 #include "hydroarc/reports/atomic_file.hpp"
 #include "hydroarc/reports/npy.hpp"
 #include "hydroarc/reports/study_data.hpp"

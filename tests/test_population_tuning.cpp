@@ -9,10 +9,11 @@
 
 #include <gtest/gtest.h>
 
-#include "hydroarc/bench/config_io.hpp"
-#include "hydroarc/bench/population_tuning.hpp"
-#include "hydroarc/bench/runner.hpp"
-#include "hydroarc/bench/tuning.hpp"
+#include "hydroarc/bench/core/config_io.hpp"
+#include "hydroarc/bench/core/runner.hpp"
+#include "hydroarc/bench/core/tuning.hpp"
+#include "hydroarc/bench/population/population_tuning.hpp"
+#include "hydroarc/plant/params.hpp"
 
 namespace hydroarc {
 namespace {
@@ -89,6 +90,24 @@ TEST(PopulationTuning, AFailingPlantCostsTheFixedAmountAndItsRunStopsAtTheBound)
   const PlantCost fail = CostOn(c, "pid");
   EXPECT_TRUE(fail.failed);
   EXPECT_EQ(fail.cost, kFailedPlantCost_rad);
+}
+
+TEST(PopulationTuning, APlantWhoseRunHoldsALimitCycleFailsEvenBelowTheBound) {
+  // DRC with high gains (about round 5's ARC gains) on the ideal plant: Posture B's oil
+  // column (75 Hz) cycles at ~1.4e-3 rad, inside the paper's bound in every set. Such a
+  // plant fails the objective as one beyond the bound does: every held-out failure seen
+  // was a plant that cycles (controllers/README.md, "Tuning over a population").
+  StudyConfig c;
+  ASSERT_TRUE(ApplyProfile(c.plant, "ideal"));
+  SetTuningGains(c, "arc", {"k1", "k2s1", "k3s1"}, {440.0, 20.0, 70.0});
+  const RunResult r = RunClosedLoop(c, 2, "drc", false, 5e-3);
+  ASSERT_LT(r.stopped_at_s, 0);
+  EXPECT_LT(r.metrics.max_rad, 5e-3);
+  EXPECT_TRUE(r.oscillation.limit_cycle);
+  for (int set : {1, 3, 4}) EXPECT_LT(RunClosedLoop(c, set, "drc", false).metrics.max_rad, 5e-3) << "Set " << set;
+  const PlantCost cycling = CostOn(c, "drc");
+  EXPECT_TRUE(cycling.failed);
+  EXPECT_EQ(cycling.cost, kFailedPlantCost_rad);
 }
 
 TEST(PopulationTuning, WritesGainsAConfigAcceptsTheLogAndTheFigure) {

@@ -3,11 +3,11 @@
 // entries are refused all or none. Its own binary: registration is global to the process.
 #include <gtest/gtest.h>
 
-#include "hydroarc/bench/config_io.hpp"
-#include "hydroarc/bench/reproduce.hpp"
+#include "hydroarc/bench/core/config_io.hpp"
+#include "hydroarc/bench/core/runner.hpp"
+#include "hydroarc/bench/core/tuning.hpp"
+#include "hydroarc/bench/reproduce/reproduce.hpp"
 #include "hydroarc/reports/report.hpp"
-#include "hydroarc/bench/runner.hpp"
-#include "hydroarc/bench/tuning.hpp"
 
 namespace hydroarc {
 namespace {

@@ -8,8 +8,8 @@
 
 #include "test_util.hpp"
 
-#include "hydroarc/bench/identify.hpp"
-#include "hydroarc/bench/runner.hpp"
+#include "hydroarc/bench/core/identify.hpp"
+#include "hydroarc/bench/core/runner.hpp"
 
 namespace hydroarc {
 namespace {

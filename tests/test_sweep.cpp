@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include "hydroarc/bench/config_io.hpp"
-#include "hydroarc/bench/files.hpp"
-#include "hydroarc/bench/sweep.hpp"
+#include "hydroarc/bench/core/config_io.hpp"
+#include "hydroarc/bench/core/files.hpp"
+#include "hydroarc/bench/population/sweep.hpp"
 #include "hydroarc/reports/study_data.hpp"
 #include "hydroarc/reports/sweep.hpp"
 

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "hydroarc/bench/config_io.hpp"  // ConfigError
+#include "hydroarc/bench/core/config_io.hpp"  // ConfigError
 
 namespace hydroarc::python {
 

@@ -7,9 +7,9 @@
 #include <fmt/format.h>
 
 #include "bindings.hpp"
-#include "hydroarc/bench/config_io.hpp"
-#include "hydroarc/bench/identify.hpp"
-#include "hydroarc/bench/study_config.hpp"
+#include "hydroarc/bench/core/config_io.hpp"
+#include "hydroarc/bench/core/identify.hpp"
+#include "hydroarc/bench/core/study_config.hpp"
 
 namespace hydroarc::python {
 

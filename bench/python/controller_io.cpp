@@ -4,7 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "hydroarc/bench/plugins.hpp"
+#include "hydroarc/bench/core/plugins.hpp"
 #include "hydroarc/common/velocity_filter.hpp"
 #include "hydroarc/controllers/controller.hpp"
 #include "hydroarc/controllers/registry.hpp"

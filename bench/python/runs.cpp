@@ -8,10 +8,10 @@
 
 #include "bindings.hpp"
 #include "python_controller.hpp"
-#include "hydroarc/bench/outputs.hpp"
-#include "hydroarc/bench/runner.hpp"
-#include "hydroarc/bench/study_config.hpp"
-#include "hydroarc/bench/sweep.hpp"
+#include "hydroarc/bench/core/outputs.hpp"
+#include "hydroarc/bench/core/runner.hpp"
+#include "hydroarc/bench/core/study_config.hpp"
+#include "hydroarc/bench/population/sweep.hpp"
 #include "hydroarc/reports/sweep.hpp"
 
 namespace hydroarc::python {

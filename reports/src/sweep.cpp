@@ -387,7 +387,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
   md += MarkdownTable(t) + "\n";
   md += "A *limit cycle* is a run that neither diverged nor settled: its error holds one line between 7 and 250 Hz, "
         "above two encoder counts, over at least a quarter of the run and three seconds in a row "
-        "(bench/include/hydroarc/bench/oscillation.hpp). Its M may stay below the paper's bound; it is still not a "
+        "(bench/include/hydroarc/bench/core/oscillation.hpp). Its M may stay below the paper's bound; it is still not a "
         "working loop.\n\n";
   {  // every limit cycle, with its replay: none left out
     Table lt;

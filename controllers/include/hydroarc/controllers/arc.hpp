@@ -10,8 +10,9 @@
 
 #include <Eigen/Core>
 
-#include "hydroarc/controllers/controller.hpp"
 #include "hydroarc/common/velocity_filter.hpp"
+#include "hydroarc/controllers/controller.hpp"
+#include "hydroarc/controllers/paper_theta.hpp"
 #include "hydroarc/plant/actuator_model.hpp"
 
 namespace hydroarc {
@@ -27,7 +28,7 @@ struct ArcParams {
   std::array<double, 7> gamma{2e-9, 2e-5, 2e-6, 4e-6, 0.0, 2.0, 2.0};
   double gamma_scale = 1.0;
   double gamma_mech_scale = 1.0;
-  std::array<double, 7> theta0{1.25, 68.75, 11.25, 0.0, 1.5e9, 0.0, 0.0};
+  std::array<double, 7> theta0 = kPaperTheta;
   std::array<double, 7> theta_min{0.5, 10.0, 0.0, -50.0, 1.0e9, -3000.0, -3000.0};
   std::array<double, 7> theta_max{5.0, 300.0, 60.0, 50.0, 2.0e9, 3000.0, 3000.0};
   double sign_smoothing_rad_s = 0.03;

@@ -13,6 +13,7 @@
 
 #include "hydroarc/controllers/controller.hpp"
 #include "hydroarc/controllers/eso.hpp"
+#include "hydroarc/controllers/paper_theta.hpp"
 #include "hydroarc/plant/actuator_model.hpp"
 
 namespace hydroarc {
@@ -22,9 +23,11 @@ struct EsoBacksteppingParams {
   double k2 = 200.0;
   double k3 = 100.0;
   double observer_bandwidth_rad_s = 150.0;
-  double inertia_kg_m2 = 0.8;
-  double viscous_1_s = 68.75;
-  double bulk_modulus_Pa = 1.5e9;
+  // The nominal model (ARC's θ̂(0) before the identification: paper_theta.hpp); the registry's
+  // seeding hook replaces all three with the identified θ, as it does ARC's θ̂(0).
+  double inertia_kg_m2 = 1.0 / kPaperTheta[0];
+  double viscous_1_s = kPaperTheta[1];
+  double bulk_modulus_Pa = kPaperTheta[4];
 
   template <class V> void visit(V& v) {
     v("k1", k1, {"1/s", "position error gain: virtual velocity α1 = q̇_d − k1 z1",

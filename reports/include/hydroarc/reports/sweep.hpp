@@ -22,7 +22,7 @@ struct SweepRun {
   int set = 0;
   std::uint32_t controller = 0;  ///< index into SweepData::controllers
   bool ok = true;                ///< false: diverged (runs.csv has the reason)
-  bool limit_cycle = false;      ///< a sustained oscillation of e (bench/oscillation.hpp)
+  bool limit_cycle = false;      ///< a sustained oscillation of e (bench/core/oscillation.hpp)
   float oscillation_Hz = 0, oscillation_amp_rad = 0;
   double mu = 0, max = 0, sigma = 0, rms = 0, mean_e = 0;
 };

@@ -1,0 +1,38 @@
+#pragma once
+// `hydroarc reproduce`: identification, the four studies (rig and ideal, tuned and other
+// gains), a sweep over a population of plants, the report and the claims check, into one
+// output directory.
+
+#include <filesystem>
+#include <string>
+
+#include "hydroarc/bench/core/study_config.hpp"
+
+// Declared, not included: hydroarc_reports is bench's private dependency, so a user of this
+// header who calls GainsTable includes hydroarc/reports/report.hpp and links hydroarc_reports.
+namespace hydroarc::reports {
+struct Table;
+}
+
+namespace hydroarc {
+
+/// Runs everything; returns the process exit code (0, or 1 when `check` is set and a gating
+/// claim failed). Progress goes to stdout.
+int Reproduce(const std::string& config_path, const std::filesystem::path& out_dir, bool check, unsigned threads,
+              std::size_t sweep_plants = 64);
+
+/// The report's table of gains: the paper's four against the paper's values (`used` the default
+/// study's, `nominal` the one-plant tuning's, `paper` the paper's), then every other registered
+/// controller's table, row by row, as "LABEL (not in the paper)". Exposed so that a test can
+/// register a fifth controller and find it there.
+reports::Table GainsTable(const StudyConfig& used, const StudyConfig& nominal, const StudyConfig& paper);
+
+/// The default study's title names every registered controller that is not the paper's and
+/// whose gains bench/configs/population_tuned.toml does not hold:
+/// "; SMC (not in the paper) with its own defaults", or "" when there is none.
+std::string NotInThePaperNote();
+
+/// The paper's gains as shipped in bench/configs/paper_gains.toml (embedded at build time).
+const char* PaperGainsToml();
+
+}  // namespace hydroarc

@@ -1,0 +1,81 @@
+#include "hydroarc/bench/core/study_config.hpp"
+
+#include <stdexcept>
+
+#include "hydroarc/bench/core/config_io.hpp"
+
+namespace hydroarc {
+
+void CheckStudyConfig(const StudyConfig& c, const std::string& origin) {
+  RangeChecker checker;
+  StudyConfig copy = c;
+  copy.visit(checker);
+  if (!checker.ok()) throw ConfigError(fmt::format("{}: key '{}': {}", origin, checker.key(), checker.reason()));
+  // Each part reports "key: reason" relative to its own section.
+  const std::pair<const char*, std::string> checks[] = {
+      {"plant.", CheckConsistency(c.plant)},
+      {"model.", CheckConsistency(c.model)},
+      {"trajectories.", CheckConsistency(c.trajectories.p2p)},
+      {"trajectories.", CheckConsistency(c.trajectories.sine)},
+      {"controllers.", c.controllers.Check(c.plant.sampling.period_s)}};
+  for (const auto& [prefix, e] : checks) {
+    if (e.empty()) continue;
+    const auto colon = e.find(':');
+    throw ConfigError(fmt::format("{}: key '{}{}': {}", origin, prefix, e.substr(0, colon), e.substr(colon + 2)));
+  }
+}
+
+namespace {
+// A file that names a plant profile starts from that profile's switches; its other keys
+// then apply on top (so `profile = "ideal"` with one effect switched back on works).
+void ApplyProfileOf(const toml::table& t, const std::string& file, StudyConfig& c) {
+  const toml::node* node = t.at_path("plant.profile").node();
+  if (!node) return;
+  const auto name = node->value_exact<std::string>();
+  if (!name) throw ConfigError(fmt::format("{}: key 'plant.profile': expected a string", file));
+  if (!ApplyProfile(c.plant, *name))
+    throw ConfigError(fmt::format("{}: key 'plant.profile': '{}' is not {}", file, *name, kProfiles));
+}
+}  // namespace
+
+void ApplyConfigToml(const toml::table& t, const std::string& file, StudyConfig& c) {
+  // A table of a controller that is not registered: say so (the reader would only say "unknown key").
+  if (const toml::table* tables = t["controllers"].as_table())
+    for (auto&& [name, node] : *tables) {
+      (void)node;
+      if (!c.controllers.Find(name.str())) {
+        std::string known;
+        for (const auto& e : Registry())
+          if (e.make_table) known += (known.empty() ? "" : ", ") + e.table;
+        throw ConfigError(fmt::format("{}: key 'controllers.{}': no registered controller reads this table (tables: "
+                                      "{}); a plug-in's table needs its --plugin", file, name.str(), known));
+      }
+    }
+  StudyConfig copy = c;
+  ApplyProfileOf(t, file, copy);
+  ApplyToml(t, file, copy);
+  c = copy;
+}
+
+StudyConfig LoadStudyConfig(const std::string& path) {
+  StudyConfig c;
+  if (!path.empty()) ApplyConfigToml(ParseTomlFile(path), path, c);
+  CheckStudyConfig(c, path.empty() ? "defaults" : path);
+  return c;
+}
+
+void ApplyOverlay(StudyConfig& c, const std::string& path) {
+  StudyConfig copy = c;
+  ApplyConfigToml(ParseTomlFile(path), path, copy);
+  CheckStudyConfig(copy, path);
+  c = copy;
+}
+
+const ExperimentSet& SetById(int id) {
+  static const ExperimentSet sets[kNumSets] = {
+      {1, "p2p", Posture::A}, {2, "p2p", Posture::B}, {3, "sine", Posture::A}, {4, "sine", Posture::B}};
+  if (id < 1 || id > kNumSets) throw std::out_of_range("set must be 1, 2, 3 or 4");
+  return sets[id - 1];
+}
+
+}  // namespace hydroarc

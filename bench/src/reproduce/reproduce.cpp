@@ -1,0 +1,512 @@
+#include "hydroarc/bench/reproduce/reproduce.hpp"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <iostream>
+#include <span>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "hydroarc/bench/core/config_io.hpp"
+#include "hydroarc/bench/core/files.hpp"
+#include "hydroarc/bench/core/identify.hpp"
+#include "hydroarc/bench/core/outputs.hpp"
+#include "hydroarc/bench/core/plugins.hpp"
+#include "hydroarc/bench/core/runner.hpp"
+#include "hydroarc/bench/core/study_config.hpp"
+#include "hydroarc/bench/population/population_tuning.hpp"
+#include "hydroarc/bench/population/sweep.hpp"
+#include "hydroarc/plant/effects.hpp"
+#include "hydroarc/plant/hydraulic_joint.hpp"
+#include "hydroarc/plant/posture.hpp"
+#include "hydroarc/reports/report.hpp"
+#include "configs_toml.hpp"
+
+#ifndef HYDROARC_COMMIT
+#define HYDROARC_COMMIT "unknown"
+#endif
+
+namespace hydroarc {
+
+const char* PaperGainsToml() { return k_paper_gains_toml; }
+
+namespace {
+
+using reports::Table;
+
+std::string Digest(const std::string& text) { return fmt::format("{:016x}", Fnv1a(text)); }
+
+std::string UtcNow() {
+  const std::time_t t = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", std::gmtime(&t));
+  return buf;
+}
+
+std::string OnOff(bool on) { return on ? "on" : "off"; }
+
+std::string ProfileNote(const PlantParams& p) {
+  std::vector<std::string> effects;
+  for (const PlantEffect& e : PlantEffects()) effects.push_back(fmt::format("{} {}", e.name, OnOff(e.is_on(p))));
+  return fmt::format(
+      "**Plant profile: `{}`.** The rig's effects (plant/README.md): {}. The controllers know only their nominal "
+      "`[model]` and the sensors, never the plant they run on.",
+      p.profile, fmt::join(effects, ", "));
+}
+
+Table PlantTable(const PlantParams& p) {
+  const ActuatorModel m = ActuatorModel::FromParams(p);
+  const PostureLoad a = LoadOf(p, Posture::A), b = LoadOf(p, Posture::B);
+  auto omega_h = [&](const PostureLoad& l) {  // hydraulic natural frequency at q = 0
+    const double k = p.fluid.bulk_modulus_Pa * m.StiffnessFactor(0.0) * m.Lever(0.0) * m.Lever(0.0);
+    return std::sqrt(k / l.inertia_kgm2) / (2 * M_PI);
+  };
+  Table t;
+  t.header = {"quantity", "value", "unit"};
+  t.rows = {
+      {"moment of inertia J, Posture A / B", fmt::format("{:.3f} / {:.3f}", a.inertia_kgm2, b.inertia_kgm2), "kg m^2"},
+      {"Coulomb friction F_c, Posture A / B", fmt::format("{:.2f} / {:.2f}", a.coulomb_Nm, b.coulomb_Nm), "N m"},
+      {"tilting moment on the swing bearing, A / B", fmt::format("{:.1f} / {:.1f}", a.tilting_moment_Nm, b.tilting_moment_Nm), "N m"},
+      {"viscous friction D_f", fmt::format("{:.1f}", p.friction.viscous_Nms_rad), "N m s/rad"},
+      {"friction model", p.friction.model + fmt::format(" (F_s/F_c = {:.2f}, pre-sliding {:.1e} rad)",
+                                                        p.friction.stiction_ratio, b.coulomb_Nm / p.friction.bristle_stiffness_Nm_rad), ""},
+      {"cylinder bore / rod / stroke", fmt::format("{:.0f} / {:.0f} / {:.0f}", 1e3 * p.cylinder.bore_m, 1e3 * p.cylinder.rod_m,
+                                                   1e3 * p.cylinder.stroke_m), "mm"},
+      {"lever x'(q) at q = -0.7 / 0 / +0.7 rad", fmt::format("{:.4f} / {:.4f} / {:.4f}", m.Lever(-0.7), m.Lever(0.0), m.Lever(0.7)), "m/rad"},
+      {"ideal feedforward (A1^2/V1 + A2^2/V2) x' at q = -0.7 / 0 / +0.7", fmt::format("{:.5f} / {:.5f} / {:.5f}",
+          m.StiffnessFactor(-0.7) * m.Lever(-0.7), m.StiffnessFactor(0.0) * m.Lever(0.0), m.StiffnessFactor(0.7) * m.Lever(0.7)), "m^2/rad"},
+      {"supply / return pressure (absolute)", fmt::format("{:.1f} / {:.1f}", p.fluid.supply_pressure_Pa / 1e5, p.fluid.tank_pressure_Pa / 1e5), "bar"},
+      {"effective bulk modulus β0", fmt::format("{:.2f}", p.fluid.bulk_modulus_Pa / 1e9), "GPa"},
+      {"hydraulic natural frequency at q = 0, A / B", fmt::format("{:.0f} / {:.0f}", omega_h(a), omega_h(b)), "Hz"},
+      {"valve rated flow per edge at 35 bar", fmt::format("{:.1f}", p.valve.rated_flow_m3_s * 60000), "L/min"},
+      {"spool natural frequency / damping", fmt::format("{:.0f} / {:.2f}", p.valve.natural_frequency_Hz, p.valve.damping_ratio), "Hz / -"},
+      {"edge gains P-A, A-T, P-B, B-T", fmt::format("{:.2f}, {:.2f}, {:.2f}, {:.2f}", p.valve.gain_PA, p.valve.gain_AT,
+                                                     p.valve.gain_PB, p.valve.gain_BT), "-"},
+      {"angle resolution / noise", fmt::format("{:.3e} / {:.1e}", p.sensors.angle_resolution_rad, p.sensors.angle_noise_rad), "rad"},
+      {"pressure quantisation / noise", fmt::format("{:.0f} / {:.0f}", p.sensors.pressure_range_Pa / std::ldexp(1.0, p.sensors.pressure_bits),
+                                                    p.sensors.pressure_noise_Pa), "Pa"},
+  };
+  // The rig's effects, each with its parameters or what stands in for it when off.
+  for (const PlantEffect& e : PlantEffects()) t.rows.push_back({std::string(e.quantity), e.summary(p), std::string(e.unit)});
+  t.rows.push_back({"control period / RK4 sub-steps / delay", fmt::format("{:.1f} ms / {} / {:.2f} ms",
+                    1e3 * p.sampling.period_s, p.sampling.substeps, 1e3 * p.sampling.delay_s), ""});
+  return t;
+}
+
+// The rows of a table the paper does not have (a plug-in's): every value as the config holds it.
+class GainRows {
+ public:
+  GainRows(Table& t, std::string who, std::string prefix = {}) : t_(t), who_(std::move(who)), prefix_(std::move(prefix)) {}
+  template <class T> void section(std::string_view key, T& sub) {
+    GainRows inner(t_, who_, prefix_ + std::string(key) + ".");
+    sub.visit(inner);
+  }
+  void operator()(std::string_view key, double& v, const ParamMeta& m) { Row(key, fmt::format("{:.4g}", v), m); }
+  void operator()(std::string_view key, int& v, const ParamMeta& m) { Row(key, fmt::format("{}", v), m); }
+  void operator()(std::string_view key, bool& v, const ParamMeta& m) { Row(key, v ? "true" : "false", m); }
+  void operator()(std::string_view key, std::string& v, const ParamMeta& m) { Row(key, v, m); }
+  void operator()(std::string_view key, std::span<double> v, const ParamMeta& m) {
+    Row(key, fmt::format("[{:.4g}]", fmt::join(v, ", ")), m);
+  }
+
+ private:
+  void Row(std::string_view key, const std::string& value, const ParamMeta& m) {
+    t_.rows.push_back({who_, prefix_ + std::string(key), "-", value, std::string(m.unit)});
+  }
+  Table& t_;
+  std::string who_, prefix_;
+};
+
+Table IdentificationTableOf(const IdentificationSummary& s) {
+  Table t;
+  t.header = {"", "J (kg m^2)", "D_f (N m s/rad)", "f (N m)", "residual rms (N m)", "time (s)", "D1n at q = 0 (N m)",
+              "k (N m/rad)", "pre-sliding x_c (rad)"};
+  t.rows.push_back({"truth (emulated plant, Posture B)", fmt::format("{:.4f}", s.truth.J), fmt::format("{:.3f}", s.truth.D),
+                    fmt::format("{:.3f}", s.truth.f), "", "", s.truth_offset, s.truth_spring, s.truth_presliding});
+  for (const Estimate* e : {&s.paper, &s.ols, &s.ceres}) {
+    const bool three = e == &s.paper;
+    if (three && !s.paper_refused.empty()) {
+      t.rows.push_back({e->method + " (refused: " + s.paper_refused + ")", "-", "-", "-", "-", "-", "-", "-", "-"});
+      continue;
+    }
+    t.rows.push_back({e->method, fmt::format("{:.4f} ± {:.4f} ({:+.1f}%)", e->J, e->se_J, 100 * (e->J / s.truth.J - 1)),
+                      fmt::format("{:.3f} ± {:.3f} ({:+.1f}%)", e->D, e->se_D, 100 * (e->D / s.truth.D - 1)),
+                      fmt::format("{:.3f} ± {:.3f} ({:+.1f}%)", e->f, e->se_f, 100 * (e->f / s.truth.f - 1)),
+                      fmt::format("{:.3f}", e->residual_rms_Nm), fmt::format("{:.3f}", e->seconds),
+                      three ? "-" : fmt::format("{:.3f} ± {:.3f}", e->offset_Nm, e->se_offset),
+                      three ? "-" : fmt::format("{:.3f} ± {:.3f}", e->spring_Nm_rad, e->se_spring),
+                      three || e->presliding_rad == 0 ? "- (static s(q̇))" : fmt::format("{:.2e}", e->presliding_rad)});
+  }
+  return t;
+}
+
+// ARC on Sets 1-4 from each seed, on the config's plant (identified once already: `seed`) and
+// on the same with a 20 N m load. One identification per plant gives all three fits.
+Table SeedTable(const StudyConfig& cfg, const Seed& seed, unsigned threads) {
+  Table t;
+  t.header = {"plant", "θ̂(0) from", "θ̂(0) = [1/J, D_f/J, f/J, D1n/J]", "ARC μ (rad)", "ARC M (rad)"};
+  for (double load : {0.0, 20.0}) {
+    StudyConfig plant = cfg;
+    plant.plant.disturbance.bias_Nm += load;
+    const Seed s = load == 0.0 ? seed : SeedFromIdentification(plant);
+    const std::string name = load == 0 ? "default" : fmt::format("with a {:+.0f} N m load", load);
+    std::vector<std::pair<std::string, std::optional<std::array<double, 7>>>> seeds = {
+        {"the paper's θ̂(0) (the config's)", cfg.controllers.Get<ArcParams>("arc").theta0}};
+    const double beta = cfg.model.bulk_modulus_Pa;
+    if (!s.identified) {
+      seeds.push_back({"identification refused: " + s.refused, std::nullopt});
+    } else {
+      const IdentificationSummary& id = *s.identified;
+      seeds.push_back({id.paper_refused.empty() ? "the paper's 3-column OLS"
+                                                : "the paper's 3-column OLS (refused: " + id.paper_refused + ")",
+                       id.paper_refused.empty() ? std::optional(SeedTheta(id.paper, beta)) : std::nullopt});
+      seeds.push_back({"OLS with pre-sliding, D1n, k q (default)", SeedTheta(id.ols, beta)});
+      seeds.push_back({"Ceres", SeedTheta(id.ceres, beta)});
+    }
+    for (const auto& [label, theta0] : seeds) {
+      if (!theta0) {
+        t.rows.push_back({name, label, "-", "-", "-"});
+        continue;
+      }
+      StudyConfig run = plant;
+      SeedControllers(run.controllers, {*theta0});
+      const auto runs = RunStudy(run, {"arc"}, false, threads);
+      double mu = 0, M = 0;
+      for (const auto& r : runs) mu += r.metrics.mu_rad / static_cast<double>(runs.size()), M = std::max(M, r.metrics.max_rad);
+      const auto& th = *theta0;
+      t.rows.push_back({name, label, fmt::format("[{:.3g}, {:.3g}, {:.3g}, {:.3g}]", th[0], th[1], th[2], th[3]),
+                        fmt::format("{:.2e}", mu), fmt::format("{:.2e}", M)});
+    }
+  }
+  return t;
+}
+
+Table RefusedTable(const Seed& seed) {
+  Table t;
+  t.header = {"", "J (kg m^2)", "D_f (N m s/rad)", "f (N m)", "residual rms (N m)", "time (s)"};
+  t.rows.push_back({"identification refused: " + seed.refused, "", "", "", "", ""});
+  return t;
+}
+
+// What ARC's θ1..θ3 = [1/J, D_f/J, f/J] are on this plant's rigid equivalent, per posture,
+// and how much of the rigid-body torque J q̈_d + D_f q̇_d + f sgn q̇_d along each reference is
+// inertia: the part of the motion that can teach θ̂1 anything.
+reports::AdaptationTruth TruthOf(const StudyConfig& c) {
+  reports::AdaptationTruth t;
+  for (int set = 1; set <= kNumSets; ++set) {
+    const Posture posture = SetById(set).posture;
+    const PostureLoad load = LoadOf(c.plant, posture);
+    const double J = load.inertia_kgm2, D = c.plant.friction.viscous_Nms_rad, f = load.coulomb_Nm;
+    t.theta[posture == Posture::A ? 0 : 1] = {1 / J, D / J, f / J};
+    const auto reference = MakeTrajectory(c, set);
+    double inertia = 0, total = 0;
+    const double T = c.plant.sampling.period_s;
+    for (long k = 0; static_cast<double>(k) * T <= reference->duration(); ++k) {
+      const RefSample r = reference->Evaluate(static_cast<double>(k) * T);
+      const double sgn = r.qd > 0 ? 1.0 : r.qd < 0 ? -1.0 : 0.0;
+      inertia = std::max(inertia, std::abs(J * r.qdd));
+      total = std::max(total, std::abs(J * r.qdd + D * r.qd + f * sgn));
+    }
+    t.inertia_share[set - 1] = total > 0 ? inertia / total : 0.0;
+  }
+  return t;
+}
+
+std::vector<std::string> Differences(const StudyConfig& c) {
+  const PostureLoad a = LoadOf(c.plant, Posture::A), b = LoadOf(c.plant, Posture::B);
+  return {
+      "**An emulated rig, not the paper's.** Every number of the plant is chosen and documented (plant/README.md); "
+      "the paper leaves cylinder, hoses, supply, valve size, spool bandwidth, noise levels and friction dynamics "
+      "open. The default `rig` profile adds what limits a real arm and no controller models: flexible links, spool "
+      "overlap, hysteresis, slew limit and null offset, a pump/relief/accumulator supply, friction memory and the "
+      "hoses' spring; its free values were calibrated so that ARC with the paper's gains errs by 1-5e-3 rad, most "
+      "right after a start from standstill (plant/README.md, calibration). The `ideal` profile is the plant of the "
+      "first study.",
+      "**Truth and model apart.** The controllers and the identification know only the `[model]` table (nominal "
+      "geometry, areas, hose volumes, valve size, βe = 1.5 GPa) and the sensors. The tuning's 6 dB margin (twice the "
+      "valve flow) changes the plant only, so it tests ARC's and FF-PID's valve inverse as much as PID's gain.",
+      fmt::format("**Postures.** A small link model gives J = {:.3f} kg m^2 (A) and {:.3f} (B); the arm's overhang "
+                  "loads the swing bearing and raises the Coulomb torque from {:.2f} (A) to {:.2f} N m (B); the axis is "
+                  "level. With the paper's identified J/D_f ≈ 15 ms, inertia is a few percent of the torque on these "
+                  "references, so the nominal J alone cannot bias DRC in Posture A as the paper reports (claim 5). On "
+                  "the rig the links' first mode (the extended Posture B is the softer) and the hoses' load differ "
+                  "between the postures; the report shows what DRC makes of it.",
+                  a.inertia_kgm2, b.inertia_kgm2, a.coulomb_Nm, b.coulomb_Nm),
+      "**Baselines.** The paper's Kp1 = 0.013 cannot be used on any plausible valve (a 0.0045 1/s position loop). "
+      "The default study's gains come from one procedure for every family (ARC, PID, FF-PID): CMA-ES over three "
+      "gains, the same training plants, budget and robust cost (CVaR 0.9 of Σ(μ + σ + M) over the four sets, with a "
+      "penalty per failing plant; controllers/README.md). The one-plant study's come from one grid search per family "
+      "on the nominal plant, taken as the worse of it and the plant with twice the valve flow. Claims 3 and 4 (the ranking) are "
+      "outcomes of plant and tuning: compare the four studies (on the gentle ideal plant the linear loops sit at "
+      "the encoder floor with ARC; on the rig its model compensation and adaptation tell).",
+      "**Bounds.** Claim 1 (|e| <= 5e-3 rad) and the projection property gate `--check` on every study (with the "
+      "paper's gains too, though the rig was calibrated on that study to it: there the verdict does not count it). "
+      "Claim 2 (back to the noise level) does not gate: it holds only on the ideal profile with the first study's "
+      "gains, ARC tuned there without a margin, and gating on the one study where it holds would prove nothing. "
+      "Elsewhere ARC can stop a few counts off its target (the spool's dead band and stiction: only the slow θ̂4 "
+      "adaptation moves it on).",
+      "**σ.** The paper's σ is computed about the mean absolute error μ, as printed; metrics.csv also gives the signed mean.",
+      "**Identification.** The paper's three-column filtered OLS, shown beside the default seed, which adds what a "
+      "rig's joint carries: a constant load D1n and a position-dependent one k q (a constant load leaks into the "
+      "paper's D_f and f; the hoses are a spring), and the seals' pre-sliding, a Dahl state in place of s(q̇) whose "
+      "distance x_c is searched (with s(q̇) the LuGre bristles alias into the inertia: J 18% low at this band). The "
+      "excitation stays below a fifth of the links' first mode, which otherwise inflates J (+20% with the first "
+      "study's 13 Hz top line; identification/README.md). On data of the model's own structure the estimators are "
+      "exact to 0.5% (tests/test_identification.cpp).",
+      "**ε and θ bounds.** The paper does not give the smoothing of s(·) or θ_min/θ_max; ε = 0.03 rad/s (ten times "
+      "the velocity-estimate noise) and bounds that cover both postures are used, and θ1min also sets the step-1 "
+      "robust gain. F_Lds2 = Q_Lds2 = 0 (the linear robust terms satisfy the robust-performance conditions).",
+  };
+}
+
+// Γ as the controller runs it, with the tuning's two scales.
+std::string EffectiveGamma(const ArcParams& a) {
+  const Theta gamma = AdaptationGains(a);
+  return fmt::format("diag{{{:.3g}}} (gamma × {:.3g}, Γ1..Γ4 × {:.3g} more)", fmt::join(gamma, ", "), a.gamma_scale,
+                     a.gamma_mech_scale);
+}
+
+}  // namespace
+
+reports::Table GainsTable(const StudyConfig& used, const StudyConfig& nominal, const StudyConfig& paper) {
+  const ArcParams &a = used.controllers.Get<ArcParams>("arc"), &pa = paper.controllers.Get<ArcParams>("arc");
+  const PidParams &d = used.controllers.Get<PidParams>("pid"), &pd = paper.controllers.Get<PidParams>("pid");
+  const FfPidParams &f = used.controllers.Get<FfPidParams>("ffpid"), &pf = paper.controllers.Get<FfPidParams>("ffpid");
+  const ArcParams& na = nominal.controllers.Get<ArcParams>("arc");
+  const PidParams& nd = nominal.controllers.Get<PidParams>("pid");
+  const FfPidParams& nf = nominal.controllers.Get<FfPidParams>("ffpid");
+  auto g = [](double v) { return fmt::format("{:.4g}", v); };
+  // A gain tuned over the population: the population's value, with the one-plant value beside it.
+  auto tuned = [&](double population, double one_plant) {
+    return population == one_plant ? g(population) : fmt::format("{} (one plant: {})", g(population), g(one_plant));
+  };
+  reports::Table t;
+  t.header = {"controller", "gain", "paper", "used (default study: tuned over the population)", "unit"};
+  t.rows = {
+      {"ARC, DRC", "k1", g(pa.k1), tuned(a.k1, na.k1), "1/s"},
+      {"ARC, DRC", "k2s1", g(pa.k2s1), tuned(a.k2s1, na.k2s1), "1/s"},
+      {"ARC, DRC", "k3s1", g(pa.k3s1), tuned(a.k3s1, na.k3s1), "1/s"},
+      {"ARC, DRC", "ω1/ω2", "1.05e7", g(a.omega1 / a.omega2), "-"},
+      {"ARC", "Γ", "diag{2e-9, 2e-5, 2e-6, 4e-6, 0, 2, 2}", EffectiveGamma(a), "-"},
+      {"ARC, DRC", "θ_min", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_min, ", ")), "-"},
+      {"ARC, DRC", "θ_max", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_max, ", ")), "-"},
+      {"ARC, DRC", "θ̂(0)", "[1.25, 68.75, 11.25, 0, 1.5e9, 0, 0]", fmt::format("[{:.4g}] (identified)", fmt::join(a.theta0, ", ")), "-"},
+      {"ARC, DRC", "ε of s(q̇) = tanh(q̇/ε)", "not stated", g(a.sign_smoothing_rad_s), "rad/s"},
+      {"PID", "Kp1", "0.013", tuned(d.kp_V_rad, nd.kp_V_rad), "V/rad"},
+      {"PID", "Ti1", g(1.2), tuned(d.ti_s, nd.ti_s), "s"},
+      {"PID", "Td1", g(0.03), tuned(d.td_s, nd.td_s), "s"},
+      {"FF-PID", "Kf", g(pf.kf_m2_rad), g(f.kf_m2_rad), "m^2/rad"},
+      {"FF-PID", "Kp2", g(pf.kp_m2_s_rad), tuned(f.kp_m2_s_rad, nf.kp_m2_s_rad), "m^2/(s rad)"},
+      {"FF-PID", "Ti2", g(pf.ti_s), tuned(f.ti_s, nf.ti_s), "s"},
+      {"FF-PID", "Td2", g(pf.td_s), tuned(f.td_s, nf.td_s), "s"},
+  };
+  t.rows.push_back({"PID (paper-gains study)", "Kp1 rescaled", "0.013", g(pd.kp_V_rad) + " (same bandwidth as the paper's FF-PID)", "V/rad"});
+  // Every other registered controller's table (built in or a plug-in's), with its own defaults.
+  StudyConfig rest = used;
+  for (const auto& e : Registry()) {
+    if (!e.make_table || IsPaperController(e.name)) continue;
+    if (ControllerTable* table = rest.controllers.Find(e.table)) {
+      GainRows rows(t, ControllerLabel(e) + " (not in the paper)");
+      table->visit(rows);
+    }
+  }
+  return t;
+}
+
+std::string NotInThePaperNote() {
+  // The paper's four were tuned by `hydroarc tune`; any other law brings its own defaults unless
+  // `make tune` tuned it too (its table is in population_tuned.toml).
+  const toml::table population_tuned = ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
+  std::string own_defaults;
+  for (const auto& e : Registry())
+    if (!IsPaperController(e.name) && !population_tuned.at_path(fmt::format("controllers.{}", e.table))) {
+      // Appended in two steps: GCC 12's LTO warned (-Wstringop-overflow) on `("" or ", ") + label`.
+      if (!own_defaults.empty()) own_defaults += ", ";
+      own_defaults += ControllerLabel(e);
+    }
+  return own_defaults.empty() ? "" : fmt::format("; {} (not in the paper) with its own defaults", own_defaults);
+}
+
+int Reproduce(const std::string& config_path, const std::filesystem::path& out, bool check, unsigned threads,
+              std::size_t sweep_plants) {
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  StudyConfig cfg = LoadStudyConfig(config_path);
+  const std::string profile = cfg.plant.profile;
+
+  constexpr std::size_t steps = 9;  // the identification, five studies, the noise floor, the sweep, the report
+  fmt::print("[1/{}] identification on the emulated plant ({} profile, Posture B) ...\n", steps, profile);
+  const Seed seed = SeedFromIdentification(cfg);
+  if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
+  const StudyConfig as_given = cfg;  // the config's own θ̂(0), for the seed table
+  SeedControllers(cfg.controllers, {seed.theta0});
+  if (seed.identified) {
+    const IdentificationSummary& id = *seed.identified;
+    WriteFileAtomically(out / "identification" / "identified.toml", [&](std::ostream& os) { os << IdentifiedToml(id); });
+    fmt::print("      J = {:.4f}, D_f = {:.3f}, f = {:.3f} (truth {:.4f}, {:.3f}, {:.3f})   [{:.1f} s]\n", id.ols.J,
+               id.ols.D, id.ols.f, id.truth.J, id.truth.D, id.truth.f, elapsed());
+  } else {
+    fmt::print("      refused: {}; θ̂(0) from the config   [{:.1f} s]\n", seed.refused, elapsed());
+  }
+
+  // The studies of the report. The user's config applies to each; the overlays change only
+  // the profile and the gains. The default study comes first: every family with its gains
+  // tuned over a population of training plants (bench/configs/population_tuned.toml, `make
+  // tune`); the config's own gains, the grid tuned on the nominal plant alone, are a study of
+  // their own, so that the overfit stays in view.
+  const StudyConfig nominal_tuned = cfg;
+  const toml::table population_tuned = ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
+  ApplyConfigToml(population_tuned, "bench/configs/population_tuned.toml", cfg);
+  StudyConfig paper = cfg;
+  ApplyConfigToml(ParseToml(PaperGainsToml(), "bench/configs/paper_gains.toml"), "bench/configs/paper_gains.toml",
+                  paper);
+  StudyConfig ideal = cfg;
+  ApplyConfigToml(ParseToml(k_ideal_profile_toml, "bench/configs/ideal_profile.toml"), "bench/configs/ideal_profile.toml", ideal);
+  const Seed ideal_seed = SeedFromIdentification(ideal);  // the ideal plant's own seed
+  SeedControllers(ideal.controllers, {ideal_seed.theta0});
+  StudyConfig first = cfg;
+  ApplyConfigToml(ParseToml(k_ideal_first_study_toml, "bench/configs/ideal_first_study.toml"),
+                  "bench/configs/ideal_first_study.toml", first);
+  // As that study seeded: the paper's three columns, from the same ideal plant's record.
+  SeedControllers(first.controllers, {SeedFromIdentification(first, ideal_seed.record, "paper").theta0});
+  struct Planned {
+    const StudyConfig* config;
+    reports::StudyEntry entry;
+  };
+  const std::vector<std::string> bounds = {"1", "θ"};
+  const std::string own_defaults = NotInThePaperNote();
+  const std::vector<Planned> plan = {
+      {&cfg, {fmt::format("Default study: {} profile, every family tuned over {} training plants by the same procedure "
+                          "(bench/configs/population_tuned.toml){}",
+                          profile, kTuningPlants, own_defaults),
+              fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds, {}, TruthOf(cfg)}},
+      {&nominal_tuned, {fmt::format("{} profile, every family tuned on the nominal plant alone (the one-plant grid, "
+                                    "each family's defaults)", profile),
+                        fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false, bounds, {}, TruthOf(nominal_tuned)}},
+      // The rig's free values were calibrated on this study so that ARC errs 1-5e-3 rad, most
+      // after a start from standstill: claims 1 and 6 are what it was made to show.
+      {&paper, {fmt::format("{} profile, the paper's gains", profile), fmt::format("{}, paper's gains", profile),
+                out / "study_paper_gains", "paper", false, bounds, {"1", "6"}, TruthOf(paper)}},
+      {&ideal, {"Ideal profile, every family tuned on it by the same procedure (bench/configs/ideal_profile.toml)",
+                "ideal, tuned", out / "study_ideal", "ideal", false, bounds, {}, TruthOf(ideal)}},
+      {&first, {"Ideal profile, the first study's gains and seed: ARC tuned without a valve-gain margin, θ̂(0) "
+                "from the paper's three-column fit (bench/configs/ideal_first_study.toml)",
+                "ideal, first study's gains", out / "study_ideal_first", "first", false, bounds, {}, TruthOf(first)}},
+  };
+  static_assert(steps == 9);
+  if (plan.size() + 4 != steps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    fmt::print("[{}/{}] {} ...\n", k + 2, steps, plan[k].entry.title);
+    const auto runs = RunStudy(*plan[k].config, ControllerNameList(), true, threads);
+    for (const auto& r : runs)
+      if (k == 0 || r.divergence.diverged)
+        fmt::print("      set {} {:<6} M = {:.2e} rad{}\n", r.set, r.controller, r.metrics.max_rad,
+                   r.divergence.diverged ? " DIVERGED: " + r.divergence.reason : "");
+    WriteStudyFiles(plan[k].entry.dir, runs, TraceFormat::kNpy, threads);
+    fmt::print("      [{:.1f} s]\n", elapsed());
+  }
+
+  // The noise floor: the default study again with other sensor-noise seeds, metrics only. The
+  // spread of each metric over the seeds decides which of the report's comparisons are ties.
+  constexpr int kNoiseSeeds = 16;
+  fmt::print("[{}/{}] noise floor: the default study with {} sensor-noise seeds ...\n", steps - 2, steps, kNoiseSeeds);
+  {
+    std::string csv = "seed,set,controller,mu_rad,max_rad,sigma_rad\n";
+    for (int k = 0; k < kNoiseSeeds; ++k) {
+      StudyConfig c = cfg;
+      c.plant.sensors.seed = cfg.plant.sensors.seed + k;
+      for (const RunResult& r : RunStudy(c, ControllerNameList(), false, threads))
+        csv += fmt::format("{},{},{},{:.9e},{:.9e},{:.9e}\n", c.plant.sensors.seed, r.set, r.controller,
+                           r.metrics.mu_rad, r.metrics.max_rad, r.metrics.sigma_rad);
+    }
+    WriteFileAtomically(out / "noise_floor" / "metrics.csv", [&](std::ostream& os) { os << csv; });
+    fmt::print("      [{:.1f} s]\n", elapsed());
+  }
+
+  // The population: the same pipeline on plants drawn from the shipped ranges, the gains of
+  // the default study, no retuning, with a seed no tuning used (held-out plants).
+  StudyConfig swept = as_given;
+  ApplyConfigToml(population_tuned, "bench/configs/population_tuned.toml", swept);
+  if (sweep_plants > 0) {
+    fmt::print("[{}/{}] {} held-out plants (seed {}) drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n",
+               steps - 1, steps, sweep_plants, kHeldOutSeed);
+    const SweepSpec spec = MakeSweepSpecFromFile(swept, "", kHeldOutSeed, sweep_plants);
+    RunSweep(spec, {threads, {}, false}, out / "sweep");
+    fmt::print("      [{:.1f} s]\n", elapsed());
+  }
+
+  fmt::print("[{}/{}] report and figures (gnuplot) ...\n", steps, steps);
+  reports::ReportInputs in;
+  in.commit = HYDROARC_COMMIT;
+  in.date = UtcNow();
+  in.config_digest = Digest(ToToml(cfg, false));  // values only: a doc edit leaves it
+  in.seed = fmt::format("{}", cfg.plant.sensors.seed);
+  in.profile = ProfileNote(cfg.plant);
+  in.plant = PlantTable(cfg.plant);
+  in.gains = GainsTable(cfg, nominal_tuned, paper);
+  in.identification = seed.identified ? IdentificationTableOf(*seed.identified) : RefusedTable(seed);
+  in.seeds = SeedTable(as_given, seed, threads);
+  in.identification_note = !seed.identified
+      ? fmt::format("**The identification was refused: {}.** ARC and DRC start from the config's θ̂(0) = [{:.4g}] "
+                    "(controllers.arc.theta0).", seed.refused, fmt::join(seed.theta0, ", "))
+      : fmt::format(
+      "Excitation: {} s of a sum of sines ({} Hz) on a weak centring loop, recorded through the sensors. Filter "
+      "ωn = {} rad/s, ξ = {}. Condition number of the column-scaled regressor {:.2f}. Ceres: {}, torque offset D1n = "
+      "{:.3f} ± {:.3f} N m. θ̂(0) = [1/J, D_f/J, f/J, D1n/J, βe, 0, 0] from the default OLS (pre-sliding, D1n, k q) seeds "
+      "ARC and DRC; PID and FF-PID use no model parameter. Record: `identification/record.csv`. The ideal profile's studies are seeded from an "
+      "identification on the ideal plant: θ̂(0) = [{:.4g}].",
+      cfg.identification.duration_s, fmt::join(cfg.identification.frequencies_Hz, ", "), cfg.identification.filter_wn_rad_s,
+      cfg.identification.filter_xi, seed.identified->ols.condition_number, seed.identified->ceres.termination,
+      seed.identified->ceres.offset_Nm, seed.identified->ceres.se_offset, fmt::join(ideal.controllers.Get<ArcParams>("arc").theta0, ", "));
+  for (const Planned& p : plan) in.studies.push_back(p.entry);
+  in.claim_context.encoder_resolution_rad = cfg.plant.sensors.angle_resolution_rad;
+  in.claim_context.theta_min = cfg.controllers.Get<ArcParams>("arc").theta_min;
+  in.claim_context.theta_max = cfg.controllers.Get<ArcParams>("arc").theta_max;
+  if (cfg.plant.links.axis_tilt_rad == 0)
+    in.claim_context.no_posture_bias_mechanism =
+        "not testable: the swing axis is level, so gravity loads neither posture, and inertia is a few percent of the "
+        "torque on these references; nothing here biases DRC in one posture";
+  in.noise_floor = out / "noise_floor" / "metrics.csv";
+  in.differences = Differences(cfg);
+  if (sweep_plants > 0) {
+    in.sweep_dir = out / "sweep";
+    std::string plugins;
+    for (const auto& p : LoadedPlugins()) plugins += " --plugin " + p;
+    in.sweep_replay = fmt::format("build/bin/hydroarc run --sweep {}{}", (out / "sweep").string(), plugins);
+    in.sweep_note = fmt::format(
+        "**Held-out plants.** These plants are drawn with seed {}; the gains of every family were tuned on plants "
+        "0-{} of seed {} (`make tune`, bench/configs/population_tuned.toml), so no plant here chose the gains "
+        "(plant k of a seed is the same plant in `hydroarc sweep` and `hydroarc tune`). The identification that "
+        "seeds ARC and DRC runs on each plant itself, as on a fleet.",
+        kHeldOutSeed, kTuningPlants - 1, kTuningSeed);
+  }
+  const reports::ReportResult rep = reports::WriteReport(in, out);
+  fmt::print("      [{:.1f} s]\n", elapsed());
+
+  fmt::print("the paper's claims ({}):\n", fmt::join([&] {
+               std::vector<std::string> labels;
+               for (const auto& p : plan) labels.push_back(p.entry.label);
+               return labels;
+             }(), " | "));
+  for (std::size_t i = 0; i < rep.claims.front().size(); ++i) {
+    std::string verdicts;
+    for (const auto& study : rep.claims)
+      verdicts += fmt::format("{:<5} ", study[i].outcome == reports::Outcome::kFail ? "FAIL"
+                                        : study[i].outcome == reports::Outcome::kNotTestable ? "n/t"
+                                                                                               : reports::OutcomeName(study[i].outcome));
+    fmt::print("      {:<4} {} {}\n", rep.claims.front()[i].id, verdicts, rep.claims.front()[i].text);
+  }
+  fmt::print("report: {}\n", rep.report.string());
+  if (check && !rep.gating_ok()) {
+    for (const auto& f : rep.gate_failures) fmt::print(stderr, "hydroarc: {}\n", f);
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace hydroarc
