@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """Judge gains on held-out plants: one row per controller of each sweep directory given.
 
-    build/bin/hydroarc sweep --plants 500 --seed 2031 --out results/heldout/new --config bench/configs/population_tuned.toml
-    build/bin/hydroarc sweep --plants 500 --seed 2031 --out results/heldout/old
+    build/bin/hydroarc sweep --plants 500 --seed 2037 --out results/heldout/new --config bench/configs/population_tuned.toml
+    build/bin/hydroarc sweep --plants 500 --seed 2037 --out results/heldout/old
     bench/scripts/heldout.py results/heldout/old results/heldout/new
 
-A plant *fails* for a controller if one of its four runs diverged or has M > 5e-3 rad. The
+A plant *fails* for a controller if one of its four runs diverged or has M > 5e-3 rad; it
+*cycles* if one of its runs holds a limit cycle (the population tuning's objective counts
+that as a failure too; the paper's bound does not, so it is a column of its own). The
 failure rate gets its one-sided 99 % Clopper-Pearson upper bound (the scenario-theory form of
 "M <= 5e-3 rad in all four sets holds on at least 1 - p of such plants, with 99 % confidence").
 """
@@ -56,11 +58,14 @@ def quantile(v, q):
 def summarise(directory):
     runs = defaultdict(lambda: defaultdict(dict))  # controller -> plant -> set -> (M, ok)
     mus = defaultdict(list)  # controller -> μ of every run that ended ok
+    cycling = defaultdict(set)  # controller -> plants with a run holding a limit cycle
     with open(f"{directory}/runs.csv") as f:
         for r in csv.DictReader(f):
             runs[r["controller"]][int(r["plant"])][int(r["set"])] = (float(r["max_rad"]), r["status"] == "ok")
             if r["status"] == "ok":
                 mus[r["controller"]].append(float(r["mu_rad"]))
+            if r["limit_cycle"] in ("1", "true"):
+                cycling[r["controller"]].add(int(r["plant"]))
     rows = []
     for controller, plants in runs.items():
         n = len(plants)
@@ -70,16 +75,17 @@ def summarise(directory):
         p95 = [quantile([sets[s][0] for sets in plants.values() if s in sets and sets[s][1]], 0.95)
                for s in (1, 2, 3, 4)]
         rows.append((controller, n, len(failed), clopper_pearson_upper(len(failed), n),
-                     quantile(all_m, 0.5), p95, sorted(failed), quantile(mus[controller], 0.5)))
+                     quantile(all_m, 0.5), p95, sorted(failed), quantile(mus[controller], 0.5),
+                     len(cycling[controller])))
     return rows
 
 
 def main(dirs):
-    print("| sweep | controller | plants | failing | rate | 99% CP bound | median μ | median M | p95 M set 1 | set 2 | set 3 | set 4 | first failing plants |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| sweep | controller | plants | failing | rate | 99% CP bound | cycling | median μ | median M | p95 M set 1 | set 2 | set 3 | set 4 | first failing plants |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for d in dirs:
-        for c, n, k, ub, med, p95, failed, med_mu in summarise(d):
-            print(f"| {d} | {c} | {n} | {k} | {100 * k / n:.1f}% | {100 * ub:.2f}% | {med_mu:.3g} | {med:.3g} | "
+        for c, n, k, ub, med, p95, failed, med_mu, cyc in summarise(d):
+            print(f"| {d} | {c} | {n} | {k} | {100 * k / n:.1f}% | {100 * ub:.2f}% | {cyc} | {med_mu:.3g} | {med:.3g} | "
                   + " | ".join(f"{x:.3g}" for x in p95) + f" | {', '.join(map(str, failed[:10]))} |")
 
 

@@ -2,7 +2,7 @@
 """The trade-off along a tuning's best candidates, judged on held-out plants.
 
     bench/scripts/tradeoff.py --search results/tune/arc/search.csv --family arc \\
-        --base bench/configs/population_tuned.toml --top 6 --plants 500 --seed 2031 \\
+        --base bench/configs/population_tuned.toml --top 6 --plants 500 --seed 2037 \\
         --cli build/bin/hydroarc --out results/tradeoff/arc
 
 Takes the `--top` candidates of a `hydroarc tune` search log with the lowest robust cost on
@@ -92,7 +92,7 @@ def main():
             subprocess.run([a.cli, "sweep", "--plants", str(a.plants), "--seed", str(a.seed), "--config", cfg,
                             "--threads", str(a.threads), "--quiet", "--out", d], check=True)
         row = next(x for x in heldout.summarise(d) if x[0] == a.family)
-        _, n, k, ub, med, _, failing, _ = row
+        _, n, k, ub, med, _, failing, _, _ = row
         failed = set(failing)
         never_held = failed if never_held is None else never_held & failed
         print(f"| {rank} | {r['evaluation']} | " + " | ".join(f"{float(r[x]):.4g}" for x in keys)
