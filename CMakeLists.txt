@@ -100,7 +100,12 @@ function(hydroarc_library target name)
   add_library(hydroarc::${name} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
   install(TARGETS ${target} EXPORT hydroarcTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  # A folder with several libraries (bench/) installs its headers once.
+  get_property(installed DIRECTORY PROPERTY HYDROARC_HEADERS_INSTALLED)
+  if(NOT installed)
+    install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    set_property(DIRECTORY PROPERTY HYDROARC_HEADERS_INSTALLED TRUE)
+  endif()
 endfunction()
 
 add_subdirectory(common)

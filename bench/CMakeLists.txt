@@ -60,7 +60,7 @@ add_executable(hydroarc ${cli}/main.cpp ${cli}/common.cpp ${cli}/config_command.
   ${cli}/run_command.cpp ${cli}/sweep_command.cpp ${cli}/study_command.cpp ${cli}/identify_command.cpp
   ${cli}/tune_command.cpp ${cli}/reproduce_command.cpp)
 target_include_directories(hydroarc PRIVATE src/programs)
-target_link_libraries(hydroarc PRIVATE hydroarc_reproduce CLI11::CLI11)
+target_link_libraries(hydroarc PRIVATE hydroarc_reproduce hydroarc_population CLI11::CLI11)
 
 # The sweep over the ranks of an MPI job, where OpenMPI (or another MPI) is installed.
 find_package(MPI COMPONENTS CXX)
@@ -91,7 +91,7 @@ if(pybind11_FOUND)
     python/runs.cpp)
   set_target_properties(hydroarc_python PROPERTIES OUTPUT_NAME hydroarc
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
-  target_link_libraries(hydroarc_python PRIVATE hydroarc_reproduce hydroarc_reports)
+  target_link_libraries(hydroarc_python PRIVATE hydroarc_population hydroarc_reports)
   target_link_options(hydroarc_python PRIVATE -Wl,--exclude-libs,ALL)  # only PyInit_hydroarc is exported
   set(HYDROARC_PYTHON_MODULE_DIR ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)
 else()

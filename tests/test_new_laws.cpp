@@ -166,7 +166,8 @@ TEST(EsoBackstepping, DisturbanceEstimateConvergesToAConstantLoadTorque) {
 }
 
 // The load force's overshoot past its new level after a torque step: the hydraulic mode's
-// ringing, (peak − final) / (final − before).
+// ringing, (peak − final) / (final − before), of the true chamber pressures (the trace's
+// p1, p2; the sensors' noise would only raise the peak).
 double ForceOvershoot(const StudyConfig& c, const PressureFeedbackParams& p) {
   const ActuatorModel model = ActuatorModel::FromModel(c.model);
   PressureFeedbackController ctrl(p, model, c.model.command_limit_V, c.plant.sampling.period_s);

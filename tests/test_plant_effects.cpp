@@ -55,7 +55,7 @@ TEST(PlantEffects, EverySwitchOfThePlantIsListed) {
     ASSERT_NE(it, switches.end()) << e.key << " names no table with a switch";
     for (const bool value : {false, true, false}) {
       for (const auto& [key, on] : switches) *on = true;
-      e.switch_on(p, value);
+      e.set_on(p, value);
       EXPECT_EQ(*it->second, value) << e.key;
       EXPECT_EQ(e.is_on(p), value) << e.key;
       for (const auto& [key, on] : switches) {

@@ -10,7 +10,7 @@ bool ApplyProfile(PlantParams& p, const std::string& profile) {
   else return false;
   p.profile = profile;
   // "ideal" is the plant without the effects a real arm adds to the paper's model.
-  for (const PlantEffect& e : PlantEffects()) e.switch_on(p, rig && e.in_rig);
+  for (const PlantEffect& e : PlantEffects()) e.set_on(p, rig && e.in_rig);
   return true;
 }
 

@@ -21,7 +21,6 @@
 #include "hydroarc/bench/population/population_tuning.hpp"
 #include "hydroarc/bench/population/sweep.hpp"
 #include "hydroarc/plant/effects.hpp"
-#include "hydroarc/plant/hydraulic_joint.hpp"
 #include "hydroarc/plant/posture.hpp"
 #include "hydroarc/reports/report.hpp"
 #include "configs_toml.hpp"

@@ -17,9 +17,9 @@ struct PlantEffect {
   std::string_view name;            ///< in the report's profile note: "flexible links"
   std::string_view quantity;        ///< the report's plant-table row
   std::string_view unit;            ///< of that row's value ("" where mixed)
-  bool (*is_on)(const PlantParams&);     ///< its switch, read
-  void (*switch_on)(PlantParams&, bool);  ///< and set
-  bool in_rig;                            ///< on in the "rig" profile; every effect is off in "ideal"
+  bool (*is_on)(const PlantParams&);   ///< its switch, read
+  void (*set_on)(PlantParams&, bool);  ///< and set, on or off
+  bool in_rig;                         ///< on in the "rig" profile; every effect is off in "ideal"
   /// The row's value: the effect's parameters when on, what stands in for it when off.
   std::string (*summary)(const PlantParams&);
 };

@@ -1,5 +1,5 @@
 #pragma once
-// `hydroarc reproduce`: identification, the four studies (rig and ideal, tuned and other
+// `hydroarc reproduce`: identification, the five studies (rig and ideal, tuned and other
 // gains), a sweep over a population of plants, the report and the claims check, into one
 // output directory.
 
@@ -8,7 +8,7 @@
 
 #include "hydroarc/bench/core/study_config.hpp"
 
-// Declared, not included: hydroarc_reports is bench's private dependency, so a user of this
+// Declared, not included: hydroarc_reports is hydroarc_reproduce's private dependency, so a user of this
 // header who calls GainsTable includes hydroarc/reports/report.hpp and links hydroarc_reports.
 namespace hydroarc::reports {
 struct Table;
