@@ -41,9 +41,9 @@ bench: build
 
 # The shipped population-tuned gains: every family by one procedure (the same training plants,
 # objective, optimiser and budget), assembled into bench/configs/population_tuned.toml.
-# Deterministic: a rerun writes the same bytes. Measured alone on 2 cores: ARC 532 s, PID 554 s,
-# FF-PID 593 s (the paper's four, DRC sharing ARC's gains: 28 min), ESO-BS 441 s (a failing
-# candidate's runs stop at the bound); ADRC and PF-PI by the same procedure and budget.
+# Deterministic: a rerun writes the same bytes. Measured on 2 cores (sixth round, 2026-12-18):
+# ARC 579 s alone (710 s beside a build), PID 440 s, FF-PID 405 s, ESO-BS 309 s, ADRC 310 s,
+# PF-PI 372 s: 42 min for the six (DRC shares ARC's gains).
 TUNE_PLANTS ?= 96
 TUNE_SEED   ?= 101
 TUNE_BUDGET ?= 112
