@@ -186,6 +186,23 @@ endif()
 # The libraries' one-way dependencies (README "Layout"), on every source's includes.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 set_tests_properties(layering PROPERTIES LABELS unit)
+# The check itself: each tree of tests/layering_fixtures/ plants one violation, which the check
+# must refuse by name (a check that passes everything would pass the real tree too).
+set(layering_fixtures
+  "core_includes_population|bench's core layer includes hydroarc/bench/population/"
+  "controller_includes_sensors|controllers includes hydroarc/plant/sensors\\.hpp, the plant's simulation"
+  "plant_includes_controllers|plant includes hydroarc/controllers/"
+  "stray_bench_source|bench/src/planted\\.cpp: bench's sources sit in core/"
+  "relative_include|a relative include past its folder escapes the layer rule")
+foreach(fixture IN LISTS layering_fixtures)
+  string(REPLACE "|" ";" parts "${fixture}")
+  list(GET parts 0 tree)
+  list(GET parts 1 reason)
+  add_test(NAME layering_refuses_${tree} COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/layering_fixtures/${tree} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+  # PASS_REGULAR_EXPRESSION stands for the exit code: the refusal must name its reason.
+  set_tests_properties(layering_refuses_${tree} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${reason}")
+endforeach()
 
 # Hostile input (issue 21): an integer out of its range, a TOML file nested too deep or too
 # large, are refused with exit 2, the accepted range or the line, and nothing written.

@@ -1,0 +1,2 @@
+// Planted: a controller including the plant's simulation, not its nominal model.
+#include "hydroarc/plant/sensors.hpp"

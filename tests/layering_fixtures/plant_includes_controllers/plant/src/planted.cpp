@@ -1,0 +1,2 @@
+// Planted: the plant knowing a controller.
+#include "hydroarc/controllers/controller.hpp"

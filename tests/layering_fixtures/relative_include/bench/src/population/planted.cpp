@@ -1,0 +1,2 @@
+// Planted: a relative include past its folder, around the layer rule.
+#include "../reproduce/reproduce.cpp"

@@ -1,0 +1,1 @@
+// Planted: a bench source outside the layers' folders.
