@@ -42,8 +42,8 @@ bench: build
 # The shipped population-tuned gains: every family by one procedure (the same training plants,
 # objective, optimiser and budget), assembled into bench/configs/population_tuned.toml.
 # Deterministic: a rerun writes the same bytes. Measured on 2 cores (sixth round, 2026-12-18):
-# ARC 579 s alone (710 s beside a build), PID 440 s, FF-PID 405 s, ESO-BS 309 s, ADRC 310 s,
-# PF-PI 372 s: 42 min for the six (DRC shares ARC's gains).
+# ARC 710 s beside a build (579 s lightly loaded, the session before), PID 440 s, FF-PID
+# 405 s, ESO-BS 309 s, ADRC 310 s, PF-PI 372 s: 42 min for the six (DRC shares ARC's gains).
 TUNE_PLANTS ?= 96
 TUNE_SEED   ?= 101
 TUNE_BUDGET ?= 112
