@@ -53,14 +53,10 @@ std::string GnuplotQuoted(std::string text) {
   for (std::size_t p = 0; (p = text.find('\'', p)) != std::string::npos; p += 2) text.insert(p, 1, '\'');
   return text;
 }
-}  // namespace
 
-std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesystem::path& dir,
-                                          const std::string& prefix, const std::string& title, bool all,
-                                          const FigureContext& fc) {
-  const double enc = fc.encoder_resolution_rad;
-  std::vector<std::string> names;
-  // Figures 8-10: grouped bars of μ, M, σ.
+// Figures 8-10: grouped bars of μ, M, σ.
+void DrawMetricBars(const StudyData& s, const std::filesystem::path& dir, const std::string& prefix,
+                    const std::string& title, std::vector<std::string>& names) {
   const std::pair<const char*, const char*> stats[] = {{"mu", "mean |e|  mu (rad)"}, {"max", "max |e|  M (rad)"},
                                                        {"sigma", "sigma of e, as printed (rad)"}};
   for (const auto& [stat, ylabel] : stats) {
@@ -85,9 +81,11 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
     Plot(dir, fmt::format("{}_{}", prefix, stat), csv, plot);
     names.push_back(fmt::format("{}_{}", prefix, stat));
   }
-  if (!all) return names;
+}
 
-  // Figures 4-7: reference above, every controller's error below on the same axes.
+// Figures 4-7: reference above, every controller's error below on the same axes.
+void DrawErrorFigures(const StudyData& s, const std::filesystem::path& dir, const std::string& prefix,
+                      std::vector<std::string>& names) {
   for (int set = 1; set <= 4; ++set) {
     std::string csv = "t_s,qd_rad";
     for (const auto& c : s.controllers) csv += fmt::format(",{}", s.labels(c));
@@ -122,34 +120,38 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
     Plot(dir, name, csv, plot);
     names.push_back(name);
   }
+}
 
-  // Figure 13: ARC's error per set, zoomed, with the encoder's +-1 count.
-  {
-    std::string csv = "t_s,Set 1,Set 2,Set 3,Set 4\n";
-    std::size_t n = 0;
-    for (int set = 1; set <= 4; ++set) n = std::max(n, s.Trace(set, "arc").rows());
-    for (std::size_t k = 0; k < n; k += 2) {
-      csv += fmt::format("{:.3f}", 1e-3 * static_cast<double>(k));
-      for (int set = 1; set <= 4; ++set) {
-        const auto& e = s.Trace(set, "arc")["e_rad"];
-        csv += k < e.size() ? fmt::format(",{:.6g}", e[k]) : ",NaN";
-      }
-      csv += "\n";
+// Figure 13: ARC's error per set, zoomed, with the encoder's +-1 count.
+void DrawArcError(const StudyData& s, const std::filesystem::path& dir, const std::string& prefix,
+                  double enc, std::vector<std::string>& names) {
+  std::string csv = "t_s,Set 1,Set 2,Set 3,Set 4\n";
+  std::size_t n = 0;
+  for (int set = 1; set <= 4; ++set) n = std::max(n, s.Trace(set, "arc").rows());
+  for (std::size_t k = 0; k < n; k += 2) {
+    csv += fmt::format("{:.3f}", 1e-3 * static_cast<double>(k));
+    for (int set = 1; set <= 4; ++set) {
+      const auto& e = s.Trace(set, "arc")["e_rad"];
+      csv += k < e.size() ? fmt::format(",{:.6g}", e[k]) : ",NaN";
     }
-    const std::string name = prefix + "_arc_error";
-    std::string plot = "set multiplot layout 2,2 title 'ARC tracking error per set (dashed: +-1 encoder count)'\n"
-                       "set format y '%.1e'\nset xlabel 't (s)'\nset ylabel 'e (rad)'\nset key off\n";
-    for (int set = 1; set <= 4; ++set)
-      plot += fmt::format("set title '{}'\nset xrange [0:{:.3f}]\nplot '{}.csv' using 1:{} with lines lc rgb '{}', "
-                          "{:.6g} dt 2 lc rgb 'gray', -{:.6g} dt 2 lc rgb 'gray'\n",
-                          SetTitle(s, set), s.Trace(set, "arc")["t_s"].back(), name, set + 1, kColors[0], enc, enc);
-    plot += "set autoscale x\n";
-    plot += "unset multiplot\n";
-    Plot(dir, name, csv, plot);
-    names.push_back(name);
+    csv += "\n";
   }
+  const std::string name = prefix + "_arc_error";
+  std::string plot = "set multiplot layout 2,2 title 'ARC tracking error per set (dashed: +-1 encoder count)'\n"
+                     "set format y '%.1e'\nset xlabel 't (s)'\nset ylabel 'e (rad)'\nset key off\n";
+  for (int set = 1; set <= 4; ++set)
+    plot += fmt::format("set title '{}'\nset xrange [0:{:.3f}]\nplot '{}.csv' using 1:{} with lines lc rgb '{}', "
+                        "{:.6g} dt 2 lc rgb 'gray', -{:.6g} dt 2 lc rgb 'gray'\n",
+                        SetTitle(s, set), s.Trace(set, "arc")["t_s"].back(), name, set + 1, kColors[0], enc, enc);
+  plot += "set autoscale x\n";
+  plot += "unset multiplot\n";
+  Plot(dir, name, csv, plot);
+  names.push_back(name);
+}
 
-  // Figures 11-12: feedforward and feedback parts, ARC (Q_Lda, Q_Lds) and FF-PID (Kf q̇_d, PID).
+// Figures 11-12: feedforward and feedback parts, ARC (Q_Lda, Q_Lds) and FF-PID (Kf q̇_d, PID).
+void DrawFeedforwardFeedback(const StudyData& s, const std::filesystem::path& dir, const std::string& prefix,
+                             std::vector<std::string>& names) {
   for (int set : {2, 4}) {
     const Columns& a = s.Trace(set, "arc");
     const Columns& f = s.Trace(set, "ffpid");
@@ -169,60 +171,64 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
     Plot(dir, name, csv, plot);
     names.push_back(name);
   }
+}
 
-  // θ̂ of ARC, absolute, on axes a little past the projection's bounds (a θ̂ on its bound is
-  // then seen to sit there, not clipped by the frame), with the plant's rigid-equivalent θ1..θ3
-  // per posture where given. θ5 is not adapted (Γ5 = 0).
-  {
-    constexpr int kShown[] = {1, 2, 3, 4, 6, 7};
-    std::string csv = "t_s";
-    for (int set = 1; set <= 4; ++set)
-      for (int i : kShown) csv += fmt::format(",s{}_th{}", set, i);
-    csv += "\n";
-    std::size_t n = 0;
-    for (int set = 1; set <= 4; ++set) n = std::max(n, s.Trace(set, "arc").rows());
-    for (std::size_t k = 0; k < n; k += 10) {
-      csv += fmt::format("{:.3f}", 1e-3 * static_cast<double>(k));
-      for (int set = 1; set <= 4; ++set) {
-        const Columns& tr = s.Trace(set, "arc");
-        for (int i : kShown) {
-          const auto& th = tr[fmt::format("theta{}", i)];
-          csv += k < th.size() ? fmt::format(",{:.8g}", th[k]) : ",NaN";
-        }
+// θ̂ of ARC, absolute, on axes a little past the projection's bounds (a θ̂ on its bound is
+// then seen to sit there, not clipped by the frame), with the plant's rigid-equivalent θ1..θ3
+// per posture where given. θ5 is not adapted (Γ5 = 0).
+void DrawTheta(const StudyData& s, const std::filesystem::path& dir, const std::string& prefix,
+               const FigureContext& fc, std::vector<std::string>& names) {
+  constexpr int kShown[] = {1, 2, 3, 4, 6, 7};
+  std::string csv = "t_s";
+  for (int set = 1; set <= 4; ++set)
+    for (int i : kShown) csv += fmt::format(",s{}_th{}", set, i);
+  csv += "\n";
+  std::size_t n = 0;
+  for (int set = 1; set <= 4; ++set) n = std::max(n, s.Trace(set, "arc").rows());
+  for (std::size_t k = 0; k < n; k += 10) {
+    csv += fmt::format("{:.3f}", 1e-3 * static_cast<double>(k));
+    for (int set = 1; set <= 4; ++set) {
+      const Columns& tr = s.Trace(set, "arc");
+      for (int i : kShown) {
+        const auto& th = tr[fmt::format("theta{}", i)];
+        csv += k < th.size() ? fmt::format(",{:.8g}", th[k]) : ",NaN";
       }
-      csv += "\n";
     }
-    const std::string name = prefix + "_theta";
-    // Each posture's plant line in the colour of its first set (from metrics.csv's posture column).
-    const char* posture_colour[2] = {"black", "black"};
-    for (int set = 4; set >= 1; --set) posture_colour[s.At(set, "arc").posture == "B"] = kColors[set - 1];
-    std::string plot = "set multiplot layout 2,3 title 'ARC parameter estimates (lines: Sets 1-4; dashed: bounds; "
-                       "dotted: the plant per posture, coloured as its first set)'\nset xlabel 't (s)'\nset key bottom right font ',8'\n";
-    const char* ylabels[] = {"θ1 = 1/J (1/(kg m^2))", "θ2 = D_f/J (1/s)", "θ3 = f/J (rad/s^2)", "θ4 (rad/s^2)",
-                             "θ6 (Pa m^3/s)", "θ7 (Pa m^3/s)"};
-    for (int j = 0; j < 6; ++j) {
-      const int i = kShown[j] - 1;
-      const double lo = fc.theta_min[i], hi = fc.theta_max[i], margin = 0.06 * (hi - lo);
-      plot += fmt::format("set ylabel '{}'\n", ylabels[j]);
-      if (hi > lo) plot += fmt::format("set yrange [{:.6g}:{:.6g}]\n", lo - margin, hi + margin);
-      plot += "plot ";
-      for (int set = 1; set <= 4; ++set)
-        plot += fmt::format("{}'{}.csv' using 1:{} with lines lc rgb '{}' title 'Set {}'", set > 1 ? ", " : "", name,
-                            1 + (set - 1) * 6 + j + 1, kColors[set - 1], set);
-      if (hi > lo)
-        plot += fmt::format(", {:.8g} dt 2 lc rgb 'gray' notitle, {:.8g} dt 2 lc rgb 'gray' notitle", lo, hi);
-      if (i < 3 && !fc.truth.empty())
-        plot += fmt::format(", {:.8g} dt 3 lw 2 lc rgb '{}' title 'plant, A', {:.8g} dt 3 lw 2 lc rgb '{}' title 'plant, B'",
-                            fc.truth.theta[0][i], posture_colour[0], fc.truth.theta[1][i], posture_colour[1]);
-      plot += "\nset autoscale y\n";
-    }
-    plot += "unset multiplot\n";
-    Plot(dir, name, csv, plot);
-    names.push_back(name);
+    csv += "\n";
   }
+  const std::string name = prefix + "_theta";
+  // Each posture's plant line in the colour of its first set (from metrics.csv's posture column).
+  const char* posture_colour[2] = {"black", "black"};
+  for (int set = 4; set >= 1; --set) posture_colour[s.At(set, "arc").posture == "B"] = kColors[set - 1];
+  std::string plot = "set multiplot layout 2,3 title 'ARC parameter estimates (lines: Sets 1-4; dashed: bounds; "
+                     "dotted: the plant per posture, coloured as its first set)'\nset xlabel 't (s)'\nset key bottom right font ',8'\n";
+  const char* ylabels[] = {"θ1 = 1/J (1/(kg m^2))", "θ2 = D_f/J (1/s)", "θ3 = f/J (rad/s^2)", "θ4 (rad/s^2)",
+                           "θ6 (Pa m^3/s)", "θ7 (Pa m^3/s)"};
+  for (int j = 0; j < 6; ++j) {
+    const int i = kShown[j] - 1;
+    const double lo = fc.theta_min[i], hi = fc.theta_max[i], margin = 0.06 * (hi - lo);
+    plot += fmt::format("set ylabel '{}'\n", ylabels[j]);
+    if (hi > lo) plot += fmt::format("set yrange [{:.6g}:{:.6g}]\n", lo - margin, hi + margin);
+    plot += "plot ";
+    for (int set = 1; set <= 4; ++set)
+      plot += fmt::format("{}'{}.csv' using 1:{} with lines lc rgb '{}' title 'Set {}'", set > 1 ? ", " : "", name,
+                          1 + (set - 1) * 6 + j + 1, kColors[set - 1], set);
+    if (hi > lo)
+      plot += fmt::format(", {:.8g} dt 2 lc rgb 'gray' notitle, {:.8g} dt 2 lc rgb 'gray' notitle", lo, hi);
+    if (i < 3 && !fc.truth.empty())
+      plot += fmt::format(", {:.8g} dt 3 lw 2 lc rgb '{}' title 'plant, A', {:.8g} dt 3 lw 2 lc rgb '{}' title 'plant, B'",
+                          fc.truth.theta[0][i], posture_colour[0], fc.truth.theta[1][i], posture_colour[1]);
+    plot += "\nset autoscale y\n";
+  }
+  plot += "unset multiplot\n";
+  Plot(dir, name, csv, plot);
+  names.push_back(name);
+}
 
-  // The hydraulics behind the errors, per posture on the P2P move: p1, p2, ps, the valve
-  // command and the spool, ARC beside PID (chatter and saturation are judged here).
+// The hydraulics behind the errors, per posture on the P2P move: p1, p2, ps, the valve
+// command and the spool, ARC beside PID (chatter and saturation are judged here).
+void DrawHydraulics(const StudyData& s, const std::filesystem::path& dir, const std::string& prefix,
+                    std::vector<std::string>& names) {
   for (int set : {1, 2}) {
     const Columns& a = s.Trace(set, "arc");
     const Columns& b = s.Trace(set, "pid");
@@ -254,6 +260,21 @@ std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesys
     Plot(dir, name, csv, plot);
     names.push_back(name);
   }
+}
+
+}  // namespace
+
+std::vector<std::string> DrawStudyFigures(const StudyData& s, const std::filesystem::path& dir,
+                                          const std::string& prefix, const std::string& title, bool all,
+                                          const FigureContext& fc) {
+  std::vector<std::string> names;
+  DrawMetricBars(s, dir, prefix, title, names);
+  if (!all) return names;
+  DrawErrorFigures(s, dir, prefix, names);
+  DrawArcError(s, dir, prefix, fc.encoder_resolution_rad, names);
+  DrawFeedforwardFeedback(s, dir, prefix, names);
+  DrawTheta(s, dir, prefix, fc, names);
+  DrawHydraulics(s, dir, prefix, names);
   return names;
 }
 

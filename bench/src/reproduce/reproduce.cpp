@@ -330,116 +330,152 @@ std::string NotInThePaperNote() {
   return own_defaults.empty() ? "" : fmt::format("; {} (not in the paper) with its own defaults", own_defaults);
 }
 
-int Reproduce(const std::string& config_path, const std::filesystem::path& out, bool check, unsigned threads,
-              std::size_t sweep_plants) {
+namespace {
+
+// Wall time since the start of `hydroarc reproduce`, for the progress lines.
+class Stopwatch {
+ public:
+  double seconds() const { return std::chrono::duration<double>(Clock::now() - t0_).count(); }
+
+ private:
   using Clock = std::chrono::steady_clock;
-  const auto t0 = Clock::now();
-  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  StudyConfig cfg = LoadStudyConfig(config_path);
-  const std::string profile = cfg.plant.profile;
+  Clock::time_point t0_ = Clock::now();
+};
 
-  constexpr std::size_t steps = 9;  // the identification, five studies, the noise floor, the sweep, the report
-  fmt::print("[1/{}] identification on the emulated plant ({} profile, Posture B) ...\n", steps, profile);
-  const Seed seed = SeedFromIdentification(cfg);
-  if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
-  const StudyConfig as_given = cfg;  // the config's own θ̂(0), for the seed table
-  SeedControllers(cfg.controllers, {seed.theta0});
-  if (seed.identified) {
-    const IdentificationSummary& id = *seed.identified;
-    WriteFileAtomically(out / "identification" / "identified.toml", [&](std::ostream& os) { os << IdentifiedToml(id); });
-    fmt::print("      J = {:.4f}, D_f = {:.3f}, f = {:.3f} (truth {:.4f}, {:.3f}, {:.3f})   [{:.1f} s]\n", id.ols.J,
-               id.ols.D, id.ols.f, id.truth.J, id.truth.D, id.truth.f, elapsed());
-  } else {
-    fmt::print("      refused: {}; θ̂(0) from the config   [{:.1f} s]\n", seed.refused, elapsed());
-  }
+constexpr std::size_t kSteps = 9;  // the identification, five studies, the noise floor, the sweep, the report
+constexpr int kNoiseSeeds = 16;
 
-  // The studies of the report. The user's config applies to each; the overlays change only
-  // the profile and the gains. The default study comes first: every family with its gains
-  // tuned over a population of training plants (bench/configs/population_tuned.toml, `make
-  // tune`); the config's own gains, the grid tuned on the nominal plant alone, are a study of
-  // their own, so that the overfit stays in view.
-  const StudyConfig nominal_tuned = cfg;
-  const toml::table population_tuned = ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
-  ApplyConfigToml(population_tuned, "bench/configs/population_tuned.toml", cfg);
-  StudyConfig paper = cfg;
+toml::table PopulationTunedToml() {
+  return ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
+}
+
+// The report's five studies. The user's config applies to each; the overlays change only the
+// profile and the gains. The default study comes first: every family with its gains tuned over
+// a population of training plants (bench/configs/population_tuned.toml, `make tune`); the
+// config's own gains, the grid tuned on the nominal plant alone, are a study of their own, so
+// that the overfit stays in view.
+struct StudyConfigs {
+  StudyConfig tuned;          ///< the default study: the population-tuned gains
+  StudyConfig nominal_tuned;  ///< the config's own (one-plant) gains
+  StudyConfig paper;          ///< the paper's gains
+  StudyConfig ideal;          ///< the ideal profile, tuned on it; seeded by its own identification
+  StudyConfig first;          ///< the ideal profile with the first study's gains and seed
+};
+
+// `seeded` is the user's config with θ̂(0) from the rig's identification.
+StudyConfigs MakeStudyConfigs(const StudyConfig& seeded) {
+  StudyConfigs s{seeded, seeded, seeded, seeded, seeded};
+  ApplyConfigToml(PopulationTunedToml(), "bench/configs/population_tuned.toml", s.tuned);
+  s.paper = s.ideal = s.first = s.tuned;
   ApplyConfigToml(ParseToml(PaperGainsToml(), "bench/configs/paper_gains.toml"), "bench/configs/paper_gains.toml",
-                  paper);
-  StudyConfig ideal = cfg;
-  ApplyConfigToml(ParseToml(k_ideal_profile_toml, "bench/configs/ideal_profile.toml"), "bench/configs/ideal_profile.toml", ideal);
-  const Seed ideal_seed = SeedFromIdentification(ideal);  // the ideal plant's own seed
-  SeedControllers(ideal.controllers, {ideal_seed.theta0});
-  StudyConfig first = cfg;
+                  s.paper);
+  ApplyConfigToml(ParseToml(k_ideal_profile_toml, "bench/configs/ideal_profile.toml"), "bench/configs/ideal_profile.toml",
+                  s.ideal);
+  const Seed ideal_seed = SeedFromIdentification(s.ideal);  // the ideal plant's own seed
+  SeedControllers(s.ideal.controllers, {ideal_seed.theta0});
   ApplyConfigToml(ParseToml(k_ideal_first_study_toml, "bench/configs/ideal_first_study.toml"),
-                  "bench/configs/ideal_first_study.toml", first);
+                  "bench/configs/ideal_first_study.toml", s.first);
   // As that study seeded: the paper's three columns, from the same ideal plant's record.
-  SeedControllers(first.controllers, {SeedFromIdentification(first, ideal_seed.record, "paper").theta0});
-  struct Planned {
-    const StudyConfig* config;
-    reports::StudyEntry entry;
-  };
+  SeedControllers(s.first.controllers, {SeedFromIdentification(s.first, ideal_seed.record, "paper").theta0});
+  return s;
+}
+
+// A study of the report: the config it runs and what the report says of it.
+struct PlannedStudy {
+  const StudyConfig* config;
+  reports::StudyEntry entry;
+};
+
+std::vector<PlannedStudy> PlanStudies(const StudyConfigs& s, const std::filesystem::path& out) {
+  const std::string& profile = s.tuned.plant.profile;
   const std::vector<std::string> bounds = {"1", "θ"};
-  const std::string own_defaults = NotInThePaperNote();
-  const std::vector<Planned> plan = {
-      {&cfg, {fmt::format("Default study: {} profile, every family tuned over {} training plants by the same procedure "
-                          "(bench/configs/population_tuned.toml){}",
-                          profile, kTuningPlants, own_defaults),
-              fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds, {}, TruthOf(cfg)}},
-      {&nominal_tuned, {fmt::format("{} profile, every family tuned on the nominal plant alone (the one-plant grid, "
-                                    "each family's defaults)", profile),
-                        fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false, bounds, {}, TruthOf(nominal_tuned)}},
+  return {
+      {&s.tuned, {fmt::format("Default study: {} profile, every family tuned over {} training plants by the same procedure "
+                              "(bench/configs/population_tuned.toml){}",
+                              profile, kTuningPlants, NotInThePaperNote()),
+                  fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds, {}, TruthOf(s.tuned)}},
+      {&s.nominal_tuned, {fmt::format("{} profile, every family tuned on the nominal plant alone (the one-plant grid, "
+                                      "each family's defaults)", profile),
+                          fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false,
+                          bounds, {}, TruthOf(s.nominal_tuned)}},
       // The rig's free values were calibrated on this study so that ARC errs 1-5e-3 rad, most
       // after a start from standstill: claims 1 and 6 are what it was made to show.
-      {&paper, {fmt::format("{} profile, the paper's gains", profile), fmt::format("{}, paper's gains", profile),
-                out / "study_paper_gains", "paper", false, bounds, {"1", "6"}, TruthOf(paper)}},
-      {&ideal, {"Ideal profile, every family tuned on it by the same procedure (bench/configs/ideal_profile.toml)",
-                "ideal, tuned", out / "study_ideal", "ideal", false, bounds, {}, TruthOf(ideal)}},
-      {&first, {"Ideal profile, the first study's gains and seed: ARC tuned without a valve-gain margin, θ̂(0) "
-                "from the paper's three-column fit (bench/configs/ideal_first_study.toml)",
-                "ideal, first study's gains", out / "study_ideal_first", "first", false, bounds, {}, TruthOf(first)}},
+      {&s.paper, {fmt::format("{} profile, the paper's gains", profile), fmt::format("{}, paper's gains", profile),
+                  out / "study_paper_gains", "paper", false, bounds, {"1", "6"}, TruthOf(s.paper)}},
+      {&s.ideal, {"Ideal profile, every family tuned on it by the same procedure (bench/configs/ideal_profile.toml)",
+                  "ideal, tuned", out / "study_ideal", "ideal", false, bounds, {}, TruthOf(s.ideal)}},
+      {&s.first, {"Ideal profile, the first study's gains and seed: ARC tuned without a valve-gain margin, θ̂(0) "
+                  "from the paper's three-column fit (bench/configs/ideal_first_study.toml)",
+                  "ideal, first study's gains", out / "study_ideal_first", "first", false, bounds, {}, TruthOf(s.first)}},
   };
-  static_assert(steps == 9);
-  if (plan.size() + 4 != steps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
+}
+
+void RunStudies(const std::vector<PlannedStudy>& plan, unsigned threads, const Stopwatch& clock) {
+  if (plan.size() + 4 != kSteps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
   for (std::size_t k = 0; k < plan.size(); ++k) {
-    fmt::print("[{}/{}] {} ...\n", k + 2, steps, plan[k].entry.title);
+    fmt::print("[{}/{}] {} ...\n", k + 2, kSteps, plan[k].entry.title);
     const auto runs = RunStudy(*plan[k].config, ControllerNameList(), true, threads);
     for (const auto& r : runs)
       if (k == 0 || r.divergence.diverged)
         fmt::print("      set {} {:<6} M = {:.2e} rad{}\n", r.set, r.controller, r.metrics.max_rad,
                    r.divergence.diverged ? " DIVERGED: " + r.divergence.reason : "");
     WriteStudyFiles(plan[k].entry.dir, runs, TraceFormat::kNpy, threads);
-    fmt::print("      [{:.1f} s]\n", elapsed());
+    fmt::print("      [{:.1f} s]\n", clock.seconds());
   }
+}
 
-  // The noise floor: the default study again with other sensor-noise seeds, metrics only. The
-  // spread of each metric over the seeds decides which of the report's comparisons are ties.
-  constexpr int kNoiseSeeds = 16;
-  fmt::print("[{}/{}] noise floor: the default study with {} sensor-noise seeds ...\n", steps - 2, steps, kNoiseSeeds);
-  {
-    std::string csv = "seed,set,controller,mu_rad,max_rad,sigma_rad\n";
-    for (int k = 0; k < kNoiseSeeds; ++k) {
-      StudyConfig c = cfg;
-      c.plant.sensors.seed = cfg.plant.sensors.seed + k;
-      for (const RunResult& r : RunStudy(c, ControllerNameList(), false, threads))
-        csv += fmt::format("{},{},{},{:.9e},{:.9e},{:.9e}\n", c.plant.sensors.seed, r.set, r.controller,
-                           r.metrics.mu_rad, r.metrics.max_rad, r.metrics.sigma_rad);
-    }
-    WriteFileAtomically(out / "noise_floor" / "metrics.csv", [&](std::ostream& os) { os << csv; });
-    fmt::print("      [{:.1f} s]\n", elapsed());
+// The noise floor: the default study again with other sensor-noise seeds, metrics only. The
+// spread of each metric over the seeds decides which of the report's comparisons are ties.
+void RunNoiseFloor(const StudyConfig& tuned, const std::filesystem::path& file, unsigned threads,
+                   const Stopwatch& clock) {
+  fmt::print("[{}/{}] noise floor: the default study with {} sensor-noise seeds ...\n", kSteps - 2, kSteps, kNoiseSeeds);
+  std::string csv = "seed,set,controller,mu_rad,max_rad,sigma_rad\n";
+  for (int k = 0; k < kNoiseSeeds; ++k) {
+    StudyConfig c = tuned;
+    c.plant.sensors.seed = tuned.plant.sensors.seed + k;
+    for (const RunResult& r : RunStudy(c, ControllerNameList(), false, threads))
+      csv += fmt::format("{},{},{},{:.9e},{:.9e},{:.9e}\n", c.plant.sensors.seed, r.set, r.controller,
+                         r.metrics.mu_rad, r.metrics.max_rad, r.metrics.sigma_rad);
   }
+  WriteFileAtomically(file, [&](std::ostream& os) { os << csv; });
+  fmt::print("      [{:.1f} s]\n", clock.seconds());
+}
 
-  // The population: the same pipeline on plants drawn from the shipped ranges, the gains of
-  // the default study, no retuning, with a seed no tuning used (held-out plants).
+// The population: the same pipeline on plants drawn from the shipped ranges, the gains of the
+// default study, no retuning, with a seed no tuning used (held-out plants). `as_given` is the
+// user's config before the rig's seed: each plant is identified on itself.
+void RunHeldOutSweep(const StudyConfig& as_given, std::size_t plants, const std::filesystem::path& dir,
+                     unsigned threads, const Stopwatch& clock) {
   StudyConfig swept = as_given;
-  ApplyConfigToml(population_tuned, "bench/configs/population_tuned.toml", swept);
-  if (sweep_plants > 0) {
-    fmt::print("[{}/{}] {} held-out plants (seed {}) drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n",
-               steps - 1, steps, sweep_plants, kHeldOutSeed);
-    const SweepSpec spec = MakeSweepSpecFromFile(swept, "", kHeldOutSeed, sweep_plants);
-    RunSweep(spec, {threads, {}, false}, out / "sweep");
-    fmt::print("      [{:.1f} s]\n", elapsed());
-  }
+  ApplyConfigToml(PopulationTunedToml(), "bench/configs/population_tuned.toml", swept);
+  fmt::print("[{}/{}] {} held-out plants (seed {}) drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n",
+             kSteps - 1, kSteps, plants, kHeldOutSeed);
+  const SweepSpec spec = MakeSweepSpecFromFile(swept, "", kHeldOutSeed, plants);
+  RunSweep(spec, {threads, {}, false}, dir);
+  fmt::print("      [{:.1f} s]\n", clock.seconds());
+}
 
-  fmt::print("[{}/{}] report and figures (gnuplot) ...\n", steps, steps);
+std::string IdentificationNote(const StudyConfig& cfg, const Seed& seed, const StudyConfig& ideal) {
+  if (!seed.identified)
+    return fmt::format("**The identification was refused: {}.** ARC and DRC start from the config's θ̂(0) = [{:.4g}] "
+                       "(controllers.arc.theta0).", seed.refused, fmt::join(seed.theta0, ", "));
+  const ExcitationParams& id = cfg.identification;
+  return fmt::format(
+      "Excitation: {} s of a sum of sines ({} Hz) on a weak centring loop, recorded through the sensors. Filter "
+      "ωn = {} rad/s, ξ = {}. Condition number of the column-scaled regressor {:.2f}. Ceres: {}, torque offset D1n = "
+      "{:.3f} ± {:.3f} N m. θ̂(0) = [1/J, D_f/J, f/J, D1n/J, βe, 0, 0] from the default OLS (pre-sliding, D1n, k q) seeds "
+      "ARC and DRC; PID and FF-PID use no model parameter. Record: `identification/record.csv`. The ideal profile's studies are seeded from an "
+      "identification on the ideal plant: θ̂(0) = [{:.4g}].",
+      id.duration_s, fmt::join(id.frequencies_Hz, ", "), id.filter_wn_rad_s, id.filter_xi,
+      seed.identified->ols.condition_number, seed.identified->ceres.termination, seed.identified->ceres.offset_Nm,
+      seed.identified->ceres.se_offset, fmt::join(ideal.controllers.Get<ArcParams>("arc").theta0, ", "));
+}
+
+// Everything the report is written from; the runs' files are read back by reports/.
+reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& seed, const StudyConfigs& s,
+                                     const std::vector<PlannedStudy>& plan, const std::filesystem::path& out,
+                                     std::size_t sweep_plants, unsigned threads) {
+  const StudyConfig& cfg = s.tuned;
   reports::ReportInputs in;
   in.commit = HYDROARC_COMMIT;
   in.date = UtcNow();
@@ -447,22 +483,11 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
   in.seed = fmt::format("{}", cfg.plant.sensors.seed);
   in.profile = ProfileNote(cfg.plant);
   in.plant = PlantTable(cfg.plant);
-  in.gains = GainsTable(cfg, nominal_tuned, paper);
+  in.gains = GainsTable(cfg, s.nominal_tuned, s.paper);
   in.identification = seed.identified ? IdentificationTableOf(*seed.identified) : RefusedTable(seed);
   in.seeds = SeedTable(as_given, seed, threads);
-  in.identification_note = !seed.identified
-      ? fmt::format("**The identification was refused: {}.** ARC and DRC start from the config's θ̂(0) = [{:.4g}] "
-                    "(controllers.arc.theta0).", seed.refused, fmt::join(seed.theta0, ", "))
-      : fmt::format(
-      "Excitation: {} s of a sum of sines ({} Hz) on a weak centring loop, recorded through the sensors. Filter "
-      "ωn = {} rad/s, ξ = {}. Condition number of the column-scaled regressor {:.2f}. Ceres: {}, torque offset D1n = "
-      "{:.3f} ± {:.3f} N m. θ̂(0) = [1/J, D_f/J, f/J, D1n/J, βe, 0, 0] from the default OLS (pre-sliding, D1n, k q) seeds "
-      "ARC and DRC; PID and FF-PID use no model parameter. Record: `identification/record.csv`. The ideal profile's studies are seeded from an "
-      "identification on the ideal plant: θ̂(0) = [{:.4g}].",
-      cfg.identification.duration_s, fmt::join(cfg.identification.frequencies_Hz, ", "), cfg.identification.filter_wn_rad_s,
-      cfg.identification.filter_xi, seed.identified->ols.condition_number, seed.identified->ceres.termination,
-      seed.identified->ceres.offset_Nm, seed.identified->ceres.se_offset, fmt::join(ideal.controllers.Get<ArcParams>("arc").theta0, ", "));
-  for (const Planned& p : plan) in.studies.push_back(p.entry);
+  in.identification_note = IdentificationNote(cfg, seed, s.ideal);
+  for (const PlannedStudy& p : plan) in.studies.push_back(p.entry);
   in.claim_context.encoder_resolution_rad = cfg.plant.sensors.angle_resolution_rad;
   in.claim_context.theta_min = cfg.controllers.Get<ArcParams>("arc").theta_min;
   in.claim_context.theta_max = cfg.controllers.Get<ArcParams>("arc").theta_max;
@@ -484,14 +509,13 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
         "seeds ARC and DRC runs on each plant itself, as on a fleet.",
         kHeldOutSeed, kTuningPlants - 1, kTuningSeed);
   }
-  const reports::ReportResult rep = reports::WriteReport(in, out);
-  fmt::print("      [{:.1f} s]\n", elapsed());
+  return in;
+}
 
-  fmt::print("the paper's claims ({}):\n", fmt::join([&] {
-               std::vector<std::string> labels;
-               for (const auto& p : plan) labels.push_back(p.entry.label);
-               return labels;
-             }(), " | "));
+void PrintClaims(const reports::ReportResult& rep, const std::vector<PlannedStudy>& plan) {
+  std::vector<std::string> labels;
+  for (const auto& p : plan) labels.push_back(p.entry.label);
+  fmt::print("the paper's claims ({}):\n", fmt::join(labels, " | "));
   for (std::size_t i = 0; i < rep.claims.front().size(); ++i) {
     std::string verdicts;
     for (const auto& study : rep.claims)
@@ -501,6 +525,40 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
     fmt::print("      {:<4} {} {}\n", rep.claims.front()[i].id, verdicts, rep.claims.front()[i].text);
   }
   fmt::print("report: {}\n", rep.report.string());
+}
+
+}  // namespace
+
+int Reproduce(const std::string& config_path, const std::filesystem::path& out, bool check, unsigned threads,
+              std::size_t sweep_plants) {
+  const Stopwatch clock;
+  StudyConfig cfg = LoadStudyConfig(config_path);
+
+  fmt::print("[1/{}] identification on the emulated plant ({} profile, Posture B) ...\n", kSteps, cfg.plant.profile);
+  const Seed seed = SeedFromIdentification(cfg);
+  if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
+  const StudyConfig as_given = cfg;  // the config's own θ̂(0), for the seed table
+  SeedControllers(cfg.controllers, {seed.theta0});
+  if (seed.identified) {
+    const IdentificationSummary& id = *seed.identified;
+    WriteFileAtomically(out / "identification" / "identified.toml", [&](std::ostream& os) { os << IdentifiedToml(id); });
+    fmt::print("      J = {:.4f}, D_f = {:.3f}, f = {:.3f} (truth {:.4f}, {:.3f}, {:.3f})   [{:.1f} s]\n", id.ols.J,
+               id.ols.D, id.ols.f, id.truth.J, id.truth.D, id.truth.f, clock.seconds());
+  } else {
+    fmt::print("      refused: {}; θ̂(0) from the config   [{:.1f} s]\n", seed.refused, clock.seconds());
+  }
+
+  const StudyConfigs studies = MakeStudyConfigs(cfg);
+  const std::vector<PlannedStudy> plan = PlanStudies(studies, out);
+  RunStudies(plan, threads, clock);
+  RunNoiseFloor(studies.tuned, out / "noise_floor" / "metrics.csv", threads, clock);
+  if (sweep_plants > 0) RunHeldOutSweep(as_given, sweep_plants, out / "sweep", threads, clock);
+
+  fmt::print("[{}/{}] report and figures (gnuplot) ...\n", kSteps, kSteps);
+  const reports::ReportResult rep =
+      reports::WriteReport(ReportInputsOf(as_given, seed, studies, plan, out, sweep_plants, threads), out);
+  fmt::print("      [{:.1f} s]\n", clock.seconds());
+  PrintClaims(rep, plan);
   if (check && !rep.gating_ok()) {
     for (const auto& f : rep.gate_failures) fmt::print(stderr, "hydroarc: {}\n", f);
     return 1;
