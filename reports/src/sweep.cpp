@@ -202,14 +202,10 @@ SweepData ReadSweep(const std::filesystem::path& dir) {
   return d;
 }
 
-SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
-  SweepSummary s;
-  s.plants = d.plants.size();
-  for (std::size_t i = 0; i < d.plants.size(); ++i) s.invalid += !d.Valid(i);
-  std::map<std::uint64_t, std::size_t> index;
-  for (std::size_t i = 0; i < d.plants.size(); ++i) index[d.plants[i]] = i;
+namespace {
 
-  // The runs of each (controller, set) cell, in file order: one pass over runs.csv.
+// The runs of each (controller, set) cell, in file order: one pass over runs.csv.
+void SummariseCells(const SweepData& d, SweepSummary& s) {
   std::vector<std::vector<const SweepRun*>> by_cell(d.controllers.size() * kSets);
   for (const SweepRun& r : d.runs)
     if (r.set >= 1 && r.set <= kSets) by_cell[r.controller * kSets + static_cast<std::size_t>(r.set - 1)].push_back(&r);
@@ -235,9 +231,11 @@ SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
       cell.max = quantiles(max);
       s.cells.push_back(cell);
     }
+}
 
-  // Claims, plant by plant, from its rows as a study's metrics (runs.csv is plant-major; one
-  // plant's study in memory at a time).
+// Claims, plant by plant, from its rows as a study's metrics (runs.csv is plant-major; one
+// plant's study in memory at a time).
+void SummariseClaims(const SweepData& d, const NoiseFloor& noise, SweepSummary& s) {
   for (std::size_t begin = 0; begin < d.runs.size();) {
     std::size_t end = begin;
     StudyData plant;
@@ -263,8 +261,10 @@ SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
     }
   }
   for (ClaimRate& c : s.claims) std::tie(c.lo, c.hi) = Wilson(c.passed, c.plants);
+}
 
-  // The paper's bound, plant by plant: a diverged run or an M above it in any set fails it.
+// The paper's bound, plant by plant: a diverged run or an M above it in any set fails it.
+void SummariseBound(const SweepData& d, SweepSummary& s) {
   for (std::uint32_t ci = 0; ci < d.controllers.size(); ++ci) {
     BoundRate b;
     b.controller = d.controllers[ci];
@@ -287,9 +287,13 @@ SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
     b.max_p95 = Quantile(max, 0.95);
     s.bound.push_back(std::move(b));
   }
+}
 
-  // Each controller's M over the sets per plant (a diverged run counts as the largest); the
-  // plants that were not run (invalid draws) take no part.
+// Each controller's M over the sets per plant (a diverged run counts as the largest); the
+// plants that were not run (invalid draws) take no part.
+void SummariseTails(const SweepData& d, SweepSummary& s) {
+  std::map<std::uint64_t, std::size_t> index;  // plant -> its row
+  for (std::size_t i = 0; i < d.plants.size(); ++i) index[d.plants[i]] = i;
   std::vector<std::size_t> valid;
   for (std::size_t i = 0; i < d.plants.size(); ++i)
     if (d.Valid(i)) valid.push_back(i);
@@ -333,9 +337,20 @@ SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
     const auto cb = std::find(d.controllers.begin(), d.controllers.end(), b.controller);
     return ca != cb ? ca < cb : std::abs(a.rho) > std::abs(b.rho);
   });
-  return s;
 }
 
+}  // namespace
+
+SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
+  SweepSummary s;
+  s.plants = d.plants.size();
+  for (std::size_t i = 0; i < d.plants.size(); ++i) s.invalid += !d.Valid(i);
+  SummariseCells(d, s);
+  SummariseClaims(d, noise, s);
+  SummariseBound(d, s);
+  SummariseTails(d, s);
+  return s;
+}
 
 void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir) {
   std::string summary =
