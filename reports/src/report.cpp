@@ -116,6 +116,121 @@ std::string MarkdownTable(const Table& t) {
   return out + "\n";
 }
 
+namespace {
+
+// Section 1: what was run, the plant, the gains.
+std::string RunSection(const ReportInputs& in) {
+  std::string md;
+  md += "## 1. What was run\n\n";
+  Table run = {{"item", "value"},
+               {{"commit", in.commit}, {"date", in.date}, {"config digest (FNV-1a of the effective values)", in.config_digest},
+                {"sensor-noise seed", in.seed}}};
+  for (const StudyEntry& e : in.studies) run.rows.push_back({"study", e.title});
+  md += MarkdownTable(run);
+  md += in.profile + "\n\n";
+  md += "Key parameters of the emulated plant (all of them, with sources: `plant/README.md`, `hydroarc config`):\n\n";
+  md += MarkdownTable(in.plant);
+  md += "Controller gains, the paper's and those of the default study:\n\n";
+  md += MarkdownTable(in.gains);
+  return md;
+}
+
+// Section 2: the identification and what its seed does.
+std::string IdentificationSection(const ReportInputs& in) {
+  std::string md;
+  md += "## 2. Identification (Posture B)\n\n";
+  md += MarkdownTable(in.identification);
+  md += in.identification_note + "\n\n";
+  if (!in.seeds.rows.empty()) {
+    md += "What the seed does to ARC (tuned gains; μ the mean over Sets 1-4, M the largest):\n\n";
+    md += MarkdownTable(in.seeds);
+  }
+  return md;
+}
+
+// Section 3: μ, M and σ of every study, ties inside the noise floor marked, Figures 8-10.
+std::string MetricsSection(const ReportInputs& in, const std::vector<StudyData>& data, const NoiseFloor& noise) {
+  std::string md;
+  md += "## 3. Mean, maximum and standard deviation of the tracking error (Figures 8-10)\n\n";
+  md += "Best of each set in bold. σ is taken as the paper prints it, about the mean *absolute* error μ.";
+  if (noise.empty())
+    md += " No noise floor was measured: every difference counts.\n\n";
+  else
+    md += fmt::format(
+        " **Noise floor**: the default study run with {} sensor-noise seeds (`noise_floor/metrics.csv`) gives each "
+        "metric's seed-only spread; the largest relative standard deviation over the sets and controllers is {:.1f}% "
+        "for μ, {:.1f}% for M and {:.1f}% for σ. Two values whose difference lies within twice the standard deviation "
+        "of the difference are tied: every value tied with the best is bold and marked (tie). The other studies, run "
+        "with one seed, use the same relative spreads.\n\n",
+        noise.seeds(), 100 * noise.LargestRelative(Metric::kMu), 100 * noise.LargestRelative(Metric::kMax),
+        100 * noise.LargestRelative(Metric::kSigma));
+  const std::tuple<const char*, double MetricsRow::*, Metric> tables[] = {
+      {"μ = mean |e| (rad)", &MetricsRow::mu, Metric::kMu},
+      {"M = max |e| (rad)", &MetricsRow::max, Metric::kMax},
+      {"σ (rad)", &MetricsRow::sigma, Metric::kSigma}};
+  for (std::size_t k = 0; k < data.size(); ++k) {
+    const StudyEntry& e = in.studies[k];
+    md += "### " + e.title + "\n\n";
+    int tied = 0;
+    for (const auto& [title, field, metric] : tables)
+      md += fmt::format("**{}**\n\n", title) + MetricTable(data[k], field, metric, noise, &tied);
+    if (!noise.empty()) md += fmt::format("Best tied with another inside the noise floor: {} of 12 set-metric cells.\n\n", tied);
+    md += LimitCycles(data[k]);
+    const std::string p = e.figure_prefix;
+    if (k == 0)
+      md += Figure(p + "_mu", "Figure 8 redrawn: μ per set and controller") +
+            Figure(p + "_max", "Figure 9 redrawn: M per set and controller") +
+            Figure(p + "_sigma", "Figure 10 redrawn: σ per set and controller");
+    else
+      md += Figure(p + "_mu", "μ, " + e.label) + Figure(p + "_max", "M, " + e.label) +
+            Figure(p + "_sigma", "σ, " + e.label);
+  }
+  return md;
+}
+
+// Section 4: the default study's figures (the paper's Figures 4-7 and 11-13, θ̂, the hydraulics).
+std::string FiguresSection(const ReportInputs& in, const StudyData& first) {
+  std::string md;
+  const std::string p0 = in.studies.front().figure_prefix;
+  md += "## 4. Tracking errors, ARC's error, feedforward and feedback, θ̂ (" + in.studies.front().label + ")\n\n";
+  for (int set = 1; set <= 4; ++set)
+    md += Figure(fmt::format("{}_error_set{}", p0, set),
+                 fmt::format("Figure {} redrawn: {}, reference above, every controller's error below on one scale", set + 3,
+                             SetTitle(first, set, true)));
+  md += Figure(p0 + "_arc_error", "Figure 13 redrawn: ARC's error per set; dashed lines at +-1 encoder count");
+  md += Figure(p0 + "_ff_fb_p2p", "Figure 11 redrawn: feedforward and feedback parts of ARC (Q_Lda, Q_Lds) and FF-PID (Kf q̇_d, PID), Set 2");
+  md += Figure(p0 + "_ff_fb_sine", "Figure 12 redrawn: the same for the sine, Set 4");
+  md += Figure(p0 + "_theta", "ARC's θ̂ in Sets 1-4 (θ5 = βe is not adapted: Γ5 = 0); dotted: the plant's rigid-"
+                              "equivalent value in Posture A (red) and B (blue); dashed: the projection's bounds");
+  md += Figure(p0 + "_hydraulics_a", "Set 1 (P2P, Posture A): chamber and supply pressures, valve command and spool "
+                                     "position of ARC (left) and PID (right)");
+  md += Figure(p0 + "_hydraulics_b", "Set 2 (P2P, Posture B): the same");
+  return md;
+}
+
+// Section 5: each claim on every study.
+std::string ClaimsSection(const ReportInputs& in, const std::vector<std::vector<Claim>>& claims) {
+  std::string md;
+  md += "## 5. The paper's claims\n\n";
+  md += "Each claim on every study. A verdict marked *(gate)* is a bound (or the projection property) that "
+        "`hydroarc reproduce --check` holds on that study: it exits non-zero when one fails. The comparisons depend "
+        "on how the baselines are tuned and on the plant; they are findings and do not gate. Which bound gates where "
+        "is in section 6 (Bounds).\n\n";
+  md += ClaimsTable(in.studies, claims);
+  return md;
+}
+
+// Section 6: what differs from the paper, and why.
+std::string DifferencesSection(const ReportInputs& in) {
+  std::string md;
+  md += "## 6. What differs from the paper, and why\n\n";
+  for (const auto& d : in.differences) md += "- " + d + "\n";
+  md += "\n";
+  return md;
+}
+
+}  // namespace
+
 ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& out_dir) {
   if (in.studies.empty()) throw std::invalid_argument("WriteReport: no study given");
   std::vector<StudyData> data;
@@ -150,86 +265,12 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
         "track a point-to-point S-curve and a sine with the arm in two postures (Sets 1-4 of the paper's Table 1). "
         "Errors are e = q_measured - q_d over the whole run, in rad.\n\n";
   md += VerdictSection(in, r.claims, sweep ? &*sweep : nullptr, summary ? &*summary : nullptr);
-  md += "## 1. What was run\n\n";
-  Table run = {{"item", "value"},
-               {{"commit", in.commit}, {"date", in.date}, {"config digest (FNV-1a of the effective values)", in.config_digest},
-                {"sensor-noise seed", in.seed}}};
-  for (const StudyEntry& e : in.studies) run.rows.push_back({"study", e.title});
-  md += MarkdownTable(run);
-  md += in.profile + "\n\n";
-  md += "Key parameters of the emulated plant (all of them, with sources: `plant/README.md`, `hydroarc config`):\n\n";
-  md += MarkdownTable(in.plant);
-  md += "Controller gains, the paper's and those of the default study:\n\n";
-  md += MarkdownTable(in.gains);
-
-  md += "## 2. Identification (Posture B)\n\n";
-  md += MarkdownTable(in.identification);
-  md += in.identification_note + "\n\n";
-  if (!in.seeds.rows.empty()) {
-    md += "What the seed does to ARC (tuned gains; μ the mean over Sets 1-4, M the largest):\n\n";
-    md += MarkdownTable(in.seeds);
-  }
-
-  md += "## 3. Mean, maximum and standard deviation of the tracking error (Figures 8-10)\n\n";
-  md += "Best of each set in bold. σ is taken as the paper prints it, about the mean *absolute* error μ.";
-  if (ctx.noise.empty())
-    md += " No noise floor was measured: every difference counts.\n\n";
-  else
-    md += fmt::format(
-        " **Noise floor**: the default study run with {} sensor-noise seeds (`noise_floor/metrics.csv`) gives each "
-        "metric's seed-only spread; the largest relative standard deviation over the sets and controllers is {:.1f}% "
-        "for μ, {:.1f}% for M and {:.1f}% for σ. Two values whose difference lies within twice the standard deviation "
-        "of the difference are tied: every value tied with the best is bold and marked (tie). The other studies, run "
-        "with one seed, use the same relative spreads.\n\n",
-        ctx.noise.seeds(), 100 * ctx.noise.LargestRelative(Metric::kMu), 100 * ctx.noise.LargestRelative(Metric::kMax),
-        100 * ctx.noise.LargestRelative(Metric::kSigma));
-  const std::tuple<const char*, double MetricsRow::*, Metric> tables[] = {
-      {"μ = mean |e| (rad)", &MetricsRow::mu, Metric::kMu},
-      {"M = max |e| (rad)", &MetricsRow::max, Metric::kMax},
-      {"σ (rad)", &MetricsRow::sigma, Metric::kSigma}};
-  for (std::size_t k = 0; k < data.size(); ++k) {
-    const StudyEntry& e = in.studies[k];
-    md += "### " + e.title + "\n\n";
-    int tied = 0;
-    for (const auto& [title, field, metric] : tables)
-      md += fmt::format("**{}**\n\n", title) + MetricTable(data[k], field, metric, ctx.noise, &tied);
-    if (!ctx.noise.empty()) md += fmt::format("Best tied with another inside the noise floor: {} of 12 set-metric cells.\n\n", tied);
-    md += LimitCycles(data[k]);
-    const std::string p = e.figure_prefix;
-    if (k == 0)
-      md += Figure(p + "_mu", "Figure 8 redrawn: μ per set and controller") +
-            Figure(p + "_max", "Figure 9 redrawn: M per set and controller") +
-            Figure(p + "_sigma", "Figure 10 redrawn: σ per set and controller");
-    else
-      md += Figure(p + "_mu", "μ, " + e.label) + Figure(p + "_max", "M, " + e.label) +
-            Figure(p + "_sigma", "σ, " + e.label);
-  }
-
-  const std::string p0 = in.studies.front().figure_prefix;
-  md += "## 4. Tracking errors, ARC's error, feedforward and feedback, θ̂ (" + in.studies.front().label + ")\n\n";
-  for (int set = 1; set <= 4; ++set)
-    md += Figure(fmt::format("{}_error_set{}", p0, set),
-                 fmt::format("Figure {} redrawn: {}, reference above, every controller's error below on one scale", set + 3,
-                             SetTitle(s, set, true)));
-  md += Figure(p0 + "_arc_error", "Figure 13 redrawn: ARC's error per set; dashed lines at +-1 encoder count");
-  md += Figure(p0 + "_ff_fb_p2p", "Figure 11 redrawn: feedforward and feedback parts of ARC (Q_Lda, Q_Lds) and FF-PID (Kf q̇_d, PID), Set 2");
-  md += Figure(p0 + "_ff_fb_sine", "Figure 12 redrawn: the same for the sine, Set 4");
-  md += Figure(p0 + "_theta", "ARC's θ̂ in Sets 1-4 (θ5 = βe is not adapted: Γ5 = 0); dotted: the plant's rigid-"
-                              "equivalent value in Posture A (red) and B (blue); dashed: the projection's bounds");
-  md += Figure(p0 + "_hydraulics_a", "Set 1 (P2P, Posture A): chamber and supply pressures, valve command and spool "
-                                     "position of ARC (left) and PID (right)");
-  md += Figure(p0 + "_hydraulics_b", "Set 2 (P2P, Posture B): the same");
-
-  md += "## 5. The paper's claims\n\n";
-  md += "Each claim on every study. A verdict marked *(gate)* is a bound (or the projection property) that "
-        "`hydroarc reproduce --check` holds on that study: it exits non-zero when one fails. The comparisons depend "
-        "on how the baselines are tuned and on the plant; they are findings and do not gate. Which bound gates where "
-        "is in section 6 (Bounds).\n\n";
-  md += ClaimsTable(in.studies, r.claims);
-
-  md += "## 6. What differs from the paper, and why\n\n";
-  for (const auto& d : in.differences) md += "- " + d + "\n";
-  md += "\n";
+  md += RunSection(in);
+  md += IdentificationSection(in);
+  md += MetricsSection(in, data, ctx.noise);
+  md += FiguresSection(in, s);
+  md += ClaimsSection(in, r.claims);
+  md += DifferencesSection(in);
 
   if (sweep) {
     md += fmt::format("## 7. Across {} plants\n\n", summary->plants);
