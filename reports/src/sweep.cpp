@@ -374,20 +374,11 @@ namespace {
 std::string Sci(double v) { return SciOrDiverged(v); }
 }  // namespace
 
-std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::filesystem::path& figures_dir,
-                         const std::string& replay) {
-  std::string md;
-  std::size_t refused = 0;
-  for (const auto& id : d.identification) refused += id == "refused";
-  md += fmt::format(
-      "{} plants, each drawn from the ranges of {} parameters (`{}/ranges.toml`, each range with its source), each "
-      "through the whole pipeline: identification on that plant, its seed, every controller on Sets 1-4. The "
-      "controllers' model and gains stay nominal, as on a fleet of machines; no plant is retuned for. "
-      "Identification refused on {} plants (those start from the config's θ̂(0)); {} drawn plants were refused by "
-      "the config's checks and not run (`plants.csv` says why). Files: `plants.csv` (every drawn value), `runs.csv` "
-      "(every run), `summary.csv`, `claims.csv`, `sensitivities.csv`.\n\n",
-      s.plants, d.parameters.size(), d.dir.filename().string(), refused, s.invalid);
+namespace {
 
+// M, μ, the share above the bound and the limit cycles, per controller and set.
+std::string CellsTable(const SweepData& d, const SweepSummary& s) {
+  std::string md;
   Table t;
   t.header = {"controller", "set", "M median [5%, 95%] (rad)", "μ median [5%, 95%] (rad)",
               fmt::format("M > {:.0e} rad or diverged [95% Wilson]", kPaperBound_rad), "diverged", "limit cycles"};
@@ -404,27 +395,36 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
         "above two encoder counts, over at least a quarter of the run and three seconds in a row "
         "(bench/include/hydroarc/bench/core/oscillation.hpp). Its M may stay below the paper's bound; it is still not a "
         "working loop.\n\n";
-  {  // every limit cycle, with its replay: none left out
-    Table lt;
-    lt.header = {"controller", "runs", "plant, set: frequency, amplitude", "replay the first"};
-    for (std::uint32_t ci = 0; ci < d.controllers.size(); ++ci) {
-      std::string list;
-      std::size_t n = 0;
-      const SweepRun* first = nullptr;
-      for (const SweepRun& r : d.runs)
-        if (r.controller == ci && r.ok && r.limit_cycle) {
-          if (!first) first = &r;
-          list += fmt::format("{}{}, {}: {:.0f} Hz, {:.1e} rad", n++ ? "; " : "", r.plant, r.set, r.oscillation_Hz,
-                              r.oscillation_amp_rad);
-        }
-      if (first)
-        lt.rows.push_back({d.labels(d.controllers[ci]), fmt::format("{}", n), list,
-                           fmt::format("`{} --plant {} --set {} --controller {}`", replay, first->plant, first->set,
-                                       d.controllers[ci])});
-    }
-    md += lt.rows.empty() ? "No run holds a limit cycle.\n\n" : "Every run that holds a limit cycle:\n\n" + MarkdownTable(lt) + "\n";
-  }
+  return md;
+}
 
+// every limit cycle, with its replay: none left out
+std::string LimitCyclesTable(const SweepData& d, const std::string& replay) {
+  std::string md;
+  Table lt;
+  lt.header = {"controller", "runs", "plant, set: frequency, amplitude", "replay the first"};
+  for (std::uint32_t ci = 0; ci < d.controllers.size(); ++ci) {
+    std::string list;
+    std::size_t n = 0;
+    const SweepRun* first = nullptr;
+    for (const SweepRun& r : d.runs)
+      if (r.controller == ci && r.ok && r.limit_cycle) {
+        if (!first) first = &r;
+        list += fmt::format("{}{}, {}: {:.0f} Hz, {:.1e} rad", n++ ? "; " : "", r.plant, r.set, r.oscillation_Hz,
+                            r.oscillation_amp_rad);
+      }
+    if (first)
+      lt.rows.push_back({d.labels(d.controllers[ci]), fmt::format("{}", n), list,
+                         fmt::format("`{} --plant {} --set {} --controller {}`", replay, first->plant, first->set,
+                                     d.controllers[ci])});
+  }
+  md += lt.rows.empty() ? "No run holds a limit cycle.\n\n" : "Every run that holds a limit cycle:\n\n" + MarkdownTable(lt) + "\n";
+  return md;
+}
+
+// The paper's bound as a guarantee: failing plants per family and the Clopper-Pearson bound.
+std::string BoundTable(const SweepData& d, const SweepSummary& s) {
+  std::string md;
   md += fmt::format("**The paper's bound across the plants** (claim 1 as a guarantee): a plant fails for a controller if "
                     "one of its four runs diverged or has M > {:.0e} rad. The bound is the one-sided 99% Clopper-Pearson "
                     "upper bound of the failure rate over plants drawn like these: with 99% confidence, no more than that "
@@ -440,7 +440,12 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
                        fmt::format("{:.2f}%", 100 * b.upper99), list.empty() ? "none" : list});
   }
   md += MarkdownTable(bt) + "\n";
+  return md;
+}
 
+// Each claim that metrics decide, over the plants.
+std::string ClaimRatesTable(const SweepSummary& s) {
+  std::string md;
   md += "Each claim that metrics decide, per plant (claims 2, 5, 6 and θ need the traces, which a sweep does not keep):\n\n";
   Table ct;
   ct.header = {"claim", "the paper says", "holds on", "tied (inside the noise floor)", "pass rate [95% Wilson]"};
@@ -449,7 +454,12 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
                        fmt::format("{:.0f}% [{:.0f}%, {:.0f}%]", c.plants ? 100.0 * c.passed / c.plants : 0.0, 100 * c.lo,
                                    100 * c.hi)});
   md += MarkdownTable(ct) + "\n";
+  return md;
+}
 
+// What drives each family's M, and its worst plant with the command that replays it.
+std::string DriversTable(const SweepData& d, const SweepSummary& s, const std::string& replay) {
+  std::string md;
   md += "What drives each controller's M (max over the sets; Spearman's ρ with each drawn value, the three largest |ρ|), "
         "and its worst plant:\n\n";
   Table st;
@@ -465,37 +475,43 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
                        fmt::format("`{} --plant {} --set {} --controller {}`", replay, w.plant, w.set, w.controller)});
   }
   md += MarkdownTable(st) + "\n";
+  return md;
+}
 
-  {  // the tail: each controller's three worst plants beside the population's medians
-    std::vector<double> median(d.parameters.size());
-    for (std::size_t j = 0; j < d.parameters.size(); ++j) {
-      std::vector<double> v;
-      for (std::size_t i = 0; i < d.plants.size(); ++i)
-        if (d.Valid(i)) v.push_back(d.drawn[i][j]);
-      median[j] = v.empty() ? 0.0 : Quantile(v, 0.5);
-    }
-    md += "The tails: each controller's three worst plants (M, max over the sets), with the drawn values of the three "
-          "parameters that drive its M most, beside the population's median:\n\n";
-    Table tt;
-    tt.header = {"controller", "plant", "M (rad)", "limit cycle", "drawn value (median of the plants)"};
-    for (const TailPlant& w : s.tail) {
-      std::string values;
-      int n = 0;
-      for (const Sensitivity& x : s.sensitivities) {
-        if (x.controller != w.controller || n++ >= 3) continue;
-        const auto j = static_cast<std::size_t>(
-            std::find(d.parameters.begin(), d.parameters.end(), x.parameter) - d.parameters.begin());
-        values += fmt::format("{}`{}` = {:.3g} ({:.3g})", values.empty() ? "" : ", ", x.parameter.substr(x.parameter.find('.') + 1),
-                              d.drawn[w.plant_index][j], median[j]);
-      }
-      tt.rows.push_back({d.labels(w.controller), fmt::format("{}", d.plants[w.plant_index]), Sci(w.max),
-                         w.limit_cycle ? "yes" : "no", values});
-    }
-    md += MarkdownTable(tt) + "\n";
+// the tail: each controller's three worst plants beside the population's medians
+std::string TailTable(const SweepData& d, const SweepSummary& s) {
+  std::string md;
+  std::vector<double> median(d.parameters.size());
+  for (std::size_t j = 0; j < d.parameters.size(); ++j) {
+    std::vector<double> v;
+    for (std::size_t i = 0; i < d.plants.size(); ++i)
+      if (d.Valid(i)) v.push_back(d.drawn[i][j]);
+    median[j] = v.empty() ? 0.0 : Quantile(v, 0.5);
   }
+  md += "The tails: each controller's three worst plants (M, max over the sets), with the drawn values of the three "
+        "parameters that drive its M most, beside the population's median:\n\n";
+  Table tt;
+  tt.header = {"controller", "plant", "M (rad)", "limit cycle", "drawn value (median of the plants)"};
+  for (const TailPlant& w : s.tail) {
+    std::string values;
+    int n = 0;
+    for (const Sensitivity& x : s.sensitivities) {
+      if (x.controller != w.controller || n++ >= 3) continue;
+      const auto j = static_cast<std::size_t>(
+          std::find(d.parameters.begin(), d.parameters.end(), x.parameter) - d.parameters.begin());
+      values += fmt::format("{}`{}` = {:.3g} ({:.3g})", values.empty() ? "" : ", ", x.parameter.substr(x.parameter.find('.') + 1),
+                            d.drawn[w.plant_index][j], median[j]);
+    }
+    tt.rows.push_back({d.labels(w.controller), fmt::format("{}", d.plants[w.plant_index]), Sci(w.max),
+                       w.limit_cycle ? "yes" : "no", values});
+  }
+  md += MarkdownTable(tt) + "\n";
+  return md;
+}
 
-  // Figure: M per controller and set as box plots (5-25-50-75-95%), log scale.
-  // Every run beyond the whiskers is a point (diverged runs are not drawn: their M is not one).
+// Figure: M per controller and set as box plots (5-25-50-75-95%), log scale.
+// Every run beyond the whiskers is a point (diverged runs are not drawn: their M is not one).
+void DrawMaxBoxPlot(const SweepData& d, const SweepSummary& s, const std::filesystem::path& figures_dir) {
   std::string csv = "x,p05,p25,p50,p75,p95,controller,set,outlier\n";
   std::string script = fmt::format(
       "set logscale y\nset ylabel 'max |e|  M (rad)'\nset boxwidth 0.6\nset style fill solid 0.5\n"
@@ -526,8 +542,10 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
         d.controllers[ci], ControllerColour(ci));
   }
   Plot(figures_dir, "sweep_max_box", csv, script + "\n");
+}
 
-  // Figure: claims' pass rates with their Wilson intervals.
+// Figure: claims' pass rates with their Wilson intervals.
+void DrawClaimRates(const SweepSummary& s, const std::filesystem::path& figures_dir) {
   std::string ccsv = "i,rate,lo,hi,claim\n";
   std::string xt;
   for (std::size_t i = 0; i < s.claims.size(); ++i) {
@@ -542,8 +560,25 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
                    "plot 'sweep_claims.csv' using 1:2 with boxes lc rgb '#1f77b4' notitle, '' using 1:2:3:4 with "
                    "yerrorbars lc rgb 'black' pt 0 notitle\n",
                    static_cast<double>(s.claims.size()) - 0.4, xt, s.plants));
+}
 
-  // Figure: sensitivities, ρ of every parameter for every controller.
+// The |ρ| that differs from 0 at the 5% level over the valid plants: for one parameter, and
+// for any of them at once (Bonferroni).
+struct SignificantRho {
+  std::size_t plants;
+  double one, all;
+};
+
+SignificantRho SignificantRhoOf(const SweepData& d) {
+  std::size_t n_valid = 0;
+  for (std::size_t i = 0; i < d.plants.size(); ++i) n_valid += d.Valid(i);
+  return {n_valid, SpearmanThreshold(n_valid), SpearmanThreshold(n_valid, 0.05, d.parameters.size())};
+}
+
+// Figure: sensitivities, ρ of every parameter for every controller.
+void DrawSensitivities(const SweepData& d, const SweepSummary& s, const SignificantRho& rho,
+                       const std::filesystem::path& figures_dir) {
+  const std::size_t nc = d.controllers.size();
   std::string scsv = "parameter";
   for (const auto& c : d.controllers) scsv += fmt::format(",{}", d.labels(c));
   scsv += "\n";
@@ -554,9 +589,6 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
         if (x.controller == c && x.parameter == p) scsv += fmt::format(",{:.4f}", x.rho);
     scsv += "\n";
   }
-  std::size_t n_valid = 0;
-  for (std::size_t i = 0; i < d.plants.size(); ++i) n_valid += d.Valid(i);
-  const double r05 = SpearmanThreshold(n_valid), rb = SpearmanThreshold(n_valid, 0.05, d.parameters.size());
   std::string plot = fmt::format(
       "set style data histogram\nset style histogram clustered gap 1\nset style fill solid 0.7\n"
       "set yrange [-1:1]\nset ylabel \"Spearman rho with M (max over the sets)\"\nset xtics rotate by -40 "
@@ -566,18 +598,47 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
       "set arrow from graph 0, first {2:g} to graph 1, first {2:g} nohead dt 3 lc rgb 'gray40'\n"
       "set arrow from graph 0, first {3:g} to graph 1, first {3:g} nohead dt 2 lw 2 lc rgb 'black'\n"
       "set arrow from graph 0, first {4:g} to graph 1, first {4:g} nohead dt 2 lw 2 lc rgb 'black'\nplot ",
-      d.parameters.size(), r05, -r05, rb, -rb);
+      d.parameters.size(), rho.one, -rho.one, rho.all, -rho.all);
   for (std::size_t ci = 0; ci < nc; ++ci)
     plot += fmt::format("{}'sweep_sensitivity.csv' using {}:xtic(1) lc rgb '{}' title columnhead", ci ? ", " : "", ci + 2,
                         ControllerColour(ci));
   Plot(figures_dir, "sweep_sensitivity", scsv, plot + "\n");
+}
+
+}  // namespace
+
+std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::filesystem::path& figures_dir,
+                         const std::string& replay) {
+  std::string md;
+  std::size_t refused = 0;
+  for (const auto& id : d.identification) refused += id == "refused";
+  md += fmt::format(
+      "{} plants, each drawn from the ranges of {} parameters (`{}/ranges.toml`, each range with its source), each "
+      "through the whole pipeline: identification on that plant, its seed, every controller on Sets 1-4. The "
+      "controllers' model and gains stay nominal, as on a fleet of machines; no plant is retuned for. "
+      "Identification refused on {} plants (those start from the config's θ̂(0)); {} drawn plants were refused by "
+      "the config's checks and not run (`plants.csv` says why). Files: `plants.csv` (every drawn value), `runs.csv` "
+      "(every run), `summary.csv`, `claims.csv`, `sensitivities.csv`.\n\n",
+      s.plants, d.parameters.size(), d.dir.filename().string(), refused, s.invalid);
+
+  md += CellsTable(d, s);
+  md += LimitCyclesTable(d, replay);
+  md += BoundTable(d, s);
+  md += ClaimRatesTable(s);
+  md += DriversTable(d, s, replay);
+  md += TailTable(d, s);
+
+  DrawMaxBoxPlot(d, s, figures_dir);
+  DrawClaimRates(s, figures_dir);
+  const SignificantRho rho = SignificantRhoOf(d);
+  DrawSensitivities(d, s, rho, figures_dir);
 
   md += fmt::format(
       "![M across the plants](figures/sweep_max_box.png)\n\n![The claims' pass rates](figures/sweep_claims.png)\n\n"
       "![What drives M](figures/sweep_sensitivity.png)\n\nOver {} plants a Spearman |ρ| above {:.2f} differs from 0 at "
       "the 5% level for one parameter, above {:.2f} for any of the {} at once (Bonferroni); a smaller ρ is not evidence "
       "that the parameter matters.\n\n",
-      n_valid, r05, rb, d.parameters.size());
+      rho.plants, rho.one, rho.all, d.parameters.size());
   return md;
 }
 
