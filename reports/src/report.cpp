@@ -189,14 +189,14 @@ std::string MetricsSection(const ReportInputs& in, const std::vector<StudyData>&
 }
 
 // Section 4: the default study's figures (the paper's Figures 4-7 and 11-13, θ̂, the hydraulics).
-std::string FiguresSection(const ReportInputs& in, const StudyData& first) {
+std::string FiguresSection(const ReportInputs& in, const StudyData& default_study) {
   std::string md;
   const std::string p0 = in.studies.front().figure_prefix;
   md += "## 4. Tracking errors, ARC's error, feedforward and feedback, θ̂ (" + in.studies.front().label + ")\n\n";
   for (int set = 1; set <= 4; ++set)
     md += Figure(fmt::format("{}_error_set{}", p0, set),
                  fmt::format("Figure {} redrawn: {}, reference above, every controller's error below on one scale", set + 3,
-                             SetTitle(first, set, true)));
+                             SetTitle(default_study, set, true)));
   md += Figure(p0 + "_arc_error", "Figure 13 redrawn: ARC's error per set; dashed lines at +-1 encoder count");
   md += Figure(p0 + "_ff_fb_p2p", "Figure 11 redrawn: feedforward and feedback parts of ARC (Q_Lda, Q_Lds) and FF-PID (Kf q̇_d, PID), Set 2");
   md += Figure(p0 + "_ff_fb_sine", "Figure 12 redrawn: the same for the sine, Set 4");
@@ -235,7 +235,6 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   if (in.studies.empty()) throw std::invalid_argument("WriteReport: no study given");
   std::vector<StudyData> data;
   for (const StudyEntry& e : in.studies) data.push_back(ReadStudy(e.dir));
-  const StudyData& s = data.front();
   const auto fig_dir = out_dir / "figures";
   for (std::size_t k = 0; k < data.size(); ++k) {
     const FigureContext fc{in.claim_context.encoder_resolution_rad, in.claim_context.theta_min,
@@ -268,7 +267,7 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   md += RunSection(in);
   md += IdentificationSection(in);
   md += MetricsSection(in, data, ctx.noise);
-  md += FiguresSection(in, s);
+  md += FiguresSection(in, data.front());
   md += ClaimsSection(in, r.claims);
   md += DifferencesSection(in);
 

@@ -289,11 +289,13 @@ void SummariseBound(const SweepData& d, SweepSummary& s) {
   }
 }
 
-// Each controller's M over the sets per plant (a diverged run counts as the largest); the
-// plants that were not run (invalid draws) take no part.
-void SummariseTails(const SweepData& d, SweepSummary& s) {
-  std::map<std::uint64_t, std::size_t> index;  // plant -> its row
-  for (std::size_t i = 0; i < d.plants.size(); ++i) index[d.plants[i]] = i;
+// Per controller, from its M over the sets per plant (a diverged run counts as the largest;
+// invalid draws, never run, take no part): the Spearman ρ of every drawn parameter with it
+// (s.sensitivities, sorted by |ρ| within each controller), its three worst plants (s.tail)
+// and its worst run (s.worst).
+void SummariseWorstPlants(const SweepData& d, SweepSummary& s) {
+  std::map<std::uint64_t, std::size_t> row_of;  // plant -> its row of plants.csv
+  for (std::size_t i = 0; i < d.plants.size(); ++i) row_of[d.plants[i]] = i;
   std::vector<std::size_t> valid;
   for (std::size_t i = 0; i < d.plants.size(); ++i)
     if (d.Valid(i)) valid.push_back(i);
@@ -304,7 +306,7 @@ void SummariseTails(const SweepData& d, SweepSummary& s) {
     for (std::size_t k = 0; k < d.runs.size(); ++k) {
       const SweepRun& r = d.runs[k];
       if (r.controller != ci) continue;
-      const std::size_t i = index.at(r.plant);
+      const std::size_t i = row_of.at(r.plant);
       const double m = r.ok ? r.max : kInf;
       if (m > worst_M[i] || worst_run[i] == d.runs.size()) worst_M[i] = m, worst_set[i] = r.set, worst_run[i] = k;
     }
@@ -348,7 +350,7 @@ SweepSummary Summarise(const SweepData& d, const NoiseFloor& noise) {
   SummariseCells(d, s);
   SummariseClaims(d, noise, s);
   SummariseBound(d, s);
-  SummariseTails(d, s);
+  SummariseWorstPlants(d, s);
   return s;
 }
 
@@ -371,12 +373,11 @@ void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir) 
 }
 
 namespace {
+
 std::string Sci(double v) { return SciOrDiverged(v); }
-}  // namespace
 
-namespace {
-
-// M, μ, the share above the bound and the limit cycles, per controller and set.
+// M, μ, the share above the bound and the limit cycles, per controller and set; then what a
+// limit cycle is, for the tables after it.
 std::string CellsTable(const SweepData& d, const SweepSummary& s) {
   std::string md;
   Table t;
@@ -398,7 +399,7 @@ std::string CellsTable(const SweepData& d, const SweepSummary& s) {
   return md;
 }
 
-// every limit cycle, with its replay: none left out
+// Every limit cycle of every controller, with the command that replays its first: none left out.
 std::string LimitCyclesTable(const SweepData& d, const std::string& replay) {
   std::string md;
   Table lt;
@@ -478,7 +479,8 @@ std::string DriversTable(const SweepData& d, const SweepSummary& s, const std::s
   return md;
 }
 
-// the tail: each controller's three worst plants beside the population's medians
+// Each controller's three worst plants, with the drawn values of the parameters that drive its
+// M most beside the population's medians.
 std::string TailTable(const SweepData& d, const SweepSummary& s) {
   std::string md;
   std::vector<double> median(d.parameters.size());
@@ -565,8 +567,8 @@ void DrawClaimRates(const SweepSummary& s, const std::filesystem::path& figures_
 // The |ρ| that differs from 0 at the 5% level over the valid plants: for one parameter, and
 // for any of them at once (Bonferroni).
 struct SignificantRho {
-  std::size_t plants;
-  double one, all;
+  std::size_t valid_plants;
+  double per_parameter, bonferroni;
 };
 
 SignificantRho SignificantRhoOf(const SweepData& d) {
@@ -598,7 +600,7 @@ void DrawSensitivities(const SweepData& d, const SweepSummary& s, const Signific
       "set arrow from graph 0, first {2:g} to graph 1, first {2:g} nohead dt 3 lc rgb 'gray40'\n"
       "set arrow from graph 0, first {3:g} to graph 1, first {3:g} nohead dt 2 lw 2 lc rgb 'black'\n"
       "set arrow from graph 0, first {4:g} to graph 1, first {4:g} nohead dt 2 lw 2 lc rgb 'black'\nplot ",
-      d.parameters.size(), rho.one, -rho.one, rho.all, -rho.all);
+      d.parameters.size(), rho.per_parameter, -rho.per_parameter, rho.bonferroni, -rho.bonferroni);
   for (std::size_t ci = 0; ci < nc; ++ci)
     plot += fmt::format("{}'sweep_sensitivity.csv' using {}:xtic(1) lc rgb '{}' title columnhead", ci ? ", " : "", ci + 2,
                         ControllerColour(ci));
@@ -638,7 +640,7 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
       "![What drives M](figures/sweep_sensitivity.png)\n\nOver {} plants a Spearman |ρ| above {:.2f} differs from 0 at "
       "the 5% level for one parameter, above {:.2f} for any of the {} at once (Bonferroni); a smaller ρ is not evidence "
       "that the parameter matters.\n\n",
-      rho.plants, rho.one, rho.all, d.parameters.size());
+      rho.valid_plants, rho.per_parameter, rho.bonferroni, d.parameters.size());
   return md;
 }
 

@@ -343,14 +343,13 @@ class Stopwatch {
 };
 
 constexpr std::size_t kSteps = 9;  // the identification, five studies, the noise floor, the sweep, the report
-constexpr int kNoiseSeeds = 16;
 
 toml::table PopulationTunedToml() {
   return ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
 }
 
-// The report's five studies. The user's config applies to each; the overlays change only the
-// profile and the gains. The default study comes first: every family with its gains tuned over
+// The report's five studies. The user's config applies to each; the overlays change the profile
+// and the gains (the first study's also its sensors' seed and its identification). The default study comes first: every family with its gains tuned over
 // a population of training plants (bench/configs/population_tuned.toml, `make tune`); the
 // config's own gains, the grid tuned on the nominal plant alone, are a study of their own, so
 // that the overfit stays in view.
@@ -364,7 +363,8 @@ struct StudyConfigs {
 
 // `seeded` is the user's config with θ̂(0) from the rig's identification.
 StudyConfigs MakeStudyConfigs(const StudyConfig& seeded) {
-  StudyConfigs s{seeded, seeded, seeded, seeded, seeded};
+  StudyConfigs s;
+  s.nominal_tuned = s.tuned = seeded;
   ApplyConfigToml(PopulationTunedToml(), "bench/configs/population_tuned.toml", s.tuned);
   s.paper = s.ideal = s.first = s.tuned;
   ApplyConfigToml(ParseToml(PaperGainsToml(), "bench/configs/paper_gains.toml"), "bench/configs/paper_gains.toml",
@@ -387,7 +387,7 @@ struct PlannedStudy {
 };
 
 std::vector<PlannedStudy> PlanStudies(const StudyConfigs& s, const std::filesystem::path& out) {
-  const std::string& profile = s.tuned.plant.profile;
+  const std::string& profile = s.nominal_tuned.plant.profile;  // the user's, under no overlay
   const std::vector<std::string> bounds = {"1", "θ"};
   return {
       {&s.tuned, {fmt::format("Default study: {} profile, every family tuned over {} training plants by the same procedure "
@@ -410,10 +410,10 @@ std::vector<PlannedStudy> PlanStudies(const StudyConfigs& s, const std::filesyst
   };
 }
 
-void RunStudies(const std::vector<PlannedStudy>& plan, unsigned threads, const Stopwatch& clock) {
-  if (plan.size() + 4 != kSteps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
+// The studies as steps first_step, first_step + 1, ... of kSteps.
+void RunStudies(const std::vector<PlannedStudy>& plan, std::size_t first_step, unsigned threads, const Stopwatch& clock) {
   for (std::size_t k = 0; k < plan.size(); ++k) {
-    fmt::print("[{}/{}] {} ...\n", k + 2, kSteps, plan[k].entry.title);
+    fmt::print("[{}/{}] {} ...\n", first_step + k, kSteps, plan[k].entry.title);
     const auto runs = RunStudy(*plan[k].config, ControllerNameList(), true, threads);
     for (const auto& r : runs)
       if (k == 0 || r.divergence.diverged)
@@ -426,9 +426,10 @@ void RunStudies(const std::vector<PlannedStudy>& plan, unsigned threads, const S
 
 // The noise floor: the default study again with other sensor-noise seeds, metrics only. The
 // spread of each metric over the seeds decides which of the report's comparisons are ties.
-void RunNoiseFloor(const StudyConfig& tuned, const std::filesystem::path& file, unsigned threads,
+void RunNoiseFloor(const StudyConfig& tuned, const std::filesystem::path& file, std::size_t step, unsigned threads,
                    const Stopwatch& clock) {
-  fmt::print("[{}/{}] noise floor: the default study with {} sensor-noise seeds ...\n", kSteps - 2, kSteps, kNoiseSeeds);
+  constexpr int kNoiseSeeds = 16;
+  fmt::print("[{}/{}] noise floor: the default study with {} sensor-noise seeds ...\n", step, kSteps, kNoiseSeeds);
   std::string csv = "seed,set,controller,mu_rad,max_rad,sigma_rad\n";
   for (int k = 0; k < kNoiseSeeds; ++k) {
     StudyConfig c = tuned;
@@ -445,21 +446,20 @@ void RunNoiseFloor(const StudyConfig& tuned, const std::filesystem::path& file, 
 // default study, no retuning, with a seed no tuning used (held-out plants). `as_given` is the
 // user's config before the rig's seed: each plant is identified on itself.
 void RunHeldOutSweep(const StudyConfig& as_given, std::size_t plants, const std::filesystem::path& dir,
-                     unsigned threads, const Stopwatch& clock) {
+                     std::size_t step, unsigned threads, const Stopwatch& clock) {
   StudyConfig swept = as_given;
   ApplyConfigToml(PopulationTunedToml(), "bench/configs/population_tuned.toml", swept);
   fmt::print("[{}/{}] {} held-out plants (seed {}) drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n",
-             kSteps - 1, kSteps, plants, kHeldOutSeed);
+             step, kSteps, plants, kHeldOutSeed);
   const SweepSpec spec = MakeSweepSpecFromFile(swept, "", kHeldOutSeed, plants);
   RunSweep(spec, {threads, {}, false}, dir);
   fmt::print("      [{:.1f} s]\n", clock.seconds());
 }
 
-std::string IdentificationNote(const StudyConfig& cfg, const Seed& seed, const StudyConfig& ideal) {
+std::string IdentificationNote(const ExcitationParams& id, const Seed& seed, const StudyConfig& ideal) {
   if (!seed.identified)
     return fmt::format("**The identification was refused: {}.** ARC and DRC start from the config's θ̂(0) = [{:.4g}] "
                        "(controllers.arc.theta0).", seed.refused, fmt::join(seed.theta0, ", "));
-  const ExcitationParams& id = cfg.identification;
   return fmt::format(
       "Excitation: {} s of a sum of sines ({} Hz) on a weak centring loop, recorded through the sensors. Filter "
       "ωn = {} rad/s, ξ = {}. Condition number of the column-scaled regressor {:.2f}. Ceres: {}, torque offset D1n = "
@@ -471,37 +471,38 @@ std::string IdentificationNote(const StudyConfig& cfg, const Seed& seed, const S
       seed.identified->ceres.se_offset, fmt::join(ideal.controllers.Get<ArcParams>("arc").theta0, ", "));
 }
 
-// Everything the report is written from; the runs' files are read back by reports/.
+// Everything the report is written from (the runs' files are read back by reports/). Not only
+// tables: the seed table runs ARC once more from each θ̂(0). `sweep_dir` is empty without a sweep.
 reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& seed, const StudyConfigs& s,
-                                     const std::vector<PlannedStudy>& plan, const std::filesystem::path& out,
-                                     std::size_t sweep_plants, unsigned threads) {
-  const StudyConfig& cfg = s.tuned;
+                                     const std::vector<PlannedStudy>& plan, const std::filesystem::path& noise_file,
+                                     const std::filesystem::path& sweep_dir, unsigned threads) {
+  const StudyConfig& tuned = s.tuned;
   reports::ReportInputs in;
   in.commit = HYDROARC_COMMIT;
   in.date = UtcNow();
-  in.config_digest = Digest(ToToml(cfg, false));  // values only: a doc edit leaves it
-  in.seed = fmt::format("{}", cfg.plant.sensors.seed);
-  in.profile = ProfileNote(cfg.plant);
-  in.plant = PlantTable(cfg.plant);
-  in.gains = GainsTable(cfg, s.nominal_tuned, s.paper);
+  in.config_digest = Digest(ToToml(tuned, false));  // values only: a doc edit leaves it
+  in.seed = fmt::format("{}", tuned.plant.sensors.seed);
+  in.profile = ProfileNote(tuned.plant);
+  in.plant = PlantTable(tuned.plant);
+  in.gains = GainsTable(tuned, s.nominal_tuned, s.paper);
   in.identification = seed.identified ? IdentificationTableOf(*seed.identified) : RefusedTable(seed);
   in.seeds = SeedTable(as_given, seed, threads);
-  in.identification_note = IdentificationNote(cfg, seed, s.ideal);
+  in.identification_note = IdentificationNote(as_given.identification, seed, s.ideal);
   for (const PlannedStudy& p : plan) in.studies.push_back(p.entry);
-  in.claim_context.encoder_resolution_rad = cfg.plant.sensors.angle_resolution_rad;
-  in.claim_context.theta_min = cfg.controllers.Get<ArcParams>("arc").theta_min;
-  in.claim_context.theta_max = cfg.controllers.Get<ArcParams>("arc").theta_max;
-  if (cfg.plant.links.axis_tilt_rad == 0)
+  in.claim_context.encoder_resolution_rad = tuned.plant.sensors.angle_resolution_rad;
+  in.claim_context.theta_min = tuned.controllers.Get<ArcParams>("arc").theta_min;
+  in.claim_context.theta_max = tuned.controllers.Get<ArcParams>("arc").theta_max;
+  if (tuned.plant.links.axis_tilt_rad == 0)
     in.claim_context.no_posture_bias_mechanism =
         "not testable: the swing axis is level, so gravity loads neither posture, and inertia is a few percent of the "
         "torque on these references; nothing here biases DRC in one posture";
-  in.noise_floor = out / "noise_floor" / "metrics.csv";
-  in.differences = Differences(cfg);
-  if (sweep_plants > 0) {
-    in.sweep_dir = out / "sweep";
+  in.noise_floor = noise_file;
+  in.differences = Differences(tuned);
+  if (!sweep_dir.empty()) {
+    in.sweep_dir = sweep_dir;
     std::string plugins;
     for (const auto& p : LoadedPlugins()) plugins += " --plugin " + p;
-    in.sweep_replay = fmt::format("build/bin/hydroarc run --sweep {}{}", (out / "sweep").string(), plugins);
+    in.sweep_replay = fmt::format("build/bin/hydroarc run --sweep {}{}", sweep_dir.string(), plugins);
     in.sweep_note = fmt::format(
         "**Held-out plants.** These plants are drawn with seed {}; the gains of every family were tuned on plants "
         "0-{} of seed {} (`make tune`, bench/configs/population_tuned.toml), so no plant here chose the gains "
@@ -532,13 +533,13 @@ void PrintClaims(const reports::ReportResult& rep, const std::vector<PlannedStud
 int Reproduce(const std::string& config_path, const std::filesystem::path& out, bool check, unsigned threads,
               std::size_t sweep_plants) {
   const Stopwatch clock;
-  StudyConfig cfg = LoadStudyConfig(config_path);
+  StudyConfig seeded = LoadStudyConfig(config_path);  // θ̂(0) from the rig's identification, once it has run
 
-  fmt::print("[1/{}] identification on the emulated plant ({} profile, Posture B) ...\n", kSteps, cfg.plant.profile);
-  const Seed seed = SeedFromIdentification(cfg);
+  fmt::print("[1/{}] identification on the emulated plant ({} profile, Posture B) ...\n", kSteps, seeded.plant.profile);
+  const Seed seed = SeedFromIdentification(seeded);
   if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
-  const StudyConfig as_given = cfg;  // the config's own θ̂(0), for the seed table
-  SeedControllers(cfg.controllers, {seed.theta0});
+  const StudyConfig as_given = seeded;  // the config's own θ̂(0): the seed table's and the held-out sweep's base
+  SeedControllers(seeded.controllers, {seed.theta0});
   if (seed.identified) {
     const IdentificationSummary& id = *seed.identified;
     WriteFileAtomically(out / "identification" / "identified.toml", [&](std::ostream& os) { os << IdentifiedToml(id); });
@@ -548,15 +549,18 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out, 
     fmt::print("      refused: {}; θ̂(0) from the config   [{:.1f} s]\n", seed.refused, clock.seconds());
   }
 
-  const StudyConfigs studies = MakeStudyConfigs(cfg);
+  const StudyConfigs studies = MakeStudyConfigs(seeded);
   const std::vector<PlannedStudy> plan = PlanStudies(studies, out);
-  RunStudies(plan, threads, clock);
-  RunNoiseFloor(studies.tuned, out / "noise_floor" / "metrics.csv", threads, clock);
-  if (sweep_plants > 0) RunHeldOutSweep(as_given, sweep_plants, out / "sweep", threads, clock);
+  if (plan.size() + 4 != kSteps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
+  const std::filesystem::path noise_file = out / "noise_floor" / "metrics.csv";
+  const std::filesystem::path sweep_dir = sweep_plants > 0 ? out / "sweep" : std::filesystem::path();
+  RunStudies(plan, 2, threads, clock);
+  RunNoiseFloor(studies.tuned, noise_file, kSteps - 2, threads, clock);
+  if (!sweep_dir.empty()) RunHeldOutSweep(as_given, sweep_plants, sweep_dir, kSteps - 1, threads, clock);
 
   fmt::print("[{}/{}] report and figures (gnuplot) ...\n", kSteps, kSteps);
   const reports::ReportResult rep =
-      reports::WriteReport(ReportInputsOf(as_given, seed, studies, plan, out, sweep_plants, threads), out);
+      reports::WriteReport(ReportInputsOf(as_given, seed, studies, plan, noise_file, sweep_dir, threads), out);
   fmt::print("      [{:.1f} s]\n", clock.seconds());
   PrintClaims(rep, plan);
   if (check && !rep.gating_ok()) {
