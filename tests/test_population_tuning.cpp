@@ -95,8 +95,9 @@ TEST(PopulationTuning, AFailingPlantCostsTheFixedAmountAndItsRunStopsAtTheBound)
 TEST(PopulationTuning, APlantWhoseRunHoldsALimitCycleFailsEvenBelowTheBound) {
   // DRC with high gains (about round 5's ARC gains) on the ideal plant: Posture B's oil
   // column (75 Hz) cycles at ~1.4e-3 rad, inside the paper's bound in every set. Such a
-  // plant fails the objective as one beyond the bound does: every held-out failure seen
-  // was a plant that cycles (controllers/README.md, "Tuning over a population").
+  // plant fails the objective as one beyond the bound does: every held-out failure of the
+  // fifth round's gains was a plant that cycles (controllers/README.md, "Tuning over a
+  // population").
   StudyConfig c;
   ASSERT_TRUE(ApplyProfile(c.plant, "ideal"));
   SetTuningGains(c, "arc", {"k1", "k2s1", "k3s1"}, {440.0, 20.0, 70.0});

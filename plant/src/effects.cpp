@@ -12,7 +12,7 @@ namespace hydroarc {
 namespace {
 
 template <auto Table> bool IsOn(const PlantParams& p) { return (p.*Table).enabled; }
-template <auto Table> void SwitchOn(PlantParams& p, bool on) { (p.*Table).enabled = on; }
+template <auto Table> void SetOn(PlantParams& p, bool on) { (p.*Table).enabled = on; }
 
 std::string Flexibility(const PlantParams& p) {
   if (!p.flexibility.enabled) return "rigid links";
@@ -52,7 +52,7 @@ std::string Hoses(const PlantParams& p) {
 template <auto Table>
 constexpr PlantEffect Effect(std::string_view key, std::string_view name, std::string_view quantity,
                              std::string_view unit, std::string (*summary)(const PlantParams&), bool in_rig = true) {
-  return {key, name, quantity, unit, &IsOn<Table>, &SwitchOn<Table>, in_rig, summary};
+  return {key, name, quantity, unit, &IsOn<Table>, &SetOn<Table>, in_rig, summary};
 }
 
 const std::array<PlantEffect, 5> kEffects{

@@ -73,9 +73,10 @@ PlantCost CostOn(const StudyConfig& c, const std::string& controller) {
   for (int set = 1; set <= kNumSets; ++set) {
     // A run stops at the first sample beyond the bound: the plant has failed there (as the
     // report counts it), and its remaining sets cannot change that. A run that holds a limit
-    // cycle fails the plant too, below the bound: every held-out failure seen was a plant
-    // that cycles (controllers/README.md), and cycles are five to seven times as common as
-    // failures, so counting them shows the search the tail that the bound hides on N plants.
+    // cycle fails the plant too, below the bound: every held-out failure of the fifth round's
+    // gains (seeds 2031, 2033) was a plant that cycles (controllers/README.md), and cycles are
+    // five to seven times as common as failures, so counting them shows the search the tail
+    // that the bound hides on N plants.
     const RunResult r = RunClosedLoop(c, set, controller, false, reports::kPaperBound_rad);
     if (r.divergence.diverged || reports::BreaksBound(true, r.metrics.max_rad) || r.oscillation.limit_cycle)
       return {kFailedPlantCost_rad, true};

@@ -48,6 +48,11 @@ std::string UtcNow() {
 
 std::string OnOff(bool on) { return on ? "on" : "off"; }
 
+// The shipped population-tuned gains (`make tune`), embedded at build time.
+toml::table PopulationTunedToml() {
+  return ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
+}
+
 std::string ProfileNote(const PlantParams& p) {
   std::vector<std::string> effects;
   for (const PlantEffect& e : PlantEffects()) effects.push_back(fmt::format("{} {}", e.name, OnOff(e.is_on(p))));
@@ -319,7 +324,7 @@ reports::Table GainsTable(const StudyConfig& used, const StudyConfig& nominal, c
 std::string NotInThePaperNote() {
   // The paper's four were tuned by `hydroarc tune`; any other law brings its own defaults unless
   // `make tune` tuned it too (its table is in population_tuned.toml).
-  const toml::table population_tuned = ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
+  const toml::table population_tuned = PopulationTunedToml();
   std::string own_defaults;
   for (const auto& e : Registry())
     if (!IsPaperController(e.name) && !population_tuned.at_path(fmt::format("controllers.{}", e.table))) {
@@ -344,15 +349,11 @@ class Stopwatch {
 
 constexpr std::size_t kSteps = 9;  // the identification, five studies, the noise floor, the sweep, the report
 
-toml::table PopulationTunedToml() {
-  return ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
-}
-
 // The report's five studies. The user's config applies to each; the overlays change the profile
-// and the gains (the first study's also its sensors' seed and its identification). The default study comes first: every family with its gains tuned over
-// a population of training plants (bench/configs/population_tuned.toml, `make tune`); the
-// config's own gains, the grid tuned on the nominal plant alone, are a study of their own, so
-// that the overfit stays in view.
+// and the gains (the first study's also its sensors' seed and its identification). The default
+// study comes first: every family with its gains tuned over a population of training plants
+// (bench/configs/population_tuned.toml, `make tune`); the config's own gains, the grid tuned on
+// the nominal plant alone, are a study of their own, so that the overfit stays in view.
 struct StudyConfigs {
   StudyConfig tuned;          ///< the default study: the population-tuned gains
   StudyConfig nominal_tuned;  ///< the config's own (one-plant) gains
