@@ -80,7 +80,8 @@ TEST(Drc, IsArcWithZeroAdaptationGainStepForStep) {
   }
   EXPECT_TRUE(arc_differs);  // adaptation does act
   const auto theta0 = StudyConfig{}.controllers.Get<ArcParams>("arc").theta0;
-  EXPECT_TRUE(std::equal(theta0.begin(), theta0.end(), drc.trace.back().channels.begin()));
+  const std::span<const double> last = drc.ChannelsAt(drc.trace.size() - 1);
+  EXPECT_TRUE(std::equal(theta0.begin(), theta0.end(), last.begin(), last.end()));
 }
 
 TEST(ArcGammaScale, ScalesEveryAdaptationGainAndZeroIsDrc) {
@@ -124,8 +125,9 @@ TEST(ArcGammaMechScale, ScalesOnlyTheRigidBodysRatesAndZeroFreezesThem) {
   }
   EXPECT_TRUE(scale_acts);
   const auto theta0 = frozen.controllers.Get<ArcParams>("arc").theta0;
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(f.trace.back().channels[i], theta0[i]) << "θ" << i + 1;
-  EXPECT_NE(f.trace.back().channels[5], theta0[5]);  // θ̂6 still adapts
+  const std::span<const double> last = f.ChannelsAt(f.trace.size() - 1);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(last[i], theta0[i]) << "θ" << i + 1;
+  EXPECT_NE(last[5], theta0[5]);  // θ̂6 still adapts
 }
 TEST(ArcProjection, KeepsThetaInsideItsBoundsUnderAggressiveAdaptation) {
   StudyConfig c;
@@ -134,11 +136,12 @@ TEST(ArcProjection, KeepsThetaInsideItsBoundsUnderAggressiveAdaptation) {
   const RunResult r = RunClosedLoop(c, 4, "arc", true);
   const ArcParams& a = c.controllers.Get<ArcParams>("arc");
   int at_bound = 0;
-  for (const TraceRow& row : r.trace)
+  for (std::size_t k = 0; k < r.trace.size(); ++k)
     for (int i = 0; i < 7; ++i) {
-      ASSERT_GE(row.channels[i], a.theta_min[i]) << "θ" << i + 1 << " at t = " << row.t;
-      ASSERT_LE(row.channels[i], a.theta_max[i]) << "θ" << i + 1 << " at t = " << row.t;
-      at_bound += row.channels[i] == a.theta_min[i] || row.channels[i] == a.theta_max[i];
+      const double th = r.ChannelsAt(k)[i];
+      ASSERT_GE(th, a.theta_min[i]) << "θ" << i + 1 << " at t = " << r.trace[k].t;
+      ASSERT_LE(th, a.theta_max[i]) << "θ" << i + 1 << " at t = " << r.trace[k].t;
+      at_bound += th == a.theta_min[i] || th == a.theta_max[i];
     }
   EXPECT_GT(at_bound, 0);  // the projection was exercised
 }
@@ -228,7 +231,7 @@ TEST(ArcAdaptation, LearnsAConstantDisturbanceWithTheRightSignAndBeatsDrc) {
   const RunResult arc = RunClosedLoop(c, 2, "arc", true);
   const RunResult drc = RunClosedLoop(c, 2, "drc", true);
   ASSERT_FALSE(arc.divergence.diverged);
-  EXPECT_GT(arc.trace.back().channels[3], 5.0);
+  EXPECT_GT(arc.ChannelsAt(arc.trace.size() - 1)[3], 5.0);
   EXPECT_LT(arc.metrics.mu_rad, 0.8 * drc.metrics.mu_rad);
   EXPECT_LT(std::abs(arc.metrics.mean_e_rad), std::abs(drc.metrics.mean_e_rad));
 }

@@ -106,8 +106,8 @@ RunResult Hold(const StudyConfig& c, Controller& ctrl, double duration_s) {
 double MeanOf(const RunResult& r, double from, double to, int channel) {
   double sum = 0;
   int n = 0;
-  for (const TraceRow& row : r.trace)
-    if (row.t >= from && row.t < to) sum += row.channels[channel], ++n;
+  for (std::size_t k = 0; k < r.trace.size(); ++k)
+    if (r.trace[k].t >= from && r.trace[k].t < to) sum += r.ChannelsAt(k)[static_cast<std::size_t>(channel)], ++n;
   return sum / n;
 }
 

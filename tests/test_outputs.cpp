@@ -265,10 +265,12 @@ TEST(TraceFiles, AStudyWritesNpyByDefaultAndTheReportsReadIt) {
   ASSERT_EQ(a.rows(), runs[1].trace.size());
   for (std::size_t k = 0; k < t.rows(); ++k) {
     ASSERT_EQ(t["e_rad"][k], runs[0].trace[k].e) << k;
-    ASSERT_EQ(t["theta7"][k], 0.0) << k;  // PID has no θ̂: the study's columns, zeros
     ASSERT_EQ(t["ps_Pa"][k], runs[0].trace[k].ps) << k;
   }
-  for (std::size_t k = 0; k < a.rows(); ++k) ASSERT_EQ(a["theta7"][k], runs[1].trace[k].channels[6]) << k;
+  EXPECT_EQ(t.names.size(), std::size(kTraceColumns));  // PID logs no channel: its trace has none
+  EXPECT_THROW(t["theta7"], std::runtime_error);
+  ASSERT_EQ(a.names.size(), std::size(kTraceColumns) + 7);
+  for (std::size_t k = 0; k < a.rows(); ++k) ASSERT_EQ(a["theta7"][k], runs[1].ChannelsAt(k)[6]) << k;
   WriteStudyFiles(dir, runs, TraceFormat::kCsv);  // on request, the text a spreadsheet opens
   EXPECT_TRUE(fs::exists(dir / "trace_set2_pid.csv"));
 }
@@ -305,24 +307,19 @@ TEST(TraceFiles, AControllersOwnChannelsAreColumnsOfItsNames) {
   std::vector<RunResult> runs = {RunClosedLoop(c, 2, "arc", true), RunClosedLoop(c, 2, "observer", observer, true)};
   ASSERT_EQ(runs[0].channels, (std::vector<std::string>{"theta1", "theta2", "theta3", "theta4", "theta5", "theta6", "theta7"}));
   ASSERT_EQ(runs[1].channels, (std::vector<std::string>{"q_hat", "steps"}));
-  const std::vector<std::string> columns = TraceChannelColumns(runs);
-  ASSERT_EQ(columns.size(), 9u);
-  EXPECT_EQ(columns[7], "q_hat");
-
-  WriteTraceNpy(dir / "own.npy", runs[1]);  // alone: its own channels only
-  const reports::Columns own = reports::ReadNpy(dir / "own.npy");
-  EXPECT_EQ(own.names.size(), 14u + 2u);
-  WriteTraceNpy(dir / "obs.npy", runs[1], columns);
-  WriteTraceCsv(dir / "arc.csv", runs[0], columns);
+  WriteTraceNpy(dir / "obs.npy", runs[1]);
+  WriteTraceCsv(dir / "obs.csv", runs[1]);
   const reports::Columns obs = reports::ReadNpy(dir / "obs.npy");
+  EXPECT_EQ(obs.names.size(), std::size(kTraceColumns) + 2);  // its own channels only
   ASSERT_EQ(obs.rows(), runs[1].trace.size());
   for (std::size_t k = 0; k < obs.rows(); ++k) {
     ASSERT_EQ(obs["q_hat"][k], runs[1].trace[k].q_meas) << k;
     ASSERT_EQ(obs["steps"][k], static_cast<double>(k + 1)) << k;
-    ASSERT_EQ(obs["theta1"][k], 0.0) << k;  // another controller's channel: zeros
   }
-  const std::string header = Read(dir / "arc.csv").substr(0, Read(dir / "arc.csv").find('\n'));
-  EXPECT_TRUE(header.ends_with(",theta6,theta7,q_hat,steps")) << header;
+  EXPECT_THROW(obs["theta1"], std::runtime_error);  // another controller's channel: not there
+  const std::string csv = Read(dir / "obs.csv");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_TRUE(header.ends_with(",fb_m2_s,q_hat,steps")) << header;
 
   // Refused before the first step, not when the trace is written: a channel that shadows a
   // column every trace has, one declared twice, more than a step can carry.

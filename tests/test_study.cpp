@@ -47,12 +47,15 @@ TEST_F(DefaultStudy, ArcMaxErrorBelowThePapersBoundInEverySet) {
 
 TEST_F(DefaultStudy, ArcThetaStaysInsideItsBounds) {
   const ArcParams& a = config_->controllers.Get<ArcParams>("arc");
-  for (int set = 1; set <= 4; ++set)
-    for (const auto& row : Run(set, "arc").trace)
+  for (int set = 1; set <= 4; ++set) {
+    const RunResult& r = Run(set, "arc");
+    ASSERT_FALSE(r.trace.empty());
+    for (std::size_t k = 0; k < r.trace.size(); ++k)
       for (int i = 0; i < 7; ++i) {
-        ASSERT_GE(row.channels[i], a.theta_min[i]);
-        ASSERT_LE(row.channels[i], a.theta_max[i]);
+        ASSERT_GE(r.ChannelsAt(k)[i], a.theta_min[i]);
+        ASSERT_LE(r.ChannelsAt(k)[i], a.theta_max[i]);
       }
+  }
 }
 
 TEST_F(DefaultStudy, ParallelStudyEqualsSerialRuns) {

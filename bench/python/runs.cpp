@@ -56,8 +56,12 @@ py::dict RunDict(const RunResult& r) {
     t["p1_Pa"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.p1; });
     t["p2_Pa"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.p2; });
     // The controller's log channels by the names it declared (ARC: theta1..theta7).
-    for (std::size_t i = 0; i < r.channels.size(); ++i)
-      t[py::str(r.channels[i])] = Column<TraceRow>(r.trace, [i](const TraceRow& x) { return x.channels[i]; });
+    for (std::size_t i = 0; i < r.channels.size(); ++i) {
+      py::array_t<double> column(static_cast<py::ssize_t>(r.trace.size()));
+      auto out = column.mutable_unchecked<1>();
+      for (std::size_t k = 0; k < r.trace.size(); ++k) out(static_cast<py::ssize_t>(k)) = r.ChannelsAt(k)[i];
+      t[py::str(r.channels[i])] = column;
+    }
     d["trace"] = t;
   }
   return d;

@@ -1,6 +1,7 @@
 #include "hydroarc/bench/core/outputs.hpp"
 
 #include <algorithm>
+#include <array>
 #include <iterator>
 #include <string_view>
 #include <vector>
@@ -12,84 +13,62 @@
 #include <fmt/ranges.h>
 
 #include "hydroarc/bench/core/files.hpp"
+#include "hydroarc/reports/atomic_file.hpp"
 #include "hydroarc/reports/npy.hpp"
 
 namespace hydroarc {
 
 namespace {
 
-
-// For each channel column, the index of that channel in run.channels, or -1: the run's
-// controller has none of that name and the column holds zeros. (A channel named like a trace
-// column was refused when the run started: CheckLogChannels.)
-std::vector<int> ChannelSlots(const RunResult& run, std::span<const std::string> columns) {
-  for (const std::string& c : columns)
-    if (std::find(std::begin(kTraceColumns), std::end(kTraceColumns), c) != std::end(kTraceColumns))
-      throw std::logic_error(fmt::format("trace of '{}': channel column '{}' is a trace column", run.controller, c));
-  for (const std::string& c : run.channels)
-    if (std::find(columns.begin(), columns.end(), c) == columns.end())
-      throw std::logic_error(fmt::format("trace of '{}': its channel '{}' has no column", run.controller, c));
-  std::vector<int> slots;
-  for (const std::string& c : columns) {
-    const auto it = std::find(run.channels.begin(), run.channels.end(), c);
-    slots.push_back(it == run.channels.end() ? -1 : static_cast<int>(it - run.channels.begin()));
-  }
-  return slots;
+void CheckChannelValues(const RunResult& run) {
+  if (run.channel_values.size() != run.trace.size() * run.channels.size() || run.channels.size() > kMaxLogChannels)
+    throw std::logic_error(fmt::format("trace of '{}': its channels' values are not one row per sample", run.controller));
 }
-
-double Channel(const TraceRow& r, int slot) { return slot < 0 ? 0.0 : r.channels[static_cast<std::size_t>(slot)]; }
 
 }  // namespace
 
-std::vector<std::string> TraceChannelColumns(std::span<const RunResult> runs) {
-  std::vector<std::string> columns;
-  for (const RunResult& r : runs)
-    for (const std::string& c : r.channels)
-      if (std::find(columns.begin(), columns.end(), c) == columns.end()) columns.push_back(c);
-  return columns;
-}
-
 void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run) {
-  WriteTraceCsv(path, run, run.channels);
-}
-
-void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run, std::span<const std::string> channels) {
-  const std::vector<int> slots = ChannelSlots(run, channels);
+  CheckChannelValues(run);
   // Formatted into memory, written in one piece: an ostream per number cost 3x as much.
   fmt::memory_buffer buf;
   fmt::format_to(std::back_inserter(buf), "{}", fmt::join(kTraceColumns, ","));
-  for (const std::string& c : channels) fmt::format_to(std::back_inserter(buf), ",{}", c);
+  for (const std::string& c : run.channels) fmt::format_to(std::back_inserter(buf), ",{}", c);
   buf.push_back('\n');
   // Compiled formats (fmt/compile.h): the same text, without parsing the format per row.
-  for (const TraceRow& r : run.trace) {
+  for (std::size_t k = 0; k < run.trace.size(); ++k) {
+    const TraceRow& r = run.trace[k];
     fmt::format_to(std::back_inserter(buf),
                    FMT_COMPILE("{:.4f},{:.9g},{:.9g},{:.9g},{:.6g},{:.6g},{:.6g},{:.7g},{:.7g},{:.7g},{:.6g},{:.9g},{:.6g},{:.6g}"),
                    r.t, r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link, r.feedforward,
                    r.feedback);
-    for (int slot : slots) fmt::format_to(std::back_inserter(buf), FMT_COMPILE(",{:.8g}"), Channel(r, slot));
+    for (double v : run.ChannelsAt(k)) fmt::format_to(std::back_inserter(buf), FMT_COMPILE(",{:.8g}"), v);
     buf.push_back('\n');
   }
   WriteFileAtomically(path, [&](std::ostream& os) { os.write(buf.data(), static_cast<std::streamsize>(buf.size())); });
 }
 
 void WriteTraceNpy(const std::filesystem::path& path, const RunResult& run) {
-  WriteTraceNpy(path, run, run.channels);
-}
-
-void WriteTraceNpy(const std::filesystem::path& path, const RunResult& run, std::span<const std::string> channels) {
-  const std::vector<int> slots = ChannelSlots(run, channels);
+  CheckChannelValues(run);
   std::vector<std::string_view> names(std::begin(kTraceColumns), std::end(kTraceColumns));
-  names.insert(names.end(), channels.begin(), channels.end());
-  std::vector<double> values;
-  values.reserve(run.trace.size() * names.size());
-  for (const TraceRow& r : run.trace) {
-    values.insert(values.end(), {r.t, r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link,
-                                 r.feedforward, r.feedback});
-    for (int slot : slots) values.push_back(Channel(r, slot));
+  names.insert(names.end(), run.channels.begin(), run.channels.end());
+  // Row by row into the file's buffer: a study's traces are ~80 MB, and a copy of them in one
+  // array first cost as much again in fresh pages.
+  constexpr std::size_t kFixed = std::size(kTraceColumns);
+  std::array<double, kFixed + kMaxLogChannels> row{};
+  const std::size_t width = names.size();
+  reports::AtomicFile file(path);
+  file.Write(reports::NpyHeader(names, run.trace.size()));
+  for (std::size_t k = 0; k < run.trace.size(); ++k) {
+    const TraceRow& r = run.trace[k];
+    const double fixed[] = {r.t,  r.qd, r.q,  r.q_meas, r.e,      r.e_true,      r.u_V,
+                            r.p1, r.p2, r.ps, r.xv,     r.q_link, r.feedforward, r.feedback};
+    static_assert(std::size(fixed) == kFixed, "a value per trace column");
+    std::copy(std::begin(fixed), std::end(fixed), row.begin());
+    const std::span<const double> own = run.ChannelsAt(k);
+    std::copy(own.begin(), own.end(), row.begin() + kFixed);
+    file.Write({reinterpret_cast<const char*>(row.data()), width * sizeof(double)});
   }
-  if (values.size() != run.trace.size() * names.size())
-    throw std::logic_error("WriteTraceNpy: a trace row's values do not match its columns");
-  reports::WriteNpy(path, names, values);
+  file.Commit();
 }
 
 void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunResult>& runs) {
@@ -109,14 +88,13 @@ void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunRes
 
 void WriteStudyFiles(const std::filesystem::path& dir, const std::vector<RunResult>& runs, TraceFormat format,
                      unsigned threads) {
-  // Every trace of a study has the same columns, so that they stack and a reader finds
-  // theta1 in a PID trace too (zeros), as before the channels were the controllers' own.
-  const std::vector<std::string> channels = TraceChannelColumns(runs);
+  // Each trace has the columns every run has, then its own controller's channels (ARC's
+  // theta1..theta7; none for PID): a trace holds what its run logged, as Python's run dict.
   ParallelFor(runs.size(), threads, [&](std::size_t i) {  // rethrows the first failed write
     if (runs[i].trace.empty()) return;
     const std::string stem = fmt::format("trace_set{}_{}", runs[i].set, runs[i].controller);
-    if (format == TraceFormat::kCsv) WriteTraceCsv(dir / (stem + ".csv"), runs[i], channels);
-    else WriteTraceNpy(dir / (stem + ".npy"), runs[i], channels);
+    if (format == TraceFormat::kCsv) WriteTraceCsv(dir / (stem + ".csv"), runs[i]);
+    else WriteTraceNpy(dir / (stem + ".npy"), runs[i]);
   });
   std::vector<std::string> names;
   for (const RunResult& r : runs)

@@ -90,13 +90,16 @@ RunResult RunClosedLoopOn(const StudyConfig& c, Posture posture, const Trajector
   const long n = std::lround(reference.duration() / T) + 1;
   RunResult r;
   r.controller = name;
-  if (keep_trace) r.trace.reserve(static_cast<std::size_t>(n));
   std::vector<double> errors;
   errors.reserve(static_cast<std::size_t>(n));
 
   const std::span<const LogChannel> channels = controller.Channels();
   CheckLogChannels(name, channels);
   for (const LogChannel& ch : channels) r.channels.emplace_back(ch.name);
+  if (keep_trace) {
+    r.trace.reserve(static_cast<std::size_t>(n));
+    r.channel_values.reserve(static_cast<std::size_t>(n) * channels.size());
+  }
 
   SampledState s;
   s.x = plant.joint().RestState(reference.Evaluate(0).q);
@@ -109,9 +112,12 @@ RunResult RunClosedLoopOn(const StudyConfig& c, Posture posture, const Trajector
     const double u = controller.Step(in, log);
     const double e = in.y.q_rad - in.ref.q;
     errors.push_back(e);
-    if (keep_trace)
+    if (keep_trace) {
       r.trace.push_back({t, in.ref.q, s.x[kQ], in.y.q_rad, e, s.x[kQ] - in.ref.q, plant.DacOutput(u), s.x[kP1],
-                         s.x[kP2], s.x[kPs], s.x[kXv], s.x[kQLink], log.feedforward, log.feedback, log.channels});
+                         s.x[kP2], s.x[kPs], s.x[kXv], s.x[kQLink], log.feedforward, log.feedback});
+      const auto own = log.channels.begin();
+      r.channel_values.insert(r.channel_values.end(), own, own + static_cast<std::ptrdiff_t>(channels.size()));
+    }
     if (std::abs(e) > stop_beyond_rad) {
       r.stopped_at_s = t;
       break;

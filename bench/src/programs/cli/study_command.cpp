@@ -15,7 +15,7 @@ class StudyCommand : public Command {
     CLI::App* sub = app.add_subcommand("study", "every controller on Sets 1-4: metrics.csv and one trace per run");
     sub->add_option("--out", out_dir_, "output directory");
     sub->add_option("--traces", traces_,
-                    "npy: one NumPy trace per run (the default, ~54 MB, np.load); csv: the same as CSV text (~57 MB, "
+                    "npy: one NumPy trace per run (the default study: 78 MB; np.load); csv: the same as CSV text (98 MB, "
                     "for a spreadsheet; 3x slower); none: metrics.csv only")
         ->check(CLI::IsMember({"npy", "csv", "none"}));
     sub->add_option("--config", config_path_, "TOML config")->check(CLI::ExistingFile);

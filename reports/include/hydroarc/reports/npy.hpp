@@ -4,7 +4,7 @@
 // structured array whose fields are the column names; `pandas.DataFrame(np.load(path))` a
 // table. The format: https://numpy.org/doc/stable/reference/generated/numpy.lib.format.html
 //
-// A study's traces are ~60 MB of numbers; as CSV text their formatting cost ~3x the study's
+// A study's traces are ~80 MB of numbers (seven laws); as CSV text their formatting cost ~3x the study's
 // simulation, as .npy they cost a copy. CSV stays one flag away (`hydroarc study --traces csv`).
 
 #include <filesystem>

@@ -11,19 +11,12 @@ namespace hydroarc {
 
 /// A run's trace, one row per sample, columns t_s, qd_rad, q_rad, q_meas_rad, e_rad, e_true_rad,
 /// u_V, p1_Pa, p2_Pa, ps_Pa, xv, q_link_rad, ff_m2_s, fb_m2_s, then one per log channel
-/// (ARC and DRC: theta1..theta7): as CSV text (each column at a precision of its own), or as a
-/// NumPy .npy file of float64 fields (every bit; reports/npy.hpp), which costs a copy instead
-/// of ~130 ns a number. Without `channels`, the run's own; with them, those columns in that
-/// order, zeros where the run's controller has no such channel (it must have no other).
-/// Throws std::invalid_argument for a channel named as one of the fixed columns.
+/// of the run's controller's log channels (ARC and DRC: theta1..theta7; PID none): as CSV text
+/// (each column at a precision of its own), or as a NumPy .npy file of float64 fields (every
+/// bit; reports/npy.hpp), which costs a copy instead of ~130 ns a number. Throws
+/// std::logic_error for a run whose channel values are not one row per sample.
 void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run);
 void WriteTraceNpy(const std::filesystem::path& path, const RunResult& run);
-void WriteTraceCsv(const std::filesystem::path& path, const RunResult& run, std::span<const std::string> channels);
-void WriteTraceNpy(const std::filesystem::path& path, const RunResult& run, std::span<const std::string> channels);
-
-/// The channel columns of a set of runs: each run's channels, in order of first appearance.
-/// (The default study's: theta1..theta7, from ARC and DRC; PID and FF-PID declare none.)
-std::vector<std::string> TraceChannelColumns(std::span<const RunResult> runs);
 
 enum class TraceFormat { kNpy, kCsv };
 
@@ -33,9 +26,9 @@ void WriteMetricsCsv(const std::filesystem::path& path, const std::vector<RunRes
 /// name,label,description of each named controller, from the registry: the report's labels.
 std::string ControllersCsv(const std::vector<std::string>& names);
 
-/// A study's files: one trace per run that kept one (trace_setN_NAME.npy or .csv, every one with
-/// the channel columns TraceChannelColumns(runs), written on
-/// `threads` workers, 0: all cores), metrics.csv and controllers.csv, in `dir`.
+/// A study's files: one trace per run that kept one (trace_setN_NAME.npy or .csv, each with its
+/// own controller's channels, written on `threads` workers, 0: all cores), metrics.csv and
+/// controllers.csv, in `dir`.
 void WriteStudyFiles(const std::filesystem::path& dir, const std::vector<RunResult>& runs,
                      TraceFormat format = TraceFormat::kNpy, unsigned threads = 0);
 

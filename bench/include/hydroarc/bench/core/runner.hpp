@@ -29,8 +29,6 @@ struct TraceRow {
   double u_V = 0, p1 = 0, p2 = 0, ps = 0, xv = 0;
   double q_link = 0;  ///< rad, the links' angle (flexible arm; = q when rigid)
   double feedforward = 0, feedback = 0;
-  /// The controller's own values, named by RunResult::channels (ARC: θ̂1..θ̂7); the rest zeros.
-  std::array<double, kMaxLogChannels> channels{};
 };
 
 /// Why a run stopped early. A divergence is a result, reported with its time and reason.
@@ -49,9 +47,16 @@ struct RunResult {
   double rk4_steps_per_period = 0;  ///< the integration's cost (1: one RK4 step per period)
   double stopped_at_s = -1;  ///< ≥ 0: the run stopped at this sample, its |e| beyond the stop bound asked for
   std::vector<TraceRow> trace;  ///< empty unless asked for
-  /// The names of the controller's log channels (Controller::Channels()), those of
-  /// TraceRow::channels' first values; copied, so that a result outlives its controller.
+  /// The names of the controller's log channels (Controller::Channels()); copied, so that a
+  /// result outlives its controller.
   std::vector<std::string> channels;
+  /// The channels' values beside the trace: channels.size() per trace row, row after row, so
+  /// that a run keeps only what its controller logs (PID: nothing; ARC: θ̂1..θ̂7).
+  std::vector<double> channel_values;
+  /// Trace row k's channel values, in the order of `channels`.
+  std::span<const double> ChannelsAt(std::size_t k) const {
+    return {channel_values.data() + k * channels.size(), channels.size()};
+  }
 };
 
 /// The reference of a set (1..4).
