@@ -30,6 +30,44 @@ TEST(PostureLoad, PostureBCarriesThePapersIdentifiedValues) {
   EXPECT_LT(a.tilting_moment_Nm, b.tilting_moment_Nm);
 }
 
+TEST(Stroke, WithinStrokeAnswersAsTheTravelDoesEverywhereAndAtEitherEnd) {
+  // The health check's shortcut (no cosine strictly inside the stroke) must answer what
+  // Travel(q) in [0, stroke] answers: on a dense grid of angles, and ulp by ulp about the
+  // angles where the travel crosses either end, for mountings whose lever is small at an end.
+  for (double angle_at_zero : {std::numbers::pi / 2, 0.45, 2.7}) {
+    PlantParams p = Quiet();
+    p.mounting.angle_at_zero_rad = angle_at_zero;
+    const HydraulicJoint j(p, Posture::B);
+    const ActuatorModel& m = j.geometry();
+    const auto inside = [&](double q) {
+      const double x = m.Travel(q);
+      return x >= 0.0 && x <= m.stroke;
+    };
+    int checked = 0, in = 0;
+    for (int i = -200000; i <= 200000; ++i) {
+      const double q = std::numbers::pi * i / 200000.0;
+      ASSERT_EQ(j.WithinStroke(q), inside(q)) << "φ0 " << angle_at_zero << ", q = " << q;
+      ++checked, in += inside(q);
+    }
+    EXPECT_GT(in, 1000);           // the stroke was crossed by the grid
+    EXPECT_LT(in, checked - 1000);
+    for (double end : {0.0, m.stroke}) {
+      // The angle of this end on the rising branch (φ0 + q in (0, π)), by bisection.
+      double lo = -m.phi0, hi = std::numbers::pi - m.phi0;
+      for (int k = 0; k < 200; ++k) {
+        const double mid = 0.5 * (lo + hi);
+        (m.Travel(mid) < end ? lo : hi) = mid;
+      }
+      double q = lo;
+      for (int k = 0; k < 64; ++k) q = std::nextafter(q, -10.0);
+      for (int k = 0; k < 128; ++k, q = std::nextafter(q, 10.0))
+        ASSERT_EQ(j.WithinStroke(q), inside(q)) << "φ0 " << angle_at_zero << ", end " << end << ", q = " << q;
+      for (double d = 1e-12; d < 1e-2; d *= 1.5)
+        for (double s : {-d, d}) ASSERT_EQ(j.WithinStroke(lo + s), inside(lo + s)) << lo + s;
+    }
+  }
+}
+
 TEST(Orifice, SquareRootLawAwayFromZeroAndFiniteSlopeThroughIt) {
   const HydraulicJoint j(Quiet(), Posture::B);
   EXPECT_NEAR(j.OrificeRoot(4e6), std::sqrt(4e6), 1e-3 * std::sqrt(4e6));

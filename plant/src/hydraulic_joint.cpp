@@ -58,6 +58,29 @@ HydraulicJoint::HydraulicJoint(const PlantParams& params, Posture posture)
   const double downhill = model_.phi0 + params.links.axis_tilt_direction_rad;
   downhill_cos_ = std::cos(downhill);
   downhill_sin_ = std::sin(downhill);
+  SurelyInsideStroke();
+}
+
+void HydraulicJoint::SurelyInsideStroke() {
+  // x_L grows with φ0 + q on [0, π], so the angles where the travel is a nanometre inside
+  // either end bound an interval on which the travel cannot leave [0, stroke]: the rounding
+  // of x_L and of these arccosines is below 1e-15 m of travel, far inside the nanometre.
+  const ActuatorModel& m = model_;
+  constexpr double kInside_m = 1e-9;
+  const auto angle_at_length = [&](double L) {
+    return std::acos((m.a * m.a + m.b * m.b - L * L) / (2.0 * m.a * m.b)) - m.phi0;
+  };
+  const double lo = angle_at_length(m.L0 + kInside_m), hi = angle_at_length(m.L0 + m.stroke - kInside_m);
+  if (m.stroke > 2 * kInside_m && lo < hi) {  // not NaN: both lengths within the triangle's reach
+    surely_inside_lo_ = lo;
+    surely_inside_hi_ = hi;
+  }
+}
+
+bool HydraulicJoint::WithinStroke(double q) const {
+  if (q > surely_inside_lo_ && q < surely_inside_hi_) return true;
+  const double travel = model_.Travel(q);
+  return travel >= 0.0 && travel <= model_.stroke;
 }
 
 double HydraulicJoint::ExternalTorque(double t) const {

@@ -31,10 +31,11 @@ std::string CheckHealth(const SampledPlant& plant, const JointState& x, double u
   const double ps = plant.joint().params().fluid.supply_pressure_Pa;
   if (x[kP1] > 3 * ps || x[kP2] > 3 * ps)
     return fmt::format("chamber pressure out of range (p1 = {:.3g} Pa, p2 = {:.3g} Pa > 3 ps)", x[kP1], x[kP2]);
-  const double travel = plant.joint().geometry().Travel(x[kQ]);
-  if (travel < 0.0 || travel > plant.joint().geometry().stroke)
+  if (!plant.joint().WithinStroke(x[kQ])) {
+    const double travel = plant.joint().geometry().Travel(x[kQ]);
     return fmt::format("end stop hit (piston travel {:.4g} m outside [0, {:.4g}] m)", travel,
                        plant.joint().geometry().stroke);
+  }
   return {};
 }
 

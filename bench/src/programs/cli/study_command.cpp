@@ -16,7 +16,7 @@ class StudyCommand : public Command {
     sub->add_option("--out", out_dir_, "output directory");
     sub->add_option("--traces", traces_,
                     "npy: one NumPy trace per run (the default study: 78 MB; np.load); csv: the same as CSV text (98 MB, "
-                    "for a spreadsheet; 3x slower); none: metrics.csv only")
+                    "for a spreadsheet; the study takes about twice as long); none: metrics.csv only")
         ->check(CLI::IsMember({"npy", "csv", "none"}));
     sub->add_option("--config", config_path_, "TOML config")->check(CLI::ExistingFile);
     sub->add_option("--threads", threads_, "worker threads (0: all cores)")->transform(ThreadsRange());

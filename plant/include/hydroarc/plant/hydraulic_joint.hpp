@@ -99,6 +99,11 @@ class HydraulicJoint {
   /// has): no sine per evaluation, within 8 ulp of the amplitude of GravityTorque(q_link).
   double GravityTorque(double q_link, const ActuatorModel::Angle& joint) const;
 
+  /// Whether the piston's travel at q (rad) lies within [0, stroke]: the same answer as
+  /// testing geometry().Travel(q), which it computes only near either end (a cosine and a
+  /// root per period spared in the runner's health check).
+  bool WithinStroke(double q) const;
+
   /// The stiffness holding the joint at rest at q (N m/rad): the oil column,
   /// β0 (A1²/V1 + A2²/V2) x'², plus the seals' pre-sliding σ0 (LuGre).
   double RestStiffness(double q) const;
@@ -106,6 +111,8 @@ class HydraulicJoint {
   Modes ModesAtRest(double q) const { return StructuralModes(load_, RestStiffness(q), flexible_); }
 
  private:
+  void SurelyInsideStroke();  ///< sets surely_inside_lo_, _hi_
+
   PlantParams params_;
   Posture posture_;
   ActuatorModel model_;
@@ -122,6 +129,8 @@ class HydraulicJoint {
   double beta_over_min_V1_ = 0, beta_over_min_V2_ = 0;  ///< β0 / V_min, Pa/m^3
   double gravity_moment_Nm_ = 0;  ///< −g sin(tilt) m r: the tilted axis's torque per sin(q − direction)
   double downhill_cos_ = 1, downhill_sin_ = 0;  ///< cos, sin of φ0 + the tilt's direction: the cylinder's angle turned to it
+  /// rad: strictly between them the travel is surely inside the stroke (empty if unknown)
+  double surely_inside_lo_ = 0, surely_inside_hi_ = 0;
 };
 
 }  // namespace hydroarc
