@@ -1,6 +1,7 @@
 # plant: the emulated hydraulic swing joint, its sensors and its sampled integration.
 add_library(hydroarc_plant
   src/actuator_model.cpp
+  src/added_effect.cpp
   src/components/friction.cpp
   src/components/structure.cpp
   src/components/supply.cpp

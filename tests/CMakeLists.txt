@@ -19,6 +19,7 @@ hydroarc_test(test_actuator_model hydroarc_plant Ceres::ceres)
 hydroarc_test(test_plant_physics hydroarc_plant)
 hydroarc_test(test_rig_effects hydroarc_plant)
 hydroarc_test(test_plant_effects hydroarc_plant)
+hydroarc_test(test_added_effect hydroarc_reproduce hydroarc_reports)  # a toy effect added as plant/README.md says
 hydroarc_test(test_sensors hydroarc_plant)
 hydroarc_test(test_trajectories hydroarc_trajectories)
 hydroarc_test(test_config hydroarc_population CLI11::CLI11)

@@ -40,6 +40,12 @@ std::string CheckConsistency(const PlantParams& p) {
   const ActuatorModel m = ActuatorModel::FromParams(p);
   if (!(m.L0 > 0))
     return "cylinder.x_at_zero_m: the retracted cylinder length would be <= 0 for this mounting";
+  // The added effects' own rules, as the built-in effects', when they are on.
+  for (const AddedEffect* e : AddedEffects()) {
+    const EffectTable* table = p.added.Find(e->key);
+    if (!table || !table->Enabled() || !e->check) continue;
+    if (std::string reason = e->check(*table); !reason.empty()) return e->key + "." + reason;
+  }
   return {};
 }
 

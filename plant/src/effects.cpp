@@ -1,9 +1,12 @@
 #include "hydroarc/plant/effects.hpp"
 
 #include <array>
+#include <memory>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "hydroarc/plant/added_effect.hpp"
 #include "hydroarc/plant/hydraulic_joint.hpp"
 #include "hydroarc/plant/posture.hpp"
 
@@ -50,26 +53,56 @@ std::string Hoses(const PlantParams& p) {
 // The entry of the effect whose parameters are PlantParams::*Table, visited as [plant.key]
 // (test PlantEffects.EverySwitchOfThePlantIsListed checks that the two name one table).
 template <auto Table>
-constexpr PlantEffect Effect(std::string_view key, std::string_view name, std::string_view quantity,
-                             std::string_view unit, std::string (*summary)(const PlantParams&), bool in_rig = true) {
+PlantEffect Effect(std::string_view key, std::string_view name, std::string_view quantity, std::string_view unit,
+                   std::string (*summary)(const PlantParams&), bool in_rig = true) {
   return {key, name, quantity, unit, &IsOn<Table>, &SetOn<Table>, in_rig, summary};
 }
 
-const std::array<PlantEffect, 5> kEffects{
-    Effect<&PlantParams::flexibility>("flexibility", "flexible links",
-        "first structural mode at rest, q = 0, A / B (the links on the foot and their bending; the joint held by oil "
-        "and seals)", "Hz", &Flexibility),
-    Effect<&PlantParams::valve_imperfections>("valve_imperfections", "spool overlap, hysteresis, slew limit and null offset",
-        "spool overlap / hysteresis / 0-100% slew time / null offset", "", &ValveImperfections),
-    Effect<&PlantParams::supply>("supply", "pump + relief + accumulator supply",
-        "supply: pump / relief override / accumulator V0 at p0", "", &Supply),
-    Effect<&PlantParams::friction_memory>("friction_memory", "friction memory",
-        "friction memory: F_s after a long rest / ageing time / memory distance", "", &FrictionMemory),
-    Effect<&PlantParams::hoses>("hoses", "hose torque", "hose torque: stiffness about the neutral angle", "", &Hoses),
-};
+// An added effect's table in p; a PlantParams made before the effect was registered has none.
+template <class Params> auto& TableOf(Params& p, std::string_view key) {
+  auto* t = p.added.Find(key);
+  if (!t) throw std::logic_error(fmt::format("plant parameters made before effect '{}' was registered", key));
+  return *t;
+}
+
+// Each entry of an added effect reads its own table of PlantParams::added.
+PlantEffect Entry(const AddedEffect& a) {
+  const std::string_view key = a.key;
+  return {a.key, a.name, a.quantity, a.unit, [key](const PlantParams& p) { return TableOf(p, key).Enabled(); },
+          [key](PlantParams& p, bool on) { TableOf(p, key).Enabled() = on; }, a.in_rig,
+          [key, &a](const PlantParams& p) { return a.summary(TableOf(p, key)); }};
+}
+
+// Built on first use: ApplyProfile may run during another file's static initialisation.
+const std::array<PlantEffect, 5>& BuiltIn() {
+  static const std::array<PlantEffect, 5> kBuiltIn{
+      Effect<&PlantParams::flexibility>("flexibility", "flexible links",
+          "first structural mode at rest, q = 0, A / B (the links on the foot and their bending; the joint held by oil "
+          "and seals)", "Hz", &Flexibility),
+      Effect<&PlantParams::valve_imperfections>("valve_imperfections", "spool overlap, hysteresis, slew limit and null offset",
+          "spool overlap / hysteresis / 0-100% slew time / null offset", "", &ValveImperfections),
+      Effect<&PlantParams::supply>("supply", "pump + relief + accumulator supply",
+          "supply: pump / relief override / accumulator V0 at p0", "", &Supply),
+      Effect<&PlantParams::friction_memory>("friction_memory", "friction memory",
+          "friction memory: F_s after a long rest / ageing time / memory distance", "", &FrictionMemory),
+      Effect<&PlantParams::hoses>("hoses", "hose torque", "hose torque: stiffness about the neutral angle", "", &Hoses),
+  };
+  return kBuiltIn;
+}
 
 }  // namespace
 
-std::span<const PlantEffect> PlantEffects() { return kEffects; }
+namespace detail {
+// The tree's added effects (added_effect.hpp): a torque on the joint with a table of its own is
+// one RegisterAddedEffect<ItsParams>(...) call here. None yet; tests/test_added_effect.cpp
+// registers a toy one the same way from outside the tree.
+void RegisterInTreeEffects() {}
+}  // namespace detail
+
+std::vector<PlantEffect> PlantEffects() {
+  std::vector<PlantEffect> all(BuiltIn().begin(), BuiltIn().end());
+  for (const AddedEffect* a : AddedEffects()) all.push_back(Entry(*a));
+  return all;
+}
 
 }  // namespace hydroarc

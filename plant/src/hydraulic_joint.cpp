@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <utility>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -59,6 +61,22 @@ HydraulicJoint::HydraulicJoint(const PlantParams& params, Posture posture)
   downhill_cos_ = std::cos(downhill);
   downhill_sin_ = std::sin(downhill);
   SurelyInsideStroke();
+  // The terms are made from the joint's own copy of the parameters.
+  for (const AddedEffect* e : AddedEffects()) {
+    const EffectTable* table = params_.added.Find(e->key);
+    if (!table) throw std::logic_error("plant parameters made before effect '" + e->key + "' was registered");
+    if (!table->Enabled()) continue;
+    std::shared_ptr<const JointTerm> term = e->make_term(*table, params_, posture);
+    if (!term) throw std::invalid_argument("added effect '" + e->key + "' made no term");
+    terms_.push_back(std::move(term));
+  }
+  has_added_ = !terms_.empty();
+}
+
+double HydraulicJoint::AddedTorque(double t, double q, double qdot) const {
+  double torque = 0.0;
+  for (const auto& term : terms_) torque += term->Torque(t, q, qdot);
+  return torque;
 }
 
 void HydraulicJoint::SurelyInsideStroke() {
@@ -144,11 +162,15 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, c
   double T_twist = 0.0;
   if (flexible_) {  // the links on the structure's spring; the load acts on them
     T_twist = load_.torsion_Nm_rad * (q - x[kQLink]) + load_.torsion_damping_Nms_rad * (qd - x[kQLinkDot]);
-    dx[kQdot] = (lever * (F_L + F_stop) - fr.torque - T_hose - T_twist) * inv_inertia_;
+    double T_joint = lever * (F_L + F_stop) - fr.torque - T_hose - T_twist;
+    if (has_added_) T_joint += AddedTorque(t, q, qd);  // on the joint's side, as the hoses; without one, no + 0
+    dx[kQdot] = T_joint * inv_inertia_;
     dx[kQLink] = x[kQLinkDot];
     dx[kQLinkDot] = (T_twist + T_ext) * inv_link_inertia_;
   } else {  // one rigid body; the link states follow the joint's
-    dx[kQdot] = (lever * (F_L + F_stop) - fr.torque + T_ext - T_hose) * inv_inertia_;
+    double T_joint = lever * (F_L + F_stop) - fr.torque + T_ext - T_hose;
+    if (has_added_) T_joint += AddedTorque(t, q, qd);
+    dx[kQdot] = T_joint * inv_inertia_;
     dx[kQLink] = x[kQLinkDot];
     dx[kQLinkDot] = dx[kQdot];
   }
@@ -174,6 +196,8 @@ JointState HydraulicJoint::Derivative(double t, const JointState& x, double u, c
     out->hose_Nm = T_hose;
     out->twist_Nm = T_twist;
     out->disturbance_Nm = T_ext;
+    // Again, for the log only: a local kept across the branches cost ~1% of BM_PlantPeriod.
+    out->added_Nm = has_added_ ? AddedTorque(t, q, qd) : 0.0;
   }
   return dx;
 }
@@ -202,6 +226,13 @@ HydraulicJoint::StiffnessSplit HydraulicJoint::StiffnessParts(const JointState& 
     r.estimated = std::max(r.estimated, supply_.StiffnessBound(ps, k * (supply_1 + supply_2), oil_));
   // The structure's damper also acts on the joint's speed (c/J1: ~10 1/s on the rig).
   r.damping = f.damping + (flexible_ ? load_.torsion_damping_Nms_rad * inv_inertia_ : 0.0);
+  // An added damper acts on the same speed as friction's damping: the rates add. An added
+  // spring's frequency is a bound of its own, as the orifices' and the supply's are.
+  for (const auto& term : terms_) {
+    const JointTerm::Rates added = term->RateBounds(inv_inertia_);
+    r.damping += added.damping;
+    r.estimated = std::max(r.estimated, added.oscillation);
+  }
   return r;
 }
 
@@ -211,14 +242,16 @@ JointState HydraulicJoint::RestState(double q) const {
 
 JointState HydraulicJoint::RestState(double q, double mean_pressure_Pa) const {
   // The pressures hold the static torques (friction holds nothing at exactly zero bristle
-  // deflection): x' (p1 A1 − p2 A2) = T_hose − T_g and (p1 + p2)/2 = p_mean.
+  // deflection): x' (p1 A1 − p2 A2) = T_hose − T_g − T_a and (p1 + p2)/2 = p_mean.
   const double A1 = model_.A1, A2 = model_.A2;
   // Gravity acts on the links at their own angle q2 = q + T_g(q2)/k (a few fixed-point
   // iterations: T_g/k is far below a radian); rigid links: q2 = q.
   double q_link = q;
   for (int i = 0; flexible_ && i < 4; ++i) q_link = q + GravityTorque(q_link) / load_.torsion_Nm_rad;
   const double T_gravity = GravityTorque(q_link);
-  const double F = (HoseTorque(q) - T_gravity) / model_.Lever(q);
+  double T_held = HoseTorque(q) - T_gravity;  // what the oil holds, N m
+  if (has_added_) T_held -= AddedTorque(0.0, q, 0.0);
+  const double F = T_held / model_.Lever(q);
   JointState x = JointState::Zero();
   x[kQ] = q;
   x[kP2] = (2.0 * mean_pressure_Pa * A1 - F) / (A1 + A2);

@@ -53,6 +53,8 @@ toml::table PopulationTunedToml() {
   return ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
 }
 
+}  // namespace
+
 std::string ProfileNote(const PlantParams& p) {
   std::vector<std::string> effects;
   for (const PlantEffect& e : PlantEffects()) effects.push_back(fmt::format("{} {}", e.name, OnOff(e.is_on(p))));
@@ -62,7 +64,7 @@ std::string ProfileNote(const PlantParams& p) {
       p.profile, fmt::join(effects, ", "));
 }
 
-Table PlantTable(const PlantParams& p) {
+reports::Table PlantTable(const PlantParams& p) {
   const ActuatorModel m = ActuatorModel::FromParams(p);
   const PostureLoad a = LoadOf(p, Posture::A), b = LoadOf(p, Posture::B);
   auto omega_h = [&](const PostureLoad& l) {  // hydraulic natural frequency at q = 0
@@ -100,6 +102,8 @@ Table PlantTable(const PlantParams& p) {
                     1e3 * p.sampling.period_s, p.sampling.substeps, 1e3 * p.sampling.delay_s), ""});
   return t;
 }
+
+namespace {
 
 // The rows of a table the paper does not have (a plug-in's): every value as the config holds it.
 class GainRows {

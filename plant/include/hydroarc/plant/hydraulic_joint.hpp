@@ -3,16 +3,21 @@
 // right-hand side. Each component owns its parameters, its slice of the state (state.hpp)
 // and its part of the stiffness bound; this class only connects them:
 //
-//   structure  J q̈ = x'(q) (F_L + F_stop) − T_f − T_hose + T_g + d     (or the two-mass form)
+//   structure  J q̈ = x'(q) (F_L + F_stop) − T_f − T_hose + T_a + T_g + d   (or the two-mass form)
 //   cylinder   F_L = p1 A1 − p2 A2,  ṗ1, ṗ2 from the valve's flows, the leakage and x' q̇
 //   valve      Q1, Q2, Q_P from the spool xv and the pressures; ẍv from the command
 //   supply     ṗs from the pump, the relief, the accumulator and Q_P (or ps constant)
 //   friction   T_f, ż, θ̇ (LuGre with memory, or the static curve)
+//   added      T_a, the sum of the registered effects' torques (added_effect.hpp), if any
 //
 // The object holds only constants (parameters and what follows from them); the changing
 // state lives in JointState, so one joint can run any number of simulations.
 
+#include <memory>
+#include <vector>
+
 #include "hydroarc/plant/actuator_model.hpp"
+#include "hydroarc/plant/added_effect.hpp"
 #include "hydroarc/plant/params.hpp"
 #include "hydroarc/plant/posture.hpp"
 #include "hydroarc/plant/state.hpp"
@@ -33,6 +38,7 @@ struct JointOutputs {
   double hose_Nm = 0;        ///< the hoses' torque on the joint (opposing positive q when positive)
   double twist_Nm = 0;       ///< the structure's torque between joint and links
   double disturbance_Nm = 0; ///< external + gravity torque
+  double added_Nm = 0;       ///< the added effects' torque on the joint (towards positive q when positive)
 };
 
 class HydraulicJoint {
@@ -80,7 +86,7 @@ class HydraulicJoint {
   /// Rest at angle q: centred spool, relaxed bristles, the supply at its set pressure, the
   /// contact aged by the rest before the run, the links untwisted by all but gravity, and
   /// chamber pressures with the given mean (Pa) that balance the static torques (hoses,
-  /// gravity).
+  /// gravity, the added effects' at q̇ = 0 and t = 0).
   JointState RestState(double q, double mean_pressure_Pa) const;
   /// The same around the middle of supply and return, where every run starts.
   JointState RestState(double q) const;
@@ -93,6 +99,11 @@ class HydraulicJoint {
   double ExternalTorque(double t) const;
   /// The hoses' torque at q (rad), N m (opposing positive q when positive; 0 when off).
   double HoseTorque(double q) const { return hoses_on_ ? hose_k_ * (q - params_.hoses.neutral_angle_rad) : 0.0; }
+  /// The enabled added effects' torque at time t (s), angle q (rad) and speed q̇ (rad/s), N m
+  /// (towards positive q when positive; 0 when there are none).
+  double AddedTorque(double t, double q, double qdot) const;
+  /// Whether any added effect is on (without one, the right-hand side is the built-in one).
+  bool has_added_effects() const { return has_added_; }
   /// Gravity's torque on the links (tilted axis) at the links' angle, N m.
   double GravityTorque(double q_link) const;
   /// The same from the cylinder's angle at the joint's angle q (what the right-hand side
@@ -122,6 +133,7 @@ class HydraulicJoint {
   Supply supply_;
   Friction friction_;
   bool flexible_, hoses_on_;
+  bool has_added_ = false;  ///< !terms_.empty(), beside the other switches the right-hand side reads
   double hose_k_;
   double ps_set_, pt_;
   double inv_inertia_;                        ///< 1/J (rigid) or 1/J1 (flexible, the joint side)
@@ -129,6 +141,7 @@ class HydraulicJoint {
   double beta_over_min_V1_ = 0, beta_over_min_V2_ = 0;  ///< β0 / V_min, Pa/m^3
   double gravity_moment_Nm_ = 0;  ///< −g sin(tilt) m r: the tilted axis's torque per sin(q − direction)
   double downhill_cos_ = 1, downhill_sin_ = 0;  ///< cos, sin of φ0 + the tilt's direction: the cylinder's angle turned to it
+  std::vector<std::shared_ptr<const JointTerm>> terms_;  ///< the enabled added effects'
   /// rad: strictly between them the travel is surely inside the stroke (empty if unknown)
   double surely_inside_lo_ = 0, surely_inside_hi_ = 0;
 };

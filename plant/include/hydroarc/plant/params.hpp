@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 
+#include "hydroarc/plant/added_effect.hpp"
 #include "hydroarc/plant/components/cylinder.hpp"
 #include "hydroarc/plant/components/friction.hpp"
 #include "hydroarc/plant/components/structure.hpp"
@@ -84,6 +85,7 @@ struct PlantParams {
   DisturbanceParams disturbance;
   SensorParams sensors;
   SamplingParams sampling;
+  AddedEffectTables added;  ///< the registered effects' tables (added_effect.hpp), [plant.KEY] each
 
   template <class V> void visit(V& v) {
     v("profile", profile, {"-", "preset of the effects' switches: \"rig\" (all on) or \"ideal\" (all off)",
@@ -105,6 +107,7 @@ struct PlantParams {
     v.section("disturbance", disturbance);
     v.section("sensors", sensors);
     v.section("sampling", sampling);
+    added.visit(v);
   }
 };
 

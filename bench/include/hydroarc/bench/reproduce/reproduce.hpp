@@ -27,6 +27,12 @@ int Reproduce(const std::string& config_path, const std::filesystem::path& out_d
 /// register a fifth controller and find it there.
 reports::Table GainsTable(const StudyConfig& used, const StudyConfig& nominal, const StudyConfig& paper);
 
+/// The report's profile note ("**Plant profile: `rig`.** The rig's effects ...: flexible links
+/// on, ...") and its table of the plant, each effect of PlantEffects() a row. Exposed so that
+/// a test can register an effect and find it in both.
+std::string ProfileNote(const PlantParams& p);
+reports::Table PlantTable(const PlantParams& p);
+
 /// The default study's title names every registered controller that is not the paper's and
 /// whose gains bench/configs/population_tuned.toml does not hold:
 /// "; SMC (not in the paper) with its own defaults", or "" when there is none.

@@ -3,10 +3,11 @@
 // the posture's fixed angles, the swing bearing, the links' flexibility and the hoses that
 // cross the joint.
 //
-//   rigid:     J q̈ = x'(F_L + F_stop) − T_f − T_hose + T_g + d
-//   flexible:  J1 q̈ = x'(F_L + F_stop) − T_f − T_hose − T_s,   J2 q̈2 = T_s + T_g + d,
+//   rigid:     J q̈ = x'(F_L + F_stop) − T_f − T_hose + T_a + T_g + d
+//   flexible:  J1 q̈ = x'(F_L + F_stop) − T_f − T_hose + T_a − T_s,   J2 q̈2 = T_s + T_g + d,
 //              T_s = k (q − q2) + c (q̇ − q̇2)           (two-mass model; the encoder reads q)
 //   hoses:     T_hose = k_h (q − q_h)                    (a spring about the hoses' neutral angle)
+//   added:     T_a, the added effects' torques (added_effect.hpp), if any
 //
 // J2 is what swings on the spring (Rayleigh's lumping of the links: the tool and 33/140 of the
 // boom's and arm's mass at the reach R), J1 = J − J2 turns with the rod eye; k is the foot's
