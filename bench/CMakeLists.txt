@@ -65,7 +65,9 @@ target_link_libraries(hydroarc PRIVATE hydroarc_reproduce hydroarc_population CL
 # The sweep over the ranks of an MPI job, where OpenMPI (or another MPI) is installed.
 find_package(MPI COMPONENTS CXX)
 if(MPI_CXX_FOUND)
-  add_executable(hydroarc_mpi src/programs/mpi_main.cpp)
+  add_executable(hydroarc_mpi src/programs/mpi/main.cpp src/programs/mpi/sweep_over_ranks.cpp
+    src/programs/mpi/tune_over_ranks.cpp)
+  target_include_directories(hydroarc_mpi PRIVATE src/programs)
   target_link_libraries(hydroarc_mpi PRIVATE hydroarc_population CLI11::CLI11 MPI::MPI_CXX)
 else()
   message(STATUS "MPI not found: hydroarc_mpi is not built (Debian: libopenmpi-dev openmpi-bin)")
