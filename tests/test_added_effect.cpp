@@ -49,6 +49,7 @@ class ToyStrut final : public JointTerm {
   double Torque(double, double q, double qdot) const override {
     return -p_.stiffness_Nm_rad * (q - p_.neutral_angle_rad) - p_.damping_Nms_rad * qdot;
   }
+  double RestStiffness(double) const override { return p_.stiffness_Nm_rad; }
   Rates RateBounds(double inv_inertia) const override {
     return {.damping = p_.damping_Nms_rad * inv_inertia, .oscillation = std::sqrt(p_.stiffness_Nm_rad * inv_inertia)};
   }
@@ -230,6 +231,12 @@ TEST(AddedEffect, TheRestStateHoldsItsTorque) {
     const double dF = (x[kP1] - y[kP1]) * on.geometry().A1 - (x[kP2] - y[kP2]) * on.geometry().A2;
     EXPECT_NEAR(dF * on.geometry().Lever(-0.4), -140.0, 1e-6) << profile;
   }
+}
+
+TEST(AddedEffect, ItsSpringHoldsTheJointAtRestWithTheOil) {
+  const HydraulicJoint off(WithToy("rig", false), Posture::B), on(WithToy("rig", true, 5e4), Posture::B);
+  EXPECT_DOUBLE_EQ(on.RestStiffness(0.1), off.RestStiffness(0.1) + 5e4);
+  EXPECT_GT(on.ModesAtRest(0.1).first_Hz, off.ModesAtRest(0.1).first_Hz) << "a stiffer joint, a higher first mode";
 }
 
 TEST(AddedEffect, TheStepControlSeesItsRates) {

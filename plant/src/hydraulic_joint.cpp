@@ -265,7 +265,10 @@ JointState HydraulicJoint::RestState(double q, double mean_pressure_Pa) const {
 double HydraulicJoint::RestStiffness(double q) const {
   const double xp = model_.Lever(q);
   const double oil = oil_.beta0() * model_.StiffnessFactor(q) * xp * xp;
-  return oil + (friction_.lugre() && friction_.coulomb() > 0 ? params_.friction.bristle_stiffness_Nm_rad : 0.0);
+  double k = oil + (friction_.lugre() && friction_.coulomb() > 0 ? params_.friction.bristle_stiffness_Nm_rad : 0.0);
+  if (has_added_)
+    for (const auto& term : terms_) k += term->RestStiffness(q);
+  return k;
 }
 
 }  // namespace hydroarc

@@ -62,6 +62,9 @@ class JointTerm {
   };
   /// None by default: a torque that depends on neither q nor q̇.
   virtual Rates RateBounds(double /*inv_inertia*/) const { return {}; }
+  /// Its stiffness at rest at q (N m/rad), −∂T/∂q at q̇ = 0, t = 0: part of the stiffness
+  /// holding the joint (HydraulicJoint::RestStiffness, the modes at rest). 0 by default.
+  virtual double RestStiffness(double /*q*/) const { return 0.0; }
 };
 
 /// One registered effect: how the report names it and how a joint gets its term.

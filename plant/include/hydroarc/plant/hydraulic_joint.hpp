@@ -116,7 +116,8 @@ class HydraulicJoint {
   bool WithinStroke(double q) const;
 
   /// The stiffness holding the joint at rest at q (N m/rad): the oil column,
-  /// β0 (A1²/V1 + A2²/V2) x'², plus the seals' pre-sliding σ0 (LuGre).
+  /// β0 (A1²/V1 + A2²/V2) x'², plus the seals' pre-sliding σ0 (LuGre) and the added effects'
+  /// springs (JointTerm::RestStiffness). The hoses' 4 N m/rad are left out (below 1e-4 of it).
   double RestStiffness(double q) const;
   /// The lowest modes at rest at q (Hz): the structure on the rest stiffness.
   Modes ModesAtRest(double q) const { return StructuralModes(load_, RestStiffness(q), flexible_); }
