@@ -486,10 +486,12 @@ std::vector<fs::path> MissingAncestors(const fs::path& dir) {
 
 }  // namespace
 
-void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
-  if (parts.empty()) throw std::invalid_argument("sweep-merge: no part given");
-  if (fs::exists(dir) && !fs::is_directory(dir))
-    throw std::invalid_argument(fmt::format("sweep-merge: --out {} exists and is not a directory", dir.string()));
+namespace {
+
+// Every part checked (one sweep, shard K of N once each, its files against its shard.toml)
+// and the parts put in the order of their recorded shard index; refuses a merge with no
+// valid plant.
+std::vector<fs::path> CheckedPartsInOrder(const std::vector<fs::path>& parts, const fs::path& dir) {
   std::string spec_text;
   std::size_t count = 0, valid = 0;
   std::optional<SweepSpec> spec;
@@ -533,12 +535,17 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
   for (std::size_t i = 0; i < count; ++i)
     if (by_index[i].empty()) throw std::runtime_error(fmt::format("sweep-merge: shard {} of {} is missing", i, count));
   if (valid == 0) throw std::runtime_error(fmt::format("sweep-merge: {}", refusals.NoValidPlant(spec->plants)));
+  return by_index;
 
-  // Built in --out/.merge.partial (the same filesystem, under the lock; a killed merge's is
-  // removed by the next) and moved in file by file, each rename whole, once the summary is
-  // written: a refusal leaves --out as it was (the lock removes it if it made it). sweep.toml
-  // goes first and comes back last, so a merge killed while moving leaves no sweep.toml
-  // beside a mix of files.
+}
+
+// Built in --out/.merge.partial (the same filesystem, under the lock; a killed merge's is
+// removed by the next) and moved in file by file, each rename whole, once the summary is
+// written: a refusal leaves --out as it was (the lock removes it if it made it). sweep.toml
+// goes first and comes back last, so a merge killed while moving leaves no sweep.toml
+// beside a mix of files.
+void WriteMerge(const std::vector<fs::path>& by_index, const fs::path& dir) {
+  const std::size_t count = by_index.size();
   const std::vector<fs::path> missing = MissingAncestors(dir);
   try {
     const OutputLock lock(dir);
@@ -578,6 +585,15 @@ void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
     for (const fs::path& a : missing) fs::remove(a, ignored);  // only the empty ones this merge made
     throw;
   }
+}
+
+}  // namespace
+
+void MergeSweeps(const std::vector<fs::path>& parts, const fs::path& dir) {
+  if (parts.empty()) throw std::invalid_argument("sweep-merge: no part given");
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw std::invalid_argument(fmt::format("sweep-merge: --out {} exists and is not a directory", dir.string()));
+  WriteMerge(CheckedPartsInOrder(parts, dir), dir);
 }
 
 RunResult ReplaySweepRun(const fs::path& dir, std::size_t plant, int set, const std::string& controller, bool keep_trace) {
