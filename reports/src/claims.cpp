@@ -96,98 +96,114 @@ const char* OutcomeName(Outcome o) {
   return "?";
 }
 
-std::vector<Claim> EvaluateMetricClaims(const StudyData& s, const NoiseFloor& noise) {
-  std::vector<Claim> out;
-  const std::vector<std::string> others = {"drc", "ffpid", "pid"};
-  const std::string tie_note = noise.empty() ? "" : " (ties: inside the seed-only noise floor)";
+namespace {
 
-  {  // 1: the bound
-    double worst = 0;
-    bool diverged = false, broken = false;
-    for (int set : kSets) {
-      const MetricsRow& m = s.At(set, "arc");
-      worst = std::isnan(m.max) ? m.max : std::max(worst, m.max);
-      diverged = diverged || m.status != "ok";
-      broken = broken || BreaksBound(m.status == "ok", m.max);
-    }
-    out.push_back(Make("1", "ARC's |e| stays below 5e-3 rad in all four sets", "M <= 5.00e-03 rad",
-                       fmt::format("max over sets M = {}{}", Sci(worst), diverged ? "; a run DIVERGED" : ""),
-                       broken ? Outcome::kFail : Outcome::kPass, true));
+// 1: the bound
+Claim BoundClaim(const StudyData& s) {
+  double worst = 0;
+  bool diverged = false, broken = false;
+  for (int set : kSets) {
+    const MetricsRow& m = s.At(set, "arc");
+    worst = std::isnan(m.max) ? m.max : std::max(worst, m.max);
+    diverged = diverged || m.status != "ok";
+    broken = broken || BreaksBound(m.status == "ok", m.max);
   }
-  {  // 3: ARC best in μ, M, σ everywhere
-    int wins = 0, ties = 0, losses = 0;
-    std::map<std::string, std::vector<int>> lost, tied;
-    for (int set : kSets) {
-      const MetricsRow& a = s.At(set, "arc");
-      for (const auto& o : others) {
-        const MetricsRow& b = s.At(set, o);
-        const std::tuple<const char*, Metric, double, double> stats[] = {
-            {"μ", Metric::kMu, a.mu, b.mu}, {"M", Metric::kMax, a.max, b.max}, {"σ", Metric::kSigma, a.sigma, b.sigma}};
-        for (const auto& [name, m, va, vb] : stats) {
-          const int c = noise.Compare(set, "arc", va, o, vb, m);
-          const std::string what = fmt::format("{} vs {}", name, s.labels(o));
-          if (c < 0) ++wins;
-          else if (c == 0) ++ties, tied[what].push_back(set);
-          else ++losses, lost[what].push_back(set);
-        }
+  return Make("1", "ARC's |e| stays below 5e-3 rad in all four sets", "M <= 5.00e-03 rad",
+              fmt::format("max over sets M = {}{}", Sci(worst), diverged ? "; a run DIVERGED" : ""),
+              broken ? Outcome::kFail : Outcome::kPass, true);
+}
+
+// 3: ARC best in μ, M, σ everywhere
+Claim ArcBestClaim(const StudyData& s, const NoiseFloor& noise, const std::string& tie_note) {
+  const std::vector<std::string> others = {"drc", "ffpid", "pid"};
+  int wins = 0, ties = 0, losses = 0;
+  std::map<std::string, std::vector<int>> lost, tied;
+  for (int set : kSets) {
+    const MetricsRow& a = s.At(set, "arc");
+    for (const auto& o : others) {
+      const MetricsRow& b = s.At(set, o);
+      const std::tuple<const char*, Metric, double, double> stats[] = {
+          {"μ", Metric::kMu, a.mu, b.mu}, {"M", Metric::kMax, a.max, b.max}, {"σ", Metric::kSigma, a.sigma, b.sigma}};
+      for (const auto& [name, m, va, vb] : stats) {
+        const int c = noise.Compare(set, "arc", va, o, vb, m);
+        const std::string what = fmt::format("{} vs {}", name, s.labels(o));
+        if (c < 0) ++wins;
+        else if (c == 0) ++ties, tied[what].push_back(set);
+        else ++losses, lost[what].push_back(set);
       }
     }
-    std::string m = fmt::format("{} wins, {} ties, {} losses of 36", wins, ties, losses);
-    if (losses) m += "; loses " + Grouped(lost);
-    if (ties) m += "; ties " + Grouped(tied);
-    out.push_back(Make("3", "ARC beats DRC, FF-PID and PID in μ, M and σ in every set", "36 of 36 comparisons won" + tie_note,
-                       m, Of(losses, ties), false));
   }
-  {  // 4a: PID worst, worst in Set 4
-    int against = 0, ties = 0;
-    std::map<std::string, std::vector<int>> not_worst, tied;
-    for (int set : kSets)
-      for (const auto& c : s.controllers) {
-        if (c == "pid") continue;
-        const int cmp = noise.Compare(set, "pid", s.At(set, "pid").mu, c, s.At(set, c).mu, Metric::kMu);
-        if (cmp < 0) ++against, not_worst["below " + s.labels(c)].push_back(set);
-        else if (cmp == 0) ++ties, tied["with " + s.labels(c)].push_back(set);
-      }
-    std::string set4;
-    for (int set : {1, 2, 3}) {
-      const int cmp = noise.CompareSets("pid", 4, s.At(4, "pid").mu, set, s.At(set, "pid").mu, Metric::kMu);
-      if (cmp < 0) ++against;
-      if (cmp == 0) ++ties;
-      set4 += fmt::format("{}Set 4 {} Set {}", set4.empty() ? "" : ", ", Word(cmp), set);
+  std::string m = fmt::format("{} wins, {} ties, {} losses of 36", wins, ties, losses);
+  if (losses) m += "; loses " + Grouped(lost);
+  if (ties) m += "; ties " + Grouped(tied);
+  return Make("3", "ARC beats DRC, FF-PID and PID in μ, M and σ in every set", "36 of 36 comparisons won" + tie_note,
+              m, Of(losses, ties), false);
+}
+
+// 4a: PID worst, worst in Set 4
+Claim PidWorstClaim(const StudyData& s, const NoiseFloor& noise, const std::string& tie_note) {
+  int against = 0, ties = 0;
+  std::map<std::string, std::vector<int>> not_worst, tied;
+  for (int set : kSets)
+    for (const auto& c : s.controllers) {
+      if (c == "pid") continue;
+      const int cmp = noise.Compare(set, "pid", s.At(set, "pid").mu, c, s.At(set, c).mu, Metric::kMu);
+      if (cmp < 0) ++against, not_worst["below " + s.labels(c)].push_back(set);
+      else if (cmp == 0) ++ties, tied["with " + s.labels(c)].push_back(set);
     }
-    std::string m = fmt::format("PID μ = {}, {}, {}, {}; {}", Sci(s.At(1, "pid").mu), Sci(s.At(2, "pid").mu),
-                                Sci(s.At(3, "pid").mu), Sci(s.At(4, "pid").mu), set4);
-    if (!not_worst.empty()) m += "; not the worst: " + Grouped(not_worst);
-    if (!tied.empty()) m += "; tied " + Grouped(tied);
-    out.push_back(Make("4a", "PID is worst in every set, worst of all in Set 4",
-                       "μ(PID) largest in each set; largest in Set 4" + tie_note, m, Of(against, ties), false));
+  std::string set4;
+  for (int set : {1, 2, 3}) {
+    const int cmp = noise.CompareSets("pid", 4, s.At(4, "pid").mu, set, s.At(set, "pid").mu, Metric::kMu);
+    if (cmp < 0) ++against;
+    if (cmp == 0) ++ties;
+    set4 += fmt::format("{}Set 4 {} Set {}", set4.empty() ? "" : ", ", Word(cmp), set);
   }
-  {  // 4b: FF-PID improves on PID
-    int better = 0, ties = 0, worse = 0;
-    for (int set : kSets) {
-      const int c = noise.Compare(set, "ffpid", s.At(set, "ffpid").mu, "pid", s.At(set, "pid").mu, Metric::kMu);
-      better += c < 0, ties += c == 0, worse += c > 0;
-    }
-    out.push_back(Make("4b", "FF-PID improves on PID", "μ(FF-PID) < μ(PID) in 4 of 4 sets" + tie_note,
-                       fmt::format("smaller in {}, tied in {}, larger in {} of 4 sets", better, ties, worse),
-                       Of(worse, ties), false));
+  std::string m = fmt::format("PID μ = {}, {}, {}, {}; {}", Sci(s.At(1, "pid").mu), Sci(s.At(2, "pid").mu),
+                              Sci(s.At(3, "pid").mu), Sci(s.At(4, "pid").mu), set4);
+  if (!not_worst.empty()) m += "; not the worst: " + Grouped(not_worst);
+  if (!tied.empty()) m += "; tied " + Grouped(tied);
+  return Make("4a", "PID is worst in every set, worst of all in Set 4",
+              "μ(PID) largest in each set; largest in Set 4" + tie_note, m, Of(against, ties), false);
+}
+
+// 4b: FF-PID improves on PID
+Claim FfpidImprovesClaim(const StudyData& s, const NoiseFloor& noise, const std::string& tie_note) {
+  int better = 0, ties = 0, worse = 0;
+  for (int set : kSets) {
+    const int c = noise.Compare(set, "ffpid", s.At(set, "ffpid").mu, "pid", s.At(set, "pid").mu, Metric::kMu);
+    better += c < 0, ties += c == 0, worse += c > 0;
   }
-  {  // 4c: FF-PID ~ DRC in μ, DRC smaller σ
-    double worst_ratio = 1;
-    int smaller = 0, ties = 0, larger = 0;
-    for (int set : kSets) {
-      const double r = s.At(set, "ffpid").mu / s.At(set, "drc").mu;
-      worst_ratio = std::max(worst_ratio, std::max(r, 1 / r));
-      const int c = noise.Compare(set, "drc", s.At(set, "drc").sigma, "ffpid", s.At(set, "ffpid").sigma, Metric::kSigma);
-      smaller += c < 0, ties += c == 0, larger += c > 0;
-    }
-    out.push_back(Make("4c", "FF-PID and DRC have similar μ, DRC the smaller σ",
-                       "μ within a factor 1.5; σ(DRC) < σ(FF-PID) in 4 of 4 sets" + tie_note,
-                       fmt::format("largest μ ratio {:.2f}; σ(DRC) smaller in {}, tied in {}, larger in {} of 4", worst_ratio,
-                                   smaller, ties, larger),
-                       worst_ratio > 1.5 ? Outcome::kFail : Of(larger, ties), false));
+  return Make("4b", "FF-PID improves on PID", "μ(FF-PID) < μ(PID) in 4 of 4 sets" + tie_note,
+              fmt::format("smaller in {}, tied in {}, larger in {} of 4 sets", better, ties, worse),
+              Of(worse, ties), false);
+}
+
+// 4c: FF-PID ~ DRC in μ, DRC smaller σ
+Claim FfpidLikeDrcClaim(const StudyData& s, const NoiseFloor& noise, const std::string& tie_note) {
+  double worst_ratio = 1;
+  int smaller = 0, ties = 0, larger = 0;
+  for (int set : kSets) {
+    const double r = s.At(set, "ffpid").mu / s.At(set, "drc").mu;
+    worst_ratio = std::max(worst_ratio, std::max(r, 1 / r));
+    const int c = noise.Compare(set, "drc", s.At(set, "drc").sigma, "ffpid", s.At(set, "ffpid").sigma, Metric::kSigma);
+    smaller += c < 0, ties += c == 0, larger += c > 0;
   }
-  return out;
+  return Make("4c", "FF-PID and DRC have similar μ, DRC the smaller σ",
+              "μ within a factor 1.5; σ(DRC) < σ(FF-PID) in 4 of 4 sets" + tie_note,
+              fmt::format("largest μ ratio {:.2f}; σ(DRC) smaller in {}, tied in {}, larger in {} of 4", worst_ratio,
+                          smaller, ties, larger),
+              worst_ratio > 1.5 ? Outcome::kFail : Of(larger, ties), false);
+}
+
+}  // namespace
+
+std::vector<Claim> EvaluateMetricClaims(const StudyData& s, const NoiseFloor& noise) {
+  const std::string tie_note = noise.empty() ? "" : " (ties: inside the seed-only noise floor)";
+  return {BoundClaim(s),
+          ArcBestClaim(s, noise, tie_note),
+          PidWorstClaim(s, noise, tie_note),
+          FfpidImprovesClaim(s, noise, tie_note),
+          FfpidLikeDrcClaim(s, noise, tie_note)};
 }
 
 std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
