@@ -136,7 +136,7 @@ add_test(NAME plant_readme_table COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hy
 # Plug-ins: an example built against the installed package, and the ones the program refuses.
 # The example's source is built in the tree too, for the Python tests. Each exports only its
 # entry points, as examples/sliding_mode/CMakeLists.txt does.
-foreach(name duplicate_name other_version not_a_plugin null_info smc)
+foreach(name duplicate_name other_version not_a_plugin null_info smc gas_strut effect_key_taken)
   if(name STREQUAL "smc")
     add_library(test_plugin_${name} MODULE ${PROJECT_SOURCE_DIR}/examples/sliding_mode/sliding_mode.cpp)
   else()
@@ -150,7 +150,8 @@ foreach(bad IN ITEMS
     "duplicate_name|controller 'pid': the name is already registered"
     "other_version|built against hydroarc 0.0.9 \\(interface 0123456789abcdef\\), this is hydroarc ${PROJECT_VERSION}"
     "not_a_plugin|not a hydroarc plug-in"
-    "null_info|its hydroarc_plugin_info returned a null version")
+    "null_info|its hydroarc_plugin_info returned a null version"
+    "effect_key_taken|added effect 'hoses': \\[plant.hoses\\] is taken")
   string(REPLACE "|" ";" parts "${bad}")
   list(GET parts 0 name)
   list(GET parts 1 message)
@@ -163,6 +164,10 @@ foreach(bad IN ITEMS
     --plugin $<TARGET_FILE:test_plugin_${name}> --out ${CMAKE_CURRENT_BINARY_DIR}/never_study_${name}_exit_code)
   set_tests_properties(cli_plugin_${name}_exit_code PROPERTIES WILL_FAIL TRUE)
 endforeach()
+# A plant effect from a plug-in: its table printed, configured, refused out of range, and felt
+# by the joint (a run with the strut on differs from one with it off); unknown without --plugin.
+add_test(NAME cli_plugin_effect COMMAND ${CMAKE_COMMAND} -DCLI=${cli} -DPLUGIN=$<TARGET_FILE:test_plugin_gas_strut>
+  -DDIR=${CMAKE_CURRENT_BINARY_DIR}/plugin_effect -P ${CMAKE_CURRENT_SOURCE_DIR}/plugins/check_plugin_effect.cmake)
 add_test(NAME cli_plugin_missing COMMAND ${cli} run --set 1 --controller arc --plugin ${CMAKE_CURRENT_BINARY_DIR}/no_such.so)
 set_tests_properties(cli_plugin_missing PROPERTIES PASS_REGULAR_EXPRESSION "plug-in [^ ]*no_such.so: cannot be loaded \\(")
 # A truncated copy of a real plug-in: refused before dlopen (which died of SIGBUS on it).

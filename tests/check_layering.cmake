@@ -21,9 +21,11 @@ set(allowed_plugins "common;plant;trajectories;controllers")
 set(dir_examples "examples")
 set(dir_plugins "tests/plugins")
 # The only plant/ headers these may include (no entry: all of plant/, where plant is allowed).
-set(plant_headers_controllers "actuator_model.hpp")
-set(plant_headers_examples "actuator_model.hpp")
-set(plant_headers_plugins "actuator_model.hpp")
+# added_effect.hpp: what a plug-in's plant effect is made of (the table, the torque's
+# interface), nothing of the simulation.
+set(plant_headers_controllers "actuator_model.hpp;added_effect.hpp")
+set(plant_headers_examples "actuator_model.hpp;added_effect.hpp")
+set(plant_headers_plugins "actuator_model.hpp;added_effect.hpp")
 set(failures "")
 foreach(lib common plant trajectories controllers identification reports bench examples plugins)
   set(dir ${lib})

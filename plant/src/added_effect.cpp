@@ -75,12 +75,9 @@ bool IsTomlBareKey(std::string_view key) {
   });
 }
 
-}  // namespace
-
-namespace detail {
-
-const AddedEffect& RegisterAddedEffect(AddedEffect entry) {
-  RegisterInTreeOnce();  // the tree's effects first, whoever registers
+// Throws std::invalid_argument if `entry` cannot be registered beside the effects registered
+// so far and the keys in `also_taken` (a batch's earlier entries).
+void Check(const AddedEffect& entry, const std::vector<std::string>& also_taken) {
   const auto refuse = [&](const std::string& why) {
     throw std::invalid_argument("added effect '" + entry.key + "': " + why);
   };
@@ -90,6 +87,7 @@ const AddedEffect& RegisterAddedEffect(AddedEffect entry) {
   PlantParams p;  // holds the effects registered so far
   KeyCollector keys;
   p.visit(keys);
+  keys.keys.insert(keys.keys.end(), also_taken.begin(), also_taken.end());
   if (std::find(keys.keys.begin(), keys.keys.end(), entry.key) != keys.keys.end())
     refuse("[plant." + entry.key + "] is taken");
   const std::unique_ptr<EffectTable> table = entry.make_table();
@@ -97,12 +95,39 @@ const AddedEffect& RegisterAddedEffect(AddedEffect entry) {
   SwitchFinder finder(&table->Enabled());
   table->VisitErased(finder);
   if (!finder.found) refuse("its visit() does not visit its switch as \"enabled\"");
+}
+
+const AddedEffect& Add(AddedEffect entry) {
   Entries().push_back(std::make_unique<const AddedEffect>(std::move(entry)));
   Listed().push_back(Entries().back().get());
   return *Entries().back();
 }
 
+}  // namespace
+
+namespace detail {
+
+const AddedEffect& RegisterAddedEffect(AddedEffect entry) {
+  RegisterInTreeOnce();  // the tree's effects first, whoever registers
+  Check(entry, {});
+  return Add(std::move(entry));
+}
+
 }  // namespace detail
+
+void CheckAddedEffects(const std::vector<AddedEffect>& entries) {
+  RegisterInTreeOnce();
+  std::vector<std::string> batch;
+  for (const AddedEffect& e : entries) {
+    Check(e, batch);
+    batch.push_back(e.key);
+  }
+}
+
+void RegisterAddedEffects(std::vector<AddedEffect> entries) {
+  CheckAddedEffects(entries);
+  for (AddedEffect& e : entries) Add(std::move(e));
+}
 
 const std::vector<const AddedEffect*>& AddedEffects() {
   RegisterInTreeOnce();

@@ -18,6 +18,7 @@
 #include "hydroarc/bench/core/config_io.hpp"
 #include "hydroarc/bench/core/files.hpp"
 #include "hydroarc/controllers/plugin.hpp"
+#include "hydroarc/plant/added_effect.hpp"
 
 namespace hydroarc {
 
@@ -26,7 +27,9 @@ namespace {
 class CollectingRegistrar final : public PluginRegistrar {
  public:
   void Add(ControllerEntry entry) override { entries.push_back(std::move(entry)); }
+  void AddEffect(AddedEffect effect) override { effects.push_back(std::move(effect)); }
   std::vector<ControllerEntry> entries;
+  std::vector<AddedEffect> effects;
 };
 
 // Every file loaded, in order: as named, its canonical path (a second load of the same file is
@@ -179,11 +182,14 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
   } catch (...) {
     throw refuse("its registration threw something that is not a std::exception");
   }
-  if (registrar.entries.empty()) throw refuse("registers no controller");
+  if (registrar.entries.empty() && registrar.effects.empty()) throw refuse("registers no controller and no effect");
   std::vector<std::string> names;
   for (const ControllerEntry& e : registrar.entries) names.push_back(e.name);
-  try {
-    RegisterControllers(std::move(registrar.entries));  // all or none
+  for (const AddedEffect& e : registrar.effects) names.push_back("plant." + e.key);
+  try {  // all or none: the effects checked, the controllers registered (all or none), the effects
+    CheckAddedEffects(registrar.effects);
+    if (!registrar.entries.empty()) RegisterControllers(std::move(registrar.entries));
+    RegisterAddedEffects(std::move(registrar.effects));
   } catch (const std::exception& e) {  // a refused entry, or a make_table that threw
     throw refuse(e.what());
   }

@@ -1,5 +1,5 @@
 #pragma once
-// Writing a plug-in: a shared library that registers controllers into a hydroarc program
+// Writing a plug-in: a shared library that registers controllers (or plant effects) into a hydroarc program
 // (`hydroarc study --plugin libmine.so`, also run, sweep, tune, reproduce, and Python's
 // hydroarc.load_plugin). In one source file of the library:
 //
@@ -17,8 +17,18 @@
 // copy of the libraries, whose registry is not the program's. The program refuses a plug-in
 // built against other hydroarc headers (the interface digest differs), one that registers a
 // name already taken, and one it cannot load, naming the path and the reason.
+//
+// A plug-in may also add a plant effect (hydroarc/plant/added_effect.hpp), a torque on the
+// joint with its own [plant.KEY] table, the same way: made, not registered,
+//
+//   r.AddEffect(hydroarc::MakeAddedEffect<StrutParams>({.key = "strut", .name = "gas strut", ...},
+//               make_term, summary));
+//
+// The effect's table exists in every config made after the plug-in is loaded (the programs
+// load --plugin before they read a config; in Python, call load_plugin first).
 
 #include "hydroarc/controllers/registry.hpp"
+#include "hydroarc/plant/added_effect.hpp"
 #include "hydroarc/version.hpp"
 
 namespace hydroarc {
@@ -28,6 +38,8 @@ class PluginRegistrar {
  public:
   virtual ~PluginRegistrar() = default;
   virtual void Add(ControllerEntry entry) = 0;
+  /// A plant effect, made with MakeAddedEffect<P> (never RegisterAddedEffect, for the reason above).
+  virtual void AddEffect(AddedEffect effect) = 0;
 };
 
 /// The plug-in's identity, checked by the program before anything else is called.

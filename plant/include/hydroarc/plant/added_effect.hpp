@@ -98,6 +98,20 @@ const AddedEffect& RegisterAddedEffect(
     AddedEffect info, std::function<std::shared_ptr<const JointTerm>(const P&, const PlantParams&, Posture)> make_term,
     std::function<std::string(const P&)> summary, std::function<std::string(const P&)> check = {});
 
+/// The entry RegisterAddedEffect<P> registers, made but not registered: what a plug-in hands to
+/// PluginRegistrar::AddEffect (hydroarc/controllers/plugin.hpp). Throws std::invalid_argument
+/// for a missing make_term or summary.
+template <class P>
+AddedEffect MakeAddedEffect(
+    AddedEffect info, std::function<std::shared_ptr<const JointTerm>(const P&, const PlantParams&, Posture)> make_term,
+    std::function<std::string(const P&)> summary, std::function<std::string(const P&)> check = {});
+
+/// Registers made entries all together, or none if any is refused (for the reasons above, a
+/// key taken by another of them included). The plug-in loader's way in.
+void RegisterAddedEffects(std::vector<AddedEffect> entries);
+/// Throws as RegisterAddedEffects would, registering nothing.
+void CheckAddedEffects(const std::vector<AddedEffect>& entries);
+
 /// Every registered effect, in the order of registration.
 const std::vector<const AddedEffect*>& AddedEffects();
 
@@ -135,7 +149,7 @@ void RegisterInTreeEffects();
 }  // namespace detail
 
 template <class P>
-const AddedEffect& RegisterAddedEffect(
+AddedEffect MakeAddedEffect(
     AddedEffect info, std::function<std::shared_ptr<const JointTerm>(const P&, const PlantParams&, Posture)> make_term,
     std::function<std::string(const P&)> summary, std::function<std::string(const P&)> check) {
   if (!make_term || !summary) throw std::invalid_argument("added effect '" + info.key + "': a function is missing");
@@ -149,7 +163,15 @@ const AddedEffect& RegisterAddedEffect(
   };
   info.summary = [summary, value](const EffectTable& t) { return summary(value(t)); };
   if (check) info.check = [check, value](const EffectTable& t) { return check(value(t)); };
-  return detail::RegisterAddedEffect(std::move(info));
+  return info;
+}
+
+template <class P>
+const AddedEffect& RegisterAddedEffect(
+    AddedEffect info, std::function<std::shared_ptr<const JointTerm>(const P&, const PlantParams&, Posture)> make_term,
+    std::function<std::string(const P&)> summary, std::function<std::string(const P&)> check) {
+  return detail::RegisterAddedEffect(
+      MakeAddedEffect<P>(std::move(info), std::move(make_term), std::move(summary), std::move(check)));
 }
 
 template <class P> const P& AddedEffectTables::Get(std::string_view key) const {
