@@ -164,6 +164,11 @@ foreach(bad IN ITEMS
     --plugin $<TARGET_FILE:test_plugin_${name}> --out ${CMAKE_CURRENT_BINARY_DIR}/never_study_${name}_exit_code)
   set_tests_properties(cli_plugin_${name}_exit_code PROPERTIES WILL_FAIL TRUE)
 endforeach()
+# The same plug-ins loaded into test_added_effect's own process (all or none, the joint).
+target_compile_definitions(test_added_effect PRIVATE
+  HYDROARC_PLUGIN_GAS_STRUT="$<TARGET_FILE:test_plugin_gas_strut>"
+  HYDROARC_PLUGIN_EFFECT_KEY_TAKEN="$<TARGET_FILE:test_plugin_effect_key_taken>")
+add_dependencies(test_added_effect test_plugin_gas_strut test_plugin_effect_key_taken)
 # A plant effect from a plug-in: its table printed, configured, refused out of range, and felt
 # by the joint (a run with the strut on differs from one with it off); unknown without --plugin.
 add_test(NAME cli_plugin_effect COMMAND ${CMAKE_COMMAND} -DCLI=${cli} -DPLUGIN=$<TARGET_FILE:test_plugin_gas_strut>

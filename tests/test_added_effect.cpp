@@ -15,10 +15,12 @@
 
 #include "config_error_of.hpp"
 #include "hydroarc/bench/core/config_io.hpp"
+#include "hydroarc/bench/core/plugins.hpp"
 #include "hydroarc/bench/core/runner.hpp"
 #include "hydroarc/bench/core/study_config.hpp"
 #include "hydroarc/bench/population/sweep_ranges.hpp"
 #include "hydroarc/bench/reproduce/reproduce.hpp"
+#include "hydroarc/controllers/registry.hpp"
 #include "hydroarc/reports/report.hpp"
 #include "hydroarc/plant/added_effect.hpp"
 #include "hydroarc/plant/effects.hpp"
@@ -305,6 +307,41 @@ TEST(AddedEffect, AJointRefusesAnEffectThatMakesNoTerm) {
   p.added.Get<BrokenParams>("toy_broken").enabled = true;
   EXPECT_THROW(HydraulicJoint(p, Posture::A), std::invalid_argument);
   EXPECT_TRUE(IsRegistered(kBroken));
+}
+
+}  // namespace
+}  // namespace hydroarc
+
+// ---- From a plug-in (tests/plugins/gas_strut.cpp, effect_key_taken.cpp), in this process ---
+
+namespace hydroarc {
+namespace {
+
+TEST(AddedEffectFromAPlugin, IsRegisteredWholeOrNotAtAllAndFeltByTheJoint) {
+  const std::size_t before = AddedEffects().size();
+  // An effect refused ([plant.hoses] is the plant's): its controller is not registered either.
+  EXPECT_THROW(LoadPlugin(HYDROARC_PLUGIN_EFFECT_KEY_TAKEN), std::runtime_error);
+  EXPECT_EQ(FindController("taken_key_law"), nullptr);
+  EXPECT_EQ(AddedEffects().size(), before);
+
+  const std::vector<std::string> names = LoadPlugin(HYDROARC_PLUGIN_GAS_STRUT);
+  EXPECT_EQ(names, std::vector<std::string>{"plant.plugin_strut"});
+  EXPECT_EQ(LoadPlugin(HYDROARC_PLUGIN_GAS_STRUT), names) << "a second load returns the first's names";
+  ASSERT_EQ(AddedEffects().size(), before + 1) << "and registers nothing";
+
+  PlantParams p;
+  EffectTable* strut = p.added.Find("plugin_strut");
+  ASSERT_NE(strut, nullptr);
+  EXPECT_FALSE(strut->Enabled()) << "not in the rig: the default plant is unchanged";
+  strut->Enabled() = true;  // 300 N m/rad about 0 rad (the plug-in's defaults)
+  Toy(p).enabled = false;    // this file's own strut, on in the rig
+  const HydraulicJoint joint(p, Posture::B);
+  ASSERT_TRUE(joint.has_added_effects());
+  JointOutputs out;
+  (void)joint.Derivative(0.0, joint.RestState(0.1), 0.0, &out);
+  EXPECT_NEAR(out.added_Nm, -30.0, 1e-12);
+  const PlantParams copy = p;  // the plug-in's table, cloned by the plug-in's code
+  EXPECT_TRUE(copy.added.Find("plugin_strut")->Enabled());
 }
 
 }  // namespace

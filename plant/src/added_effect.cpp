@@ -115,18 +115,26 @@ const AddedEffect& RegisterAddedEffect(AddedEffect entry) {
 
 }  // namespace detail
 
-void CheckAddedEffects(const std::vector<AddedEffect>& entries) {
+PreparedAddedEffects PrepareAddedEffects(std::vector<AddedEffect> entries) {
   RegisterInTreeOnce();
+  PreparedAddedEffects prepared;
   std::vector<std::string> batch;
-  for (const AddedEffect& e : entries) {
+  for (AddedEffect& e : entries) {
     Check(e, batch);
     batch.push_back(e.key);
+    prepared.entries_.push_back(std::make_unique<const AddedEffect>(std::move(e)));
   }
+  // Room now, so that the commit's push_backs cannot throw.
+  Entries().reserve(Entries().size() + prepared.entries_.size());
+  Listed().reserve(Listed().size() + prepared.entries_.size());
+  return prepared;
 }
 
-void RegisterAddedEffects(std::vector<AddedEffect> entries) {
-  CheckAddedEffects(entries);
-  for (AddedEffect& e : entries) Add(std::move(e));
+void CommitAddedEffects(PreparedAddedEffects prepared) noexcept {
+  for (auto& e : prepared.entries_) {
+    Listed().push_back(e.get());
+    Entries().push_back(std::move(e));
+  }
 }
 
 const std::vector<const AddedEffect*>& AddedEffects() {

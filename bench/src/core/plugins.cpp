@@ -160,8 +160,10 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
   using RegisterFn = void (*)(PluginRegistrar&);
   auto info_fn = reinterpret_cast<InfoFn>(dlsym(handle, "hydroarc_plugin_info"));
   auto register_fn = reinterpret_cast<RegisterFn>(dlsym(handle, "hydroarc_plugin_register"));
+  // Only its info and static constructors have run: nothing of it is held, it may go. Once
+  // register_fn has run the program may hold its code (tables, functions): no dlclose after.
   auto fail = [&](const std::string& why) {
-    dlclose(handle);  // nothing of it was called but its info: safe to unload
+    dlclose(handle);
     return refuse(why);
   };
   if (!info_fn || !register_fn)
@@ -186,10 +188,10 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
   std::vector<std::string> names;
   for (const ControllerEntry& e : registrar.entries) names.push_back(e.name);
   for (const AddedEffect& e : registrar.effects) names.push_back("plant." + e.key);
-  try {  // all or none: the effects checked, the controllers registered (all or none), the effects
-    CheckAddedEffects(registrar.effects);
+  try {  // all or none: the effects checked, the controllers registered (all or none), the effects committed (no throw)
+    PreparedAddedEffects effects = PrepareAddedEffects(std::move(registrar.effects));
     if (!registrar.entries.empty()) RegisterControllers(std::move(registrar.entries));
-    RegisterAddedEffects(std::move(registrar.effects));
+    CommitAddedEffects(std::move(effects));
   } catch (const std::exception& e) {  // a refused entry, or a make_table that threw
     throw refuse(e.what());
   }

@@ -50,9 +50,9 @@ inline constexpr unsigned kMaxThreads = 1024;
 inline CLI::Validator ThreadsRange() { return IntegerIn(0u, kMaxThreads); }
 inline CLI::Validator PopulationRange() { return IntegerIn(std::size_t{1}, std::size_t{100000}); }
 
-/// --plugin, repeatable: shared libraries whose controllers join the registered ones.
+/// --plugin, repeatable: shared libraries whose controllers and plant effects join the registered ones.
 inline void AddPluginOption(CLI::App* app, std::vector<std::string>& plugins) {
-  app->add_option("--plugin", plugins, "load controllers from this plug-in (a shared library; repeatable)");
+  app->add_option("--plugin", plugins, "load controllers (and plant effects) from this plug-in (a shared library; repeatable)");
 }
 
 /// Loads each plug-in; the first refusal throws, naming its path and reason.

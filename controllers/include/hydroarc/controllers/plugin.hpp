@@ -25,7 +25,9 @@
 //               make_term, summary));
 //
 // The effect's table exists in every config made after the plug-in is loaded (the programs
-// load --plugin before they read a config; in Python, call load_plugin first).
+// load --plugin before they read a config; in Python, call load_plugin first). An effect with
+// `.in_rig = true` is on in the default plant of every run of that program, the paper's four
+// controllers' included: leave it false unless the rig is meant to change.
 
 #include "hydroarc/controllers/registry.hpp"
 #include "hydroarc/plant/added_effect.hpp"
@@ -38,7 +40,8 @@ class PluginRegistrar {
  public:
   virtual ~PluginRegistrar() = default;
   virtual void Add(ControllerEntry entry) = 0;
-  /// A plant effect, made with MakeAddedEffect<P> (never RegisterAddedEffect, for the reason above).
+  /// A plant effect, made with MakeAddedEffect<P>. Never RegisterAddedEffect: that call compiles
+  /// and succeeds, but into the plug-in's own copy of the registry, which the program never reads.
   virtual void AddEffect(AddedEffect effect) = 0;
 };
 

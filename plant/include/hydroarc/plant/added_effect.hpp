@@ -9,6 +9,7 @@
 // adds one so. An effect with a state of its own (a chamber, a spool) is built in: it takes a
 // slot of state.hpp, as the state is one fixed-size vector for the 1 kHz loop's sake.
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -46,7 +47,9 @@ template <class P> class EffectTableOf final : public EffectTable {
 };
 
 /// What an added effect puts on the joint, built once per joint from the joint's own copy of
-/// its table (copy what you need: the table goes with the joint). The state lives in
+/// its table (copy what you need: the table goes with the joint), maybe on several threads at
+/// once (a sweep's). make_term reads the PlantParams it is given as data: a plug-in's copy of
+/// the plant's code does not know the program's registered effects. The state lives in
 /// JointState, so one term serves any number of runs.
 class JointTerm {
  public:
@@ -84,7 +87,8 @@ struct AddedEffect {
   std::function<std::string(const EffectTable&)> check{};
 };
 
-/// Registers an effect with parameters P (visit(), which must visit its `bool enabled` as
+/// Registers an effect with parameters P (a struct of its file's anonymous namespace: its
+/// typeid tells its tables apart; visit(), which must visit its `bool enabled` as
 /// "enabled"; a new PlantParams sets it to `in_rig`, the default plant being the rig). `check`,
 /// if given, is called by CheckConsistency for the effect's rules across fields. Throws
 /// std::invalid_argument for a key that is not a bare lower-case TOML key, a key PlantParams or
@@ -106,11 +110,23 @@ AddedEffect MakeAddedEffect(
     AddedEffect info, std::function<std::shared_ptr<const JointTerm>(const P&, const PlantParams&, Posture)> make_term,
     std::function<std::string(const P&)> summary, std::function<std::string(const P&)> check = {});
 
-/// Registers made entries all together, or none if any is refused (for the reasons above, a
-/// key taken by another of them included). The plug-in loader's way in.
-void RegisterAddedEffects(std::vector<AddedEffect> entries);
-/// Throws as RegisterAddedEffects would, registering nothing.
-void CheckAddedEffects(const std::vector<AddedEffect>& entries);
+/// Made entries checked together (for the reasons above, a key taken by another of them
+/// included) and room made for them, registered only by CommitAddedEffects, which cannot fail:
+/// the plug-in loader prepares a plug-in's effects, registers its controllers (all or none),
+/// then commits, so that a plug-in is registered whole or not at all.
+class PreparedAddedEffects {
+ public:
+  std::size_t size() const { return entries_.size(); }
+
+ private:
+  friend PreparedAddedEffects PrepareAddedEffects(std::vector<AddedEffect> entries);
+  friend void CommitAddedEffects(PreparedAddedEffects prepared) noexcept;
+  std::vector<std::unique_ptr<const AddedEffect>> entries_;
+};
+/// Throws std::invalid_argument for the first entry refused, registering nothing.
+PreparedAddedEffects PrepareAddedEffects(std::vector<AddedEffect> entries);
+/// Registers what PrepareAddedEffects accepted; call it before anything else registers.
+void CommitAddedEffects(PreparedAddedEffects prepared) noexcept;
 
 /// Every registered effect, in the order of registration.
 const std::vector<const AddedEffect*>& AddedEffects();

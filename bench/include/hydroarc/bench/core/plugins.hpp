@@ -15,7 +15,7 @@ namespace hydroarc {
 /// effect. Throws std::runtime_error naming the path and the reason
 /// (cannot be loaded and why, not a hydroarc plug-in, a null info, built against another
 /// version, a name or key already taken, an invalid entry, nothing registered). The library stays
-/// loaded for the life of the process (its code is the controllers'). Loading the same file
+/// loaded for the life of the process (its code is its controllers' and effects'). Loading the same file
 /// again returns the names of its first load and registers nothing.
 std::vector<std::string> LoadPlugin(const std::string& path);
 
