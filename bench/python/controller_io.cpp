@@ -52,7 +52,9 @@ void BindControllerIo(py::module_& m) {
     } catch (const std::runtime_error& e) {
       throw py::value_error(e.what());
     }
-  }, py::arg("path"), "registers a plug-in's controllers and plant effects; returns their names ('plant.KEY' for an effect); a Config made afterwards has their tables");
+  }, py::arg("path"),
+     "registers a plug-in's controllers and plant effects; returns their names ('plant.KEY' for an effect); a Config "
+     "made afterwards has their tables");
 }
 
 }  // namespace hydroarc::python

@@ -51,7 +51,9 @@ class SwitchFinder final : public ParamVisitor {
   explicit SwitchFinder(const bool* wanted) : wanted_(wanted) {}
   void operator()(std::string_view, double&, const ParamMeta&) override {}
   void operator()(std::string_view, int&, const ParamMeta&) override {}
-  void operator()(std::string_view key, bool& v, const ParamMeta&) override { found = found || (key == "enabled" && &v == wanted_); }
+  void operator()(std::string_view key, bool& v, const ParamMeta&) override {
+    found = found || (key == "enabled" && &v == wanted_);
+  }
   void operator()(std::string_view, std::string&, const ParamMeta&) override {}
   void operator()(std::string_view, std::span<double>, const ParamMeta&) override {}
   void group(std::string_view, ParamGroup&) override {}

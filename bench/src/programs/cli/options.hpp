@@ -52,7 +52,8 @@ inline CLI::Validator PopulationRange() { return IntegerIn(std::size_t{1}, std::
 
 /// --plugin, repeatable: shared libraries whose controllers and plant effects join the registered ones.
 inline void AddPluginOption(CLI::App* app, std::vector<std::string>& plugins) {
-  app->add_option("--plugin", plugins, "load controllers (and plant effects) from this plug-in (a shared library; repeatable)");
+  app->add_option("--plugin", plugins,
+                  "load controllers (and plant effects) from this plug-in (a shared library; repeatable)");
 }
 
 /// Loads each plug-in; the first refusal throws, naming its path and reason.

@@ -193,7 +193,8 @@ const AddedEffect& RegisterAddedEffect(
 template <class P> const P& AddedEffectTables::Get(std::string_view key) const {
   const EffectTable* t = Find(key);
   if (!t) throw std::logic_error("no added effect table '" + std::string(key) + "'");
-  if (t->Type() != typeid(P)) throw std::logic_error("added effect table '" + std::string(key) + "' holds another type");
+  if (t->Type() != typeid(P))
+    throw std::logic_error("added effect table '" + std::string(key) + "' holds another type");
   return static_cast<const EffectTableOf<P>*>(t)->value;
 }
 
