@@ -170,6 +170,12 @@ const EffectTable* AddedEffectTables::Find(std::string_view key) const {
   return nullptr;
 }
 
+const EffectTable& AddedEffectTables::At(std::string_view key) const {
+  const EffectTable* t = Find(key);
+  if (!t) throw std::logic_error("plant parameters made before effect '" + std::string(key) + "' was registered");
+  return *t;
+}
+
 EffectTable* AddedEffectTables::Find(std::string_view key) {
   return const_cast<EffectTable*>(std::as_const(*this).Find(key));
 }

@@ -1,8 +1,6 @@
 #include "hydroarc/plant/effects.hpp"
 
 #include <array>
-#include <memory>
-#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -58,19 +56,12 @@ PlantEffect Effect(std::string_view key, std::string_view name, std::string_view
   return {key, name, quantity, unit, &IsOn<Table>, &SetOn<Table>, in_rig, summary};
 }
 
-// An added effect's table in p; a PlantParams made before the effect was registered has none.
-template <class Params> auto& TableOf(Params& p, std::string_view key) {
-  auto* t = p.added.Find(key);
-  if (!t) throw std::logic_error(fmt::format("plant parameters made before effect '{}' was registered", key));
-  return *t;
-}
-
 // Each entry of an added effect reads its own table of PlantParams::added.
 PlantEffect Entry(const AddedEffect& a) {
   const std::string_view key = a.key;
-  return {a.key, a.name, a.quantity, a.unit, [key](const PlantParams& p) { return TableOf(p, key).Enabled(); },
-          [key](PlantParams& p, bool on) { TableOf(p, key).Enabled() = on; }, a.in_rig,
-          [key, &a](const PlantParams& p) { return a.summary(TableOf(p, key)); }};
+  return {a.key, a.name, a.quantity, a.unit, [key](const PlantParams& p) { return p.added.At(key).Enabled(); },
+          [key](PlantParams& p, bool on) { p.added.At(key).Enabled() = on; }, a.in_rig,
+          [key, &a](const PlantParams& p) { return a.summary(p.added.At(key)); }};
 }
 
 // Built on first use: ApplyProfile may run during another file's static initialisation.

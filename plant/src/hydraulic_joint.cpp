@@ -63,10 +63,9 @@ HydraulicJoint::HydraulicJoint(const PlantParams& params, Posture posture)
   SurelyInsideStroke();
   // The terms are made from the joint's own copy of the parameters.
   for (const AddedEffect* e : AddedEffects()) {
-    const EffectTable* table = params_.added.Find(e->key);
-    if (!table) throw std::logic_error("plant parameters made before effect '" + e->key + "' was registered");
-    if (!table->Enabled()) continue;
-    std::shared_ptr<const JointTerm> term = e->make_term(*table, params_, posture);
+    const EffectTable& table = params_.added.At(e->key);
+    if (!table.Enabled()) continue;
+    std::shared_ptr<const JointTerm> term = e->make_term(table, params_, posture);
     if (!term) throw std::invalid_argument("added effect '" + e->key + "' made no term");
     terms_.push_back(std::move(term));
   }
@@ -266,8 +265,7 @@ double HydraulicJoint::RestStiffness(double q) const {
   const double xp = model_.Lever(q);
   const double oil = oil_.beta0() * model_.StiffnessFactor(q) * xp * xp;
   double k = oil + (friction_.lugre() && friction_.coulomb() > 0 ? params_.friction.bristle_stiffness_Nm_rad : 0.0);
-  if (has_added_)
-    for (const auto& term : terms_) k += term->RestStiffness(q);
+  for (const auto& term : terms_) k += term->RestStiffness(q);
   return k;
 }
 

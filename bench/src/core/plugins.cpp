@@ -190,7 +190,7 @@ std::vector<std::string> LoadPlugin(const std::string& path) {
   for (const AddedEffect& e : registrar.effects) names.push_back("plant." + e.key);
   try {  // all or none: the effects checked, the controllers registered (all or none), the effects committed (no throw)
     PreparedAddedEffects effects = PrepareAddedEffects(std::move(registrar.effects));
-    if (!registrar.entries.empty()) RegisterControllers(std::move(registrar.entries));
+    RegisterControllers(std::move(registrar.entries));
     CommitAddedEffects(std::move(effects));
   } catch (const std::exception& e) {  // a refused entry, or a make_table that threw
     throw refuse(e.what());

@@ -9,7 +9,6 @@
 // adds one so. An effect with a state of its own (a chamber, a spool) is built in: it takes a
 // slot of state.hpp, as the state is one fixed-size vector for the 1 kHz loop's sake.
 
-#include <cstddef>
 #include <functional>
 #include <memory>
 #include <stdexcept>
@@ -115,9 +114,6 @@ AddedEffect MakeAddedEffect(
 /// the plug-in loader prepares a plug-in's effects, registers its controllers (all or none),
 /// then commits, so that a plug-in is registered whole or not at all.
 class PreparedAddedEffects {
- public:
-  std::size_t size() const { return entries_.size(); }
-
  private:
   friend PreparedAddedEffects PrepareAddedEffects(std::vector<AddedEffect> entries);
   friend void CommitAddedEffects(PreparedAddedEffects prepared) noexcept;
@@ -143,6 +139,9 @@ class AddedEffectTables {
   /// nullptr if this set has no such table (it was registered after the set was made).
   const EffectTable* Find(std::string_view key) const;
   EffectTable* Find(std::string_view key);
+  /// The same, or std::logic_error: these parameters were made before the effect was registered.
+  const EffectTable& At(std::string_view key) const;
+  EffectTable& At(std::string_view key) { return const_cast<EffectTable&>(std::as_const(*this).At(key)); }
   /// The table's struct; throws std::logic_error for an unknown key or another type.
   template <class P> const P& Get(std::string_view key) const;
   template <class P> P& Get(std::string_view key) { return const_cast<P&>(std::as_const(*this).Get<P>(key)); }
