@@ -239,6 +239,7 @@ hydroarc_refused(shard_n_2_64 "--shard N: '18446744073709551616' is not an integ
 hydroarc_refused(set "--set: '5' is not an integer in \\[1, 4\\]" "run|--set|5|--controller|arc")
 hydroarc_refused(replay_plant "--plant: '18446744073709551616' is not an integer in \\[0, ${int64}\\]"
   "run|--sweep|${data}|--plant|18446744073709551616|--set|1|--controller|arc")
+hydroarc_refused(replay_without_plant "--sweep requires --plant" "run|--sweep|${data}|--set|1|--controller|arc")
 hydroarc_refused(population "--population: '100001' is not an integer in \\[1, 100000\\]"
   "tune|--controller|arc|--population|100001")
 hydroarc_refused(budget "--budget: '18446744073709551616' is not an integer in \\[0, ${int64}\\]"

@@ -41,6 +41,14 @@ if(NOT after STREQUAL before)
   message(FATAL_ERROR "${node} was a ${before}, is now a ${after}")
 endif()
 
+# A file under a path that cannot be a directory (a regular file on the way): refused before
+# the run, not after it printed its metrics.
+file(WRITE ${DIR}/plain "not a directory\n")
+set(under_msg "${DIR}/plain/x.csv: cannot create its directory: ${DIR}/plain is a regular file")
+refused("${under_msg}" ${CLI} run --set 1 --controller pid --no-identify --out ${DIR}/plain/x.csv)
+refused("${DIR}/plain/sub/x.toml: cannot create its directory: ${DIR}/plain is a regular file"
+        ${CLI} identify --out ${DIR}/plain/sub/x.toml)
+
 # A directory another hydroarc writes: its lock held here (flock(1), as hydroarc's own flock),
 # with the holder's pid in the file as hydroarc writes it.
 foreach(command "sweep;--plants;1;--quiet" "study;--traces;none;--no-identify")
@@ -54,4 +62,4 @@ foreach(command "sweep;--plants;1;--quiet" "study;--traces;none;--no-identify")
   endif()
 endforeach()
 file(REMOVE_RECURSE ${DIR})
-message(STATUS "refused: a ${kind} as a file or a directory, a link to it, two directories held by another hydroarc")
+message(STATUS "refused: a ${kind} as a file or a directory, a link to it, a file under a file, two directories held by another hydroarc")

@@ -51,11 +51,29 @@ Existing Examine(const fs::path& path) {
 
 std::string Reason(int error) { return std::system_category().message(error); }
 
+// A file that does not exist yet will be created with its missing directories: its nearest
+// existing ancestor must be a directory this process may create entries in. Checked before
+// any work, so that a command does not run for minutes and then fail to write.
+void CheckCreatable(const fs::path& file) {
+  std::error_code ec;
+  fs::path dir = file.parent_path();
+  while (!dir.empty() && fs::symlink_status(dir, ec).type() == fs::file_type::not_found) dir = dir.parent_path();
+  if (dir.empty()) dir = ".";
+  const Existing e = Examine(dir);
+  if (e.type != fs::file_type::directory)
+    throw std::runtime_error(fmt::format("{}: cannot create its directory: {} is {}", file.string(), dir.string(), e.what));
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    throw std::runtime_error(fmt::format("{}: cannot be created in {}: {}", file.string(), dir.string(), Reason(errno)));
+}
+
 }  // namespace
 
 fs::path OutputFileTarget(const fs::path& path) {
   const Existing e = Examine(path);
-  if (e.type == fs::file_type::not_found && !e.link) return path;
+  if (e.type == fs::file_type::not_found && !e.link) {
+    CheckCreatable(path);
+    return path;
+  }
   if (e.type != fs::file_type::regular)
     throw std::runtime_error(fmt::format("{}: is {}, not a regular file; an output is written whole beside its target "
                                          "and renamed over it, which would replace it",

@@ -24,7 +24,8 @@ class RunCommand : public Command {
                   "use the config's θ̂(0) as it is (the paper's values by default)");
     auto* from_sweep = sub->add_option("--sweep", replay_sweep_, "replay a run of this sweep directory (with --plant)")
                            ->check(CLI::ExistingDirectory);
-    sub->add_option("--plant", replay_plant_, "plant K of the sweep")->transform(CountRange())->needs(from_sweep);
+    auto* plant = sub->add_option("--plant", replay_plant_, "plant K of the sweep")->transform(CountRange())->needs(from_sweep);
+    from_sweep->needs(plant);  // no silent plant 0
     from_sweep->excludes("--config")->excludes("--identified")->excludes("--no-identify");
     AddPluginOption(sub, plugins);
     return sub;

@@ -15,10 +15,14 @@ namespace {
 class TuneCommand : public Command {
  public:
   CLI::App* Declare(CLI::App& app) override {
-    CLI::App* sub =
-        app.add_subcommand("tune", "grid-search the gains a controller's registry entry declares, over Sets 1-4");
+    CLI::App* sub = app.add_subcommand(
+        "tune", "a family's gains over Sets 1-4: the grid its registry entry declares on the nominal plant, or with "
+                "--population over N training plants (CMA-ES by default)");
+    std::vector<std::string> tunable;
+    for (const ControllerEntry& e : Registry())
+      if (!e.tuning.empty()) tunable.push_back(e.name);
     sub->add_option("--controller", controller_,
-                    "a controller that declares a grid (built in: arc, shared by drc; pid; ffpid)")
+                    fmt::format("a controller that declares tuning axes ({}; drc runs arc's gains)", fmt::join(tunable, ", ")))
         ->required();
     sub->add_option("--config", config_path_, "TOML config")->check(CLI::ExistingFile);
     sub->add_option("--threads", threads_, "worker threads (0: all cores)")->transform(ThreadsRange());
