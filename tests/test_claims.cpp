@@ -8,6 +8,8 @@
 
 #include "hydroarc/reports/claims.hpp"
 #include "hydroarc/reports/noise_floor.hpp"
+#include "hydroarc/reports/report.hpp"
+#include "../reports/src/verdict.hpp"  // the verdict's reading (private to reports)
 
 namespace hydroarc::reports {
 namespace {
@@ -97,6 +99,68 @@ TEST(Claims, Claim3ListsEveryLossAndTieGroupedNoneCut) {
   EXPECT_NE(lost.measured.find("24 wins, 0 ties, 12 losses of 36"), std::string::npos) << lost.measured;
   for (const char* who : {"M vs drc in Sets 1, 2, 3, 4", "M vs ffpid in Sets 1, 2, 3, 4", "M vs pid in Sets 1, 2, 3, 4"})
     EXPECT_NE(lost.measured.find(who), std::string::npos) << who << " not in: " << lost.measured;
+}
+
+TEST(Claims, Claim4aIsAboutThePapersFourOnly) {
+  // PID's μ (4e-4) above DRC's (3e-4), FF-PID's and ARC's: the worst of the four in every set.
+  StudyData s = Study(1.0);
+  ASSERT_EQ(Find(EvaluateMetricClaims(s), "4a").outcome, Outcome::kPass);
+  // A law beside them, worse than PID everywhere, does not make the paper's claim fail.
+  s.controllers.push_back("adrc");
+  for (int set = 1; set <= 4; ++set)
+    s.metrics.push_back({set, set <= 2 ? "p2p" : "sine", set % 2 ? "A" : "B", "adrc", "ok", 1e-2, 1e-1, 1e-2, 1e-2, 0});
+  const Claim c = Find(EvaluateMetricClaims(s), "4a");
+  EXPECT_EQ(c.outcome, Outcome::kPass) << c.measured;
+  EXPECT_EQ(c.measured.find("adrc"), std::string::npos) << c.measured;
+}
+
+// The verdict of claim "3" over five studies with these outcomes and, if `plants`, a pass rate
+// of `passed` of them with the Wilson interval [lo, hi].
+std::string VerdictOf(const std::vector<Outcome>& outcomes, std::size_t passed, std::size_t plants, double lo,
+                      double hi) {
+  ReportInputs in;
+  std::vector<std::vector<Claim>> claims;
+  for (std::size_t k = 0; k < outcomes.size(); ++k) {
+    StudyEntry e;
+    e.label = "study " + std::to_string(k + 1);
+    in.studies.push_back(e);
+    Claim c;
+    c.id = "3";
+    c.outcome = outcomes[k];
+    c.pass = outcomes[k] == Outcome::kPass;
+    claims.push_back({c});
+  }
+  SweepSummary sweep;
+  sweep.plants = plants;
+  ClaimRate rate;
+  rate.id = "3";
+  rate.passed = passed;
+  rate.plants = plants;
+  rate.lo = lo;
+  rate.hi = hi;
+  sweep.claims.push_back(rate);
+  const std::string md = VerdictSection(in, claims, nullptr, plants ? &sweep : nullptr);
+  const std::size_t at = md.find("| **");
+  if (at == std::string::npos) return "no verdict in: " + md;
+  return md.substr(at + 4, md.find("** |", at) - at - 4);
+}
+
+TEST(Verdict, SaysReproducedOnlyWhereThePlantsAndEveryStudyAgree) {
+  const Outcome P = Outcome::kPass, F = Outcome::kFail;
+  EXPECT_EQ(VerdictOf({P, P, P}, 64, 64, 0.94, 1.0), "reproduced (on 100% of held-out plants [94%, 100%])");
+  // Fails on almost every plant: not reproduced, even where one study passes (named).
+  EXPECT_EQ(VerdictOf({F, P, F}, 0, 64, 0.0, 0.06),
+            "not reproduced (0% of held-out plants [0%, 6%]; passes on 1 of 3 studies: study 2)");
+  EXPECT_EQ(VerdictOf({F, F, F}, 0, 64, 0.0, 0.06), "not reproduced (0% of held-out plants [0%, 6%])");
+  EXPECT_EQ(VerdictOf({F, P, P}, 32, 64, 0.38, 0.62),
+            "partly reproduced: on 50% of held-out plants [38%, 62%]; on 2 of 3 studies");
+  // Every study passes but the plants do not say > 90%: partly.
+  EXPECT_EQ(VerdictOf({P, P, P}, 56, 64, 0.77, 0.94),
+            "partly reproduced: on 88% of held-out plants [77%, 94%]; on 3 of 3 studies");
+  // Without plants, the studies alone.
+  EXPECT_EQ(VerdictOf({P, P}, 0, 0, 0, 0), "reproduced on every study");
+  EXPECT_EQ(VerdictOf({F, P}, 0, 0, 0, 0), "partly reproduced: on 1 of 2 studies (study 2)");
+  EXPECT_EQ(VerdictOf({F, F}, 0, 0, 0, 0), "not reproduced");
 }
 
 // A study whose ARC traces hold θ̂ only: θ̂1 goes from 1.2 to `end_a` in Posture A (Sets 1, 3)

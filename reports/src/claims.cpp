@@ -140,13 +140,14 @@ Claim ArcBestClaim(const StudyData& s, const NoiseFloor& noise, const std::strin
               m, Of(losses, ties), false);
 }
 
-// 4a: PID worst, worst in Set 4
+// 4a: PID worst, worst in Set 4; worst of the paper's four (a law the paper did not run cannot
+// make its claim fail, nor a plug-in change it).
 Claim PidWorstClaim(const StudyData& s, const NoiseFloor& noise, const std::string& tie_note) {
   int against = 0, ties = 0;
   std::map<std::string, std::vector<int>> not_worst, tied;
   for (int set : kSets)
     for (const auto& c : s.controllers) {
-      if (c == "pid") continue;
+      if (c == "pid" || !IsPaperFamily(c)) continue;
       const int cmp = noise.Compare(set, "pid", s.At(set, "pid").mu, c, s.At(set, c).mu, Metric::kMu);
       if (cmp < 0) ++against, not_worst["below " + s.labels(c)].push_back(set);
       else if (cmp == 0) ++ties, tied["with " + s.labels(c)].push_back(set);
@@ -163,7 +164,7 @@ Claim PidWorstClaim(const StudyData& s, const NoiseFloor& noise, const std::stri
   if (!not_worst.empty()) m += "; not the worst: " + Grouped(not_worst);
   if (!tied.empty()) m += "; tied " + Grouped(tied);
   return Make("4a", "PID is worst in every set, worst of all in Set 4",
-              "μ(PID) largest in each set; largest in Set 4" + tie_note, m, Of(against, ties), false);
+              "μ(PID) the largest of the paper's four in each set; largest in Set 4" + tie_note, m, Of(against, ties), false);
 }
 
 // 4b: FF-PID improves on PID

@@ -142,7 +142,7 @@ std::string IdentificationSection(const ReportInputs& in) {
   md += MarkdownTable(in.identification);
   md += in.identification_note + "\n\n";
   if (!in.seeds.rows.empty()) {
-    md += "What the seed does to ARC (tuned gains; μ the mean over Sets 1-4, M the largest):\n\n";
+    md += "What the seed does to ARC (the default study's gains; μ the mean over Sets 1-4, M the largest):\n\n";
     md += MarkdownTable(in.seeds);
   }
   return md;

@@ -620,7 +620,9 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
       "controllers' model and gains stay nominal, as on a fleet of machines; no plant is retuned for. "
       "Identification refused on {} plants (those start from the config's θ̂(0)); {} drawn plants were refused by "
       "the config's checks and not run (`plants.csv` says why). Files: `plants.csv` (every drawn value), `runs.csv` "
-      "(every run), `summary.csv`, `claims.csv`, `sensitivities.csv`.\n\n",
+      "(every run), `summary.csv`, `claims.csv`, `sensitivities.csv`. `claims.csv` is the sweep's own count, with "
+      "strict comparisons (`hydroarc sweep` has no noise floor): a comparison the tables here call a tie counts "
+      "there as a pass or a fail, so its counts may differ from the pass rates below.\n\n",
       s.plants, d.parameters.size(), d.dir.filename().string(), refused, s.invalid);
 
   md += CellsTable(d, s);

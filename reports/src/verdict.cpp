@@ -13,8 +13,9 @@ namespace {
 //   - not testable on every study that counts: "not testable on this plant";
 //   - a pass rate over the held-out plants (the claims that metrics decide): reproduced when
 //     its Wilson interval lies above 90% and every counted study passes; not reproduced when
-//     it lies below 10% and no counted study passes; else "reproduced on x% of plants";
-//   - the studies alone: every counted one passes, none does, or some.
+//     it lies below 10%, whatever a study shows (the plants say it does not hold on rigs like
+//     these; a passing study is named); else partly reproduced, with the rate and the studies;
+//   - the studies alone: every counted one passes (reproduced), none does, or some (partly).
 // A study that was calibrated to show the claim (StudyEntry::circular) is shown, not counted.
 struct Reading {
   std::string verdict, evidence;
@@ -47,15 +48,17 @@ Reading Read(const ReportInputs& in, const std::vector<std::vector<Claim>>& clai
   if (rate && rate->plants) {
     const double p = 100.0 * static_cast<double>(rate->passed) / static_cast<double>(rate->plants);
     if (rate->lo >= 0.9 && counted > 0 && pass == counted) r.verdict = fmt::format("reproduced (on {:.0f}% of held-out plants [{:.0f}%, {:.0f}%])", p, 100 * rate->lo, 100 * rate->hi);
-    else if (rate->hi <= 0.1 && pass == 0) r.verdict = fmt::format("not reproduced ({:.0f}% of held-out plants [{:.0f}%, {:.0f}%])", p, 100 * rate->lo, 100 * rate->hi);
-    else r.verdict = fmt::format("reproduced on {:.0f}% of held-out plants [{:.0f}%, {:.0f}%]; on {} of {} studies", p, 100 * rate->lo, 100 * rate->hi, pass, counted);
+    else if (rate->hi <= 0.1)
+      r.verdict = fmt::format("not reproduced ({:.0f}% of held-out plants [{:.0f}%, {:.0f}%]{})", p, 100 * rate->lo,
+                              100 * rate->hi, pass ? fmt::format("; passes on {} of {} studies: {}", pass, counted, passing) : "");
+    else r.verdict = fmt::format("partly reproduced: on {:.0f}% of held-out plants [{:.0f}%, {:.0f}%]; on {} of {} studies", p, 100 * rate->lo, 100 * rate->hi, pass, counted);
     return r;
   }
   if (counted == 0) r.verdict = "not counted: every study was calibrated to show it";
   else if (pass == counted) r.verdict = "reproduced on every study";
   else if (pass == 0 && tie == 0) r.verdict = "not reproduced";
   else if (pass == 0) r.verdict = fmt::format("not shown: inside the noise floor on {} of {} studies, failed on the rest", tie, counted);
-  else r.verdict = fmt::format("reproduced on {} of {} studies ({})", pass, counted, passing);
+  else r.verdict = fmt::format("partly reproduced: on {} of {} studies ({})", pass, counted, passing);
   return r;
 }
 

@@ -231,9 +231,10 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "the paper leaves cylinder, hoses, supply, valve size, spool bandwidth, noise levels and friction dynamics "
       "open. The default `rig` profile adds what limits a real arm and no controller models: flexible links, spool "
       "overlap, hysteresis, slew limit and null offset, a pump/relief/accumulator supply, friction memory and the "
-      "hoses' spring; its free values were calibrated so that ARC with the paper's gains errs by 1-5e-3 rad, most "
-      "right after a start from standstill (plant/README.md, calibration). The `ideal` profile is the plant of the "
-      "first study.",
+      "hoses' spring. Its free values were calibrated, on an earlier state of the plant, so that ARC with the paper's "
+      "gains erred by 1-5e-3 rad, most right after a start from standstill (plant/README.md, calibration); what that "
+      "study shows now is in section 3 and in claims 1 and 6, for which it is listed and not counted. The `ideal` "
+      "profile is the plant of the first study.",
       "**Truth and model apart.** The controllers and the identification know only the `[model]` table (nominal "
       "geometry, areas, hose volumes, valve size, βe = 1.5 GPa) and the sensors. The tuning's 6 dB margin (twice the "
       "valve flow) changes the plant only, so it tests ARC's and FF-PID's valve inverse as much as PID's gain.",
@@ -405,7 +406,8 @@ std::vector<PlannedStudy> PlanStudies(const StudyConfigs& s, const std::filesyst
                           bounds, {}, TruthOf(s.nominal_tuned)}},
       // The rig's free values were calibrated on this study so that ARC errs 1-5e-3 rad, most
       // after a start from standstill: claims 1 and 6 are what it was made to show.
-      {&s.paper, {fmt::format("{} profile, the paper's gains", profile), fmt::format("{}, paper's gains", profile),
+      {&s.paper, {fmt::format("{} profile, the paper's gains (ARC, DRC, PID, FF-PID; the laws the paper did not run "
+                              "keep the default study's gains)", profile), fmt::format("{}, paper's gains", profile),
                   out / "study_paper_gains", "paper", false, bounds, {"1", "6"}, TruthOf(s.paper)}},
       {&s.ideal, {"Ideal profile, every family tuned on it by the same procedure (bench/configs/ideal_profile.toml)",
                   "ideal, tuned", out / "study_ideal", "ideal", false, bounds, {}, TruthOf(s.ideal)}},
@@ -491,7 +493,11 @@ reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& se
   in.plant = PlantTable(tuned.plant);
   in.gains = GainsTable(tuned, s.nominal_tuned, s.paper);
   in.identification = seed.identified ? IdentificationTableOf(*seed.identified) : RefusedTable(seed);
-  in.seeds = SeedTable(as_given, seed, threads);
+  // The default study's gains (its θ̂(0) as the config gives it, for the table's first row):
+  // the table's default row is then the default study's ARC.
+  StudyConfig seed_study = as_given;
+  ApplyConfigToml(PopulationTunedToml(), "bench/configs/population_tuned.toml", seed_study);
+  in.seeds = SeedTable(seed_study, seed, threads);
   in.identification_note = IdentificationNote(as_given.identification, seed, s.ideal);
   for (const PlannedStudy& p : plan) in.studies.push_back(p.entry);
   in.claim_context.encoder_resolution_rad = tuned.plant.sensors.angle_resolution_rad;
