@@ -49,7 +49,8 @@ foreach(png ${drawn} figures/fig_theta.png figures/fig_hydraulics_a.png figures/
   endif()
 endforeach()
 file(READ ${DIR}/figures/fig_theta.gp theta_gp)
-foreach(mark "title 'plant, A'" "title 'plant, B'" "dt 2 lc rgb 'gray' notitle")
+# The plant's lines (dotted, untitled) and their one key entry each, in θ4's panel.
+foreach(mark "title 'plant, A'" "title 'plant, B'" "dt 3 lw 2 lc rgb" "dt 2 lc rgb 'gray' notitle")
   string(FIND "${theta_gp}" "${mark}" pos)
   if(pos EQUAL -1)
     message(FATAL_ERROR "figures/fig_theta.gp draws no \"${mark}\" line (the plant's θ or the bounds)")

@@ -219,7 +219,7 @@ std::vector<Claim> EvaluateClaims(const StudyData& s, const ClaimContext& ctx) {
       per_set += fmt::format("{}{}", per_set.empty() ? "" : ", ", Sci(m));
     }
     out.push_back(Make("2", "after large acceleration and deceleration ARC's error returns to the measurement-noise level",
-                       fmt::format("mean |e| at rest after the motion <= one encoder count ({})", Sci(ctx.encoder_resolution_rad)),
+                       fmt::format("mean |e| at rest after the motion <= one encoder count ({} rad)", Sci(ctx.encoder_resolution_rad)),
                        fmt::format("last {:.1f} s, Sets 1-4: {}", ctx.final_rest_window_s, per_set),
                        worst <= ctx.encoder_resolution_rad ? Outcome::kPass : Outcome::kFail, false));
   }
@@ -309,8 +309,12 @@ Claim EvaluateAdaptationClaim(const StudyData& s, const ClaimContext& ctx) {
         closed += fmt::format("{}{:.0f}%", closed.empty() ? "" : ", ", 100 * fraction);
         if (i == 0) learnt += gap <= 0.1 * std::abs(truth) || fraction >= 0.5;
       }
-      per_theta += i == 0 ? fmt::format("θ̂1 {:.3g} → {} (plant {:.3g}; gap closed {})", start, ends, truth, closed)
-                          : fmt::format(", θ̂{} {:.3g} → {} (plant {:.3g})", i + 1, start, ends, truth);
+      // A gap that starts inside the claim's 10% makes "closed" a ratio of two roundings.
+      const bool near_from_start = std::abs(start - truth) <= 0.1 * std::abs(truth);
+      per_theta += i != 0           ? fmt::format(", θ̂{} {:.3g} → {} (plant {:.3g})", i + 1, start, ends, truth)
+                   : near_from_start ? fmt::format("θ̂1 {:.3g} → {} (plant {:.3g}; θ̂1(0) already within 10% of it)",
+                                                   start, ends, truth)
+                                     : fmt::format("θ̂1 {:.3g} → {} (plant {:.3g}; gap closed {})", start, ends, truth, closed);
     }
     std::string sets;
     for (int set : kSets)

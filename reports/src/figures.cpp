@@ -103,7 +103,7 @@ void DrawErrorFigures(const StudyData& s, const std::filesystem::path& dir, cons
     std::string plot = fmt::format(
         "set multiplot layout 2,1 title '{}: tracking error e = q - q_d of every controller'\n"
         "set ylabel 'q_d (rad)'\nunset xlabel\nset key off\nplot '{}.csv' using 1:2 with lines lw 2 lc rgb 'black'\n"
-        "set ylabel 'e (rad)'\nset xlabel 't (s)'\nset key top right horizontal\nset format y '%.1e'\nplot ",
+        "set ylabel 'e (rad)'\nset xlabel 't (s)'\nset key outside top center horizontal\nset format y '%.1e'\nplot ",
         SetTitle(s, set), name);
     // ARC drawn last and thicker, so that the others do not cover it.
     std::vector<std::size_t> order;
@@ -138,7 +138,8 @@ void DrawArcError(const StudyData& s, const std::filesystem::path& dir, const st
   }
   const std::string name = prefix + "_arc_error";
   std::string plot = "set multiplot layout 2,2 title 'ARC tracking error per set (dashed: +-1 encoder count)'\n"
-                     "set format y '%.1e'\nset xlabel 't (s)'\nset ylabel 'e (rad)'\nset key off\n";
+                     "set format y '%.1e'\nset xlabel 't (s)'\nset ylabel 'e (rad)'\nset key off\n"
+                     "set offsets 0, 0, graph 0.05, graph 0.05\n";  // no trace on the frame
   for (int set = 1; set <= 4; ++set)
     plot += fmt::format("set title '{}'\nset xrange [0:{:.3f}]\nplot '{}.csv' using 1:{} with lines lc rgb '{}', "
                         "{:.6g} dt 2 lc rgb 'gray', -{:.6g} dt 2 lc rgb 'gray'\n",
@@ -201,13 +202,16 @@ void DrawTheta(const StudyData& s, const std::filesystem::path& dir, const std::
   const char* posture_colour[2] = {"black", "black"};
   for (int set = 4; set >= 1; --set) posture_colour[s.At(set, "arc").posture == "B"] = kColors[set - 1];
   std::string plot = "set multiplot layout 2,3 title 'ARC parameter estimates (lines: Sets 1-4; dashed: bounds; "
-                     "dotted: the plant per posture, coloured as its first set)'\nset xlabel 't (s)'\nset key bottom right font ',8'\n";
+                     "dotted: the plant per posture, coloured as its first set)'\nset xlabel 't (s)'\n";
   const char* ylabels[] = {"θ1 = 1/J (1/(kg m^2))", "θ2 = D_f/J (1/s)", "θ3 = f/J (rad/s^2)", "θ4 (rad/s^2)",
                            "θ6 (Pa m^3/s)", "θ7 (Pa m^3/s)"};
   for (int j = 0; j < 6; ++j) {
     const int i = kShown[j] - 1;
     const double lo = fc.theta_min[i], hi = fc.theta_max[i], margin = 0.06 * (hi - lo);
-    plot += fmt::format("set ylabel '{}'\n", ylabels[j]);
+    // One key, in θ4's panel, whose estimate stays near 0 far from its bounds: in the others a
+    // key covers the estimates or the plant's lines.
+    const bool key_here = kShown[j] == 4;
+    plot += fmt::format("set ylabel '{}'\n{}", ylabels[j], key_here ? "set key top right font ',8'\n" : "set key off\n");
     if (hi > lo) plot += fmt::format("set yrange [{:.6g}:{:.6g}]\n", lo - margin, hi + margin);
     plot += "plot ";
     for (int set = 1; set <= 4; ++set)
@@ -216,8 +220,11 @@ void DrawTheta(const StudyData& s, const std::filesystem::path& dir, const std::
     if (hi > lo)
       plot += fmt::format(", {:.8g} dt 2 lc rgb 'gray' notitle, {:.8g} dt 2 lc rgb 'gray' notitle", lo, hi);
     if (i < 3 && !fc.truth.empty())
-      plot += fmt::format(", {:.8g} dt 3 lw 2 lc rgb '{}' title 'plant, A', {:.8g} dt 3 lw 2 lc rgb '{}' title 'plant, B'",
+      plot += fmt::format(", {:.8g} dt 3 lw 2 lc rgb '{}' notitle, {:.8g} dt 3 lw 2 lc rgb '{}' notitle",
                           fc.truth.theta[0][i], posture_colour[0], fc.truth.theta[1][i], posture_colour[1]);
+    if (key_here && !fc.truth.empty())  // the plant's lines, named in the one key
+      plot += fmt::format(", NaN dt 3 lw 2 lc rgb '{}' title 'plant, A', NaN dt 3 lw 2 lc rgb '{}' "
+                          "title 'plant, B'", posture_colour[0], posture_colour[1]);
     plot += "\nset autoscale y\n";
   }
   plot += "unset multiplot\n";
@@ -249,7 +256,9 @@ void DrawHydraulics(const StudyData& s, const std::filesystem::path& dir, const 
     for (const auto& [ylabel, column] : rows)
       for (int side = 0; side < 2; ++side) {
         const int c = column + 5 * side;
-        plot += fmt::format("set ylabel '{}'\n{}plot ", ylabel, column == 6 ? "set xlabel 't (s)'\n" : "unset xlabel\n");
+        // Headroom above the traces for the key (ps sits at its set point, the pressures' top).
+        plot += fmt::format("set ylabel '{}'\n{}set offsets 0, 0, graph {}, graph 0.05\nplot ", ylabel,
+                            column == 6 ? "set xlabel 't (s)'\n" : "unset xlabel\n", column == 2 ? 0.4 : 0.1);
         if (column == 2)
           plot += fmt::format("'{0}.csv' using 1:{1} with lines lc rgb '#d62728', '' using 1:{2} with lines lc rgb "
                               "'#1f77b4', '' using 1:{3} with lines lc rgb 'black'\n", name, c, c + 1, c + 2);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <set>
 #include <stdexcept>
@@ -77,9 +78,14 @@ int NoiseFloor::CompareSets(const std::string& c, int set_a, double a, int set_b
   return Ordered(a, Relative(set_a, c, m) * std::abs(a), b, Relative(set_b, c, m) * std::abs(b));
 }
 
-double NoiseFloor::LargestRelative(Metric m) const {
-  double r = 0;
-  for (const auto& [key, s] : cells_) r = std::max(r, Relative(key.first, key.second, m));
+NoiseFloor::Range NoiseFloor::RelativeRange(Metric m) const {
+  if (cells_.empty()) return {};
+  Range r{std::numeric_limits<double>::infinity(), 0.0};
+  for (const auto& [key, s] : cells_) {
+    const double v = Relative(key.first, key.second, m);
+    r.smallest = std::min(r.smallest, v);
+    r.largest = std::max(r.largest, v);
+  }
   return r;
 }
 

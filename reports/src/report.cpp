@@ -128,7 +128,7 @@ std::string RunSection(const ReportInputs& in) {
   for (const StudyEntry& e : in.studies) run.rows.push_back({"study", e.title});
   md += MarkdownTable(run);
   md += in.profile + "\n\n";
-  md += "Key parameters of the emulated plant (all of them, with sources: `plant/README.md`, `hydroarc config`):\n\n";
+  md += "Key parameters of the emulated plant (every parameter, with its source, is in `plant/README.md` and `hydroarc config`):\n\n";
   md += MarkdownTable(in.plant);
   md += "Controller gains, the paper's and those of the default study:\n\n";
   md += MarkdownTable(in.gains);
@@ -155,15 +155,20 @@ std::string MetricsSection(const ReportInputs& in, const std::vector<StudyData>&
   md += "Best of each set in bold. σ is taken as the paper prints it, about the mean *absolute* error μ.";
   if (noise.empty())
     md += " No noise floor was measured: every difference counts.\n\n";
-  else
+  else {
+    auto range = [&](Metric m) {
+      const NoiseFloor::Range r = noise.RelativeRange(m);
+      return fmt::format("{:.2g}-{:.2g}%", 100 * r.smallest, 100 * r.largest);
+    };
     md += fmt::format(
         " **Noise floor**: the default study run with {} sensor-noise seeds (`noise_floor/metrics.csv`) gives each "
-        "metric's seed-only spread; the largest relative standard deviation over the sets and controllers is {:.1f}% "
-        "for μ, {:.1f}% for M and {:.1f}% for σ. Two values whose difference lies within twice the standard deviation "
-        "of the difference are tied: every value tied with the best is bold and marked (tie). The other studies, run "
-        "with one seed, use the same relative spreads.\n\n",
-        noise.seeds(), 100 * noise.LargestRelative(Metric::kMu), 100 * noise.LargestRelative(Metric::kMax),
-        100 * noise.LargestRelative(Metric::kSigma));
+        "metric's seed-only spread, per set and controller: its relative standard deviation lies in {} for μ, {} for "
+        "M and {} for σ. Two values whose difference lies within twice the standard deviation of the difference (each "
+        "value's own spread) are tied: every value tied with the best is bold and marked (tie). Where a spread is a "
+        "small fraction of a percent, a difference the tables' three digits do not show can lie beyond it and count. "
+        "The other studies, run with one seed, use the same relative spreads.\n\n",
+        noise.seeds(), range(Metric::kMu), range(Metric::kMax), range(Metric::kSigma));
+  }
   const std::tuple<const char*, double MetricsRow::*, Metric> tables[] = {
       {"μ = mean |e| (rad)", &MetricsRow::mu, Metric::kMu},
       {"M = max |e| (rad)", &MetricsRow::max, Metric::kMax},

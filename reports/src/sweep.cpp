@@ -595,7 +595,7 @@ void DrawSensitivities(const SweepData& d, const SweepSummary& s, const Signific
       "set style data histogram\nset style histogram clustered gap 1\nset style fill solid 0.7\n"
       "set yrange [-1:1]\nset ylabel \"Spearman rho with M (max over the sets)\"\nset xtics rotate by -40 "
       "left font ',8'\nset bmargin 12\nset rmargin 14\nset key outside top center horizontal\n"
-      "set title 'What drives M: |rho| beyond the dashed lines is significant at 5% (fine: one parameter; bold: all {0})'\n"
+      "set title 'What drives M: |rho| beyond the dashed lines is significant at 5% (dotted grey: one parameter; dashed black: all {0})'\n"
       "set arrow from graph 0, first {1:g} to graph 1, first {1:g} nohead dt 3 lc rgb 'gray40'\n"
       "set arrow from graph 0, first {2:g} to graph 1, first {2:g} nohead dt 3 lc rgb 'gray40'\n"
       "set arrow from graph 0, first {3:g} to graph 1, first {3:g} nohead dt 2 lw 2 lc rgb 'black'\n"
@@ -619,11 +619,11 @@ std::string SweepSection(const SweepData& d, const SweepSummary& s, const std::f
       "through the whole pipeline: identification on that plant, its seed, every controller on Sets 1-4. The "
       "controllers' model and gains stay nominal, as on a fleet of machines; no plant is retuned for. "
       "Identification refused on {} plants (those start from the config's θ̂(0)); {} drawn plants were refused by "
-      "the config's checks and not run (`plants.csv` says why). Files: `plants.csv` (every drawn value), `runs.csv` "
+      "the config's checks and not run (`plants.csv` says why). Files, in `{}/`: `plants.csv` (every drawn value), `runs.csv` "
       "(every run), `summary.csv`, `claims.csv`, `sensitivities.csv`. `claims.csv` is the sweep's own count, with "
       "strict comparisons (`hydroarc sweep` has no noise floor): a comparison the tables here call a tie counts "
       "there as a pass or a fail, so its counts may differ from the pass rates below.\n\n",
-      s.plants, d.parameters.size(), d.dir.filename().string(), refused, s.invalid);
+      s.plants, d.parameters.size(), d.dir.filename().string(), refused, s.invalid, d.dir.filename().string());
 
   md += CellsTable(d, s);
   md += LimitCyclesTable(d, replay);

@@ -295,15 +295,18 @@ reports::Table GainsTable(const StudyConfig& used, const StudyConfig& nominal, c
   };
   reports::Table t;
   t.header = {"controller", "gain", "paper", "used (default study: tuned over the population)", "unit"};
+  // θ1..θ7's units (ArcController's log channels). dθ̂/dt = Γτ: Γi is θ̂i's rate per unit of
+  // its adaptation function τi, a different unit for each i.
+  const std::string theta_units = "1/(kg m^2), 1/s, rad/s^2, rad/s^2, Pa, Pa m^3/s, Pa m^3/s";
   t.rows = {
       {"ARC, DRC", "k1", g(pa.k1), tuned(a.k1, na.k1), "1/s"},
       {"ARC, DRC", "k2s1", g(pa.k2s1), tuned(a.k2s1, na.k2s1), "1/s"},
       {"ARC, DRC", "k3s1", g(pa.k3s1), tuned(a.k3s1, na.k3s1), "1/s"},
       {"ARC, DRC", "ω1/ω2", "1.05e7", g(a.omega1 / a.omega2), "-"},
-      {"ARC", "Γ", "diag{2e-9, 2e-5, 2e-6, 4e-6, 0, 2, 2}", EffectiveGamma(a), "-"},
-      {"ARC, DRC", "θ_min", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_min, ", ")), "-"},
-      {"ARC, DRC", "θ_max", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_max, ", ")), "-"},
-      {"ARC, DRC", "θ̂(0)", "[1.25, 68.75, 11.25, 0, 1.5e9, 0, 0]", fmt::format("[{:.4g}] (identified)", fmt::join(a.theta0, ", ")), "-"},
+      {"ARC", "Γ", "diag{2e-9, 2e-5, 2e-6, 4e-6, 0, 2, 2}", EffectiveGamma(a), "(unit of θ̂i)/s per unit of τi"},
+      {"ARC, DRC", "θ_min", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_min, ", ")), theta_units},
+      {"ARC, DRC", "θ_max", "not stated", fmt::format("[{:.3g}]", fmt::join(a.theta_max, ", ")), theta_units},
+      {"ARC, DRC", "θ̂(0)", "[1.25, 68.75, 11.25, 0, 1.5e9, 0, 0]", fmt::format("[{:.4g}] (identified)", fmt::join(a.theta0, ", ")), theta_units},
       {"ARC, DRC", "ε of s(q̇) = tanh(q̇/ε)", "not stated", g(a.sign_smoothing_rad_s), "rad/s"},
       {"PID", "Kp1", "0.013", tuned(d.kp_V_rad, nd.kp_V_rad), "V/rad"},
       {"PID", "Ti1", g(1.2), tuned(d.ti_s, nd.ti_s), "s"},

@@ -25,7 +25,8 @@ struct AdrcParams {
   template <class V> void visit(V& v) {
     v("controller_bandwidth_rad_s", controller_bandwidth_rad_s, {"rad/s",
       "ω_c: the closed loop's pole (a P on the observer's angle; q̇_d feeds forward)",
-      "chosen: hand-set on the nominal rig (20 limit-cycles with the links' 19.5 Hz mode in Set 4); Gao 2003: ω_o ≈ 3-10 ω_c", 0, 1e4});
+      "chosen: hand-set on the nominal rig (20 limit-cycles at 19.5 Hz, by the links' first mode, in Set 4); "
+      "Gao 2003: ω_o ≈ 3-10 ω_c", 0, 1e4});
     v("observer_bandwidth_rad_s", observer_bandwidth_rad_s, {"rad/s",
       "ω_o: both error poles of the observer at −ω_o (discrete: exp(−ω_o T)); below π/T",
       "chosen: hand-set on the nominal rig (200 limit-cycles in Set 4)", kPositive, 1e5});

@@ -33,7 +33,7 @@ struct EsoBacksteppingParams {
     v("k1", k1, {"1/s", "position error gain: virtual velocity α1 = q̇_d − k1 z1",
       "chosen: hand-set on the nominal rig, Sets 1-4 (Yao et al. 2014 tune theirs on their rig)", 0, 1e4});
     v("k2", k2, {"1/s", "velocity error gain of the virtual force, F_Ld ∋ −(J/x') k2 z2",
-      "chosen: hand-set (100 limit-cycles with the links' 23 Hz mode in Posture B)", 0, 1e5});
+      "chosen: hand-set (100 limit-cycles at 23 Hz, by the links' first mode, in Posture B)", 0, 1e5});
     v("k3", k3, {"1/s", "force error gain of the flow command, Q_Ld ∋ −k3 z3 / βe", "chosen: hand-set", 0, 1e5});
     v("observer_bandwidth_rad_s", observer_bandwidth_rad_s, {"rad/s",
       "bandwidth ω_o of both observers: their error poles at −ω_o (discrete: exp(−ω_o T)); below π/T",

@@ -31,8 +31,12 @@ class NoiseFloor {
   int Compare(int set, const std::string& ca, double a, const std::string& cb, double b, Metric m) const;
   /// The same within one controller, across two sets (claim 4a: "worst of all in Set 4").
   int CompareSets(const std::string& controller, int set_a, double a, int set_b, double b, Metric m) const;
-  /// The largest relative spread of a metric over every set and controller.
-  double LargestRelative(Metric m) const;
+  /// The smallest and the largest relative spread of a metric over every set and controller
+  /// (each comparison uses its own cells'); {0, 0} when empty.
+  struct Range {
+    double smallest = 0, largest = 0;
+  };
+  Range RelativeRange(Metric m) const;
 
  private:
   struct Spread {
