@@ -48,6 +48,12 @@ set(under_msg "${DIR}/plain/x.csv: cannot create its directory: ${DIR}/plain is 
 refused("${under_msg}" ${CLI} run --set 1 --controller pid --no-identify --out ${DIR}/plain/x.csv)
 refused("${DIR}/plain/sub/x.toml: cannot create its directory: ${DIR}/plain is a regular file"
         ${CLI} identify --out ${DIR}/plain/sub/x.toml)
+# A path that names a directory is no file to write (it failed only at the rename, after the run).
+refused("${DIR}/out/: names a directory, not a file" ${CLI} run --set 1 --controller pid --no-identify --out ${DIR}/out/)
+refused("${DIR}/x.csv/\\.: names a directory, not a file" ${CLI} simulate --input ${DIR}/volts.csv --out ${DIR}/x.csv/.)
+if(EXISTS ${DIR}/out)
+  message(FATAL_ERROR "run --out ${DIR}/out/ was refused, yet made ${DIR}/out")
+endif()
 
 # A directory another hydroarc writes: its lock held here (flock(1), as hydroarc's own flock),
 # with the holder's pid in the file as hydroarc writes it.

@@ -63,6 +63,12 @@ TEST(NoiseFloor, MeasuresTheSeedsSpreadAndTiesWhatLiesInsideIt) {
   EXPECT_EQ(nf.Compare(1, "pid", 1.10e-4, "ffpid", 1e-4, Metric::kMu), 1);
   EXPECT_EQ(nf.Compare(1, "pid", 0.90e-4, "ffpid", 1e-4, Metric::kMu), -1);
   EXPECT_EQ(NoiseFloor().Compare(1, "pid", 1.0000001e-4, "ffpid", 1e-4, Metric::kMu), 1);  // none: strict
+  // Every cell's spread is the same here: the range is that one value; none measured, {0, 0}.
+  const NoiseFloor::Range r = nf.RelativeRange(Metric::kMax);
+  EXPECT_NEAR(r.smallest, 0.02 * std::sqrt(16.0 / 15.0), 1e-9);
+  EXPECT_NEAR(r.largest, 0.02 * std::sqrt(16.0 / 15.0), 1e-9);
+  EXPECT_EQ(NoiseFloor().RelativeRange(Metric::kMu).largest, 0.0);
+  EXPECT_EQ(NoiseFloor().RelativeRange(Metric::kMu).smallest, 0.0);
 }
 
 TEST(NoiseFloor, RefusesAFileThatIsNotOne) {
@@ -147,16 +153,25 @@ std::string VerdictOf(const std::vector<Outcome>& outcomes, std::size_t passed, 
 
 TEST(Verdict, SaysReproducedOnlyWhereThePlantsAndEveryStudyAgree) {
   const Outcome P = Outcome::kPass, F = Outcome::kFail;
-  EXPECT_EQ(VerdictOf({P, P, P}, 64, 64, 0.94, 1.0), "reproduced (on 100% of held-out plants [94%, 100%])");
+  EXPECT_EQ(VerdictOf({P, P, P}, 64, 64, 0.94, 1.0), "reproduced (on 100% of 64 held-out plants [94%, 100%])");
   // Fails on almost every plant: not reproduced, even where one study passes (named).
   EXPECT_EQ(VerdictOf({F, P, F}, 0, 64, 0.0, 0.06),
-            "not reproduced (0% of held-out plants [0%, 6%]; passes on 1 of 3 studies: study 2)");
-  EXPECT_EQ(VerdictOf({F, F, F}, 0, 64, 0.0, 0.06), "not reproduced (0% of held-out plants [0%, 6%])");
+            "not reproduced (0% of 64 held-out plants [0%, 6%]; passes on 1 of 3 studies: study 2)");
+  EXPECT_EQ(VerdictOf({F, F, F}, 0, 64, 0.0, 0.06), "not reproduced (0% of 64 held-out plants [0%, 6%])");
   EXPECT_EQ(VerdictOf({F, P, P}, 32, 64, 0.38, 0.62),
-            "partly reproduced: on 50% of held-out plants [38%, 62%]; on 2 of 3 studies");
+            "partly reproduced: on 50% of 64 held-out plants [38%, 62%]; on 2 of 3 studies");
   // Every study passes but the plants do not say > 90%: partly.
   EXPECT_EQ(VerdictOf({P, P, P}, 56, 64, 0.77, 0.94),
-            "partly reproduced: on 88% of held-out plants [77%, 94%]; on 3 of 3 studies");
+            "partly reproduced: on 88% of 64 held-out plants [77%, 94%]; on 3 of 3 studies");
+  // Sixteen plants cannot bound a rate beyond 10-90%: where every study and plant agree, it says so.
+  EXPECT_EQ(VerdictOf({P, P}, 16, 16, 0.81, 1.0),
+            "reproduced on every study and every plant, but 16 plants are too few to bound the rate above 90% "
+            "(100% of 16 held-out plants [81%, 100%])");
+  EXPECT_EQ(VerdictOf({F, F}, 0, 16, 0.0, 0.19),
+            "not reproduced on any study or plant, but 16 plants are too few to bound the rate below 10% "
+            "(0% of 16 held-out plants [0%, 19%])");
+  EXPECT_EQ(VerdictOf({F, P}, 1, 16, 0.01, 0.28),
+            "partly reproduced: on 6% of 16 held-out plants [1%, 28%]; on 1 of 2 studies");
   // Without plants, the studies alone.
   EXPECT_EQ(VerdictOf({P, P}, 0, 0, 0, 0), "reproduced on every study");
   EXPECT_EQ(VerdictOf({F, P}, 0, 0, 0, 0), "partly reproduced: on 1 of 2 studies (study 2)");
@@ -197,7 +212,12 @@ TEST(Claims, AdaptationNeedsThetaOneToLearnEachPosturesInertiaAndArcToBeatDrc) {
   // posture's change is not what the adaptation learnt.
   Claim c = EvaluateAdaptationClaim(AdaptationStudy(dir, 1.25, 0.5), ctx);
   EXPECT_EQ(c.outcome, Outcome::kFail) << c.measured;
-  EXPECT_NE(c.measured.find("learnt its posture's value in 2 of 4 sets"), std::string::npos) << c.measured;
+  // Posture B's θ̂1 started within 10% of its value: said so, not a share of a gap.
+  EXPECT_NE(c.measured.find("or half-way there in 2 of 4 sets (2 of them started within 10%)"), std::string::npos)
+      << c.measured;
+  EXPECT_NE(c.measured.find("Set 1 closed 2% of the gap, Set 3 closed 2% of the gap"), std::string::npos) << c.measured;
+  EXPECT_NE(c.measured.find("Set 2 started and stayed within 10%, Set 4 started and stayed within 10%"),
+            std::string::npos) << c.measured;
   EXPECT_NE(c.measured.find("θ̂6 Set 1 50%"), std::string::npos) << c.measured;  // on its bound half the run
   EXPECT_NE(c.measured.find("inertia is 0.4%"), std::string::npos) << c.measured;
   // Each set is judged against the posture metrics.csv gives it.

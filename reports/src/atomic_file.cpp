@@ -51,10 +51,11 @@ Existing Examine(const fs::path& path) {
 
 std::string Reason(int error) { return std::system_category().message(error); }
 
-// A file that does not exist yet will be created with its missing directories: its nearest
-// existing ancestor must be a directory this process may create entries in. Checked before
-// any work, so that a command does not run for minutes and then fail to write.
-void CheckCreatable(const fs::path& file) {
+// An output is written as NAME.partial beside its target, then renamed, and missing directories
+// are created: the target's nearest existing ancestor must be a directory this process (its
+// effective ids) may create entries in. Checked before any work, so that a command does not
+// run for minutes and then fail to write.
+void CheckWritableBeside(const fs::path& file) {
   std::error_code ec;
   fs::path dir = file.parent_path();
   while (!dir.empty() && fs::symlink_status(dir, ec).type() == fs::file_type::not_found) dir = dir.parent_path();
@@ -62,28 +63,31 @@ void CheckCreatable(const fs::path& file) {
   const Existing e = Examine(dir);
   if (e.type != fs::file_type::directory)
     throw std::runtime_error(fmt::format("{}: cannot create its directory: {} is {}", file.string(), dir.string(), e.what));
-  if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    throw std::runtime_error(fmt::format("{}: cannot be created in {}: {}", file.string(), dir.string(), Reason(errno)));
+  if (::faccessat(AT_FDCWD, dir.c_str(), W_OK | X_OK, AT_EACCESS) != 0)
+    throw std::runtime_error(fmt::format("{}: cannot be written in {}: {}", file.string(), dir.string(), Reason(errno)));
 }
 
 }  // namespace
 
 fs::path OutputFileTarget(const fs::path& path) {
+  if (const fs::path name = path.filename(); name.empty() || name == "." || name == "..")
+    throw std::runtime_error(fmt::format("{}: names a directory, not a file", path.string()));
   const Existing e = Examine(path);
-  if (e.type == fs::file_type::not_found && !e.link) {
-    CheckCreatable(path);
-    return path;
+  fs::path target = path;
+  if (e.type != fs::file_type::not_found || e.link) {
+    if (e.type != fs::file_type::regular)
+      throw std::runtime_error(fmt::format("{}: is {}, not a regular file; an output is written whole beside its "
+                                           "target and renamed over it, which would replace it",
+                                           path.string(), e.what));
+    if (e.link) {  // a link to a file: the file is written (renamed over), the link kept
+      std::error_code ec;
+      target = fs::canonical(path, ec);
+      if (ec)
+        throw std::runtime_error(fmt::format("{}: is {} that cannot be resolved: {}", path.string(), e.what, ec.message()));
+    }
   }
-  if (e.type != fs::file_type::regular)
-    throw std::runtime_error(fmt::format("{}: is {}, not a regular file; an output is written whole beside its target "
-                                         "and renamed over it, which would replace it",
-                                         path.string(), e.what));
-  if (!e.link) return path;
-  // A link to a file: the file is written (renamed over), the link kept.
-  std::error_code ec;
-  fs::path file = fs::canonical(path, ec);
-  if (ec) throw std::runtime_error(fmt::format("{}: is {} that cannot be resolved: {}", path.string(), e.what, ec.message()));
-  return file;
+  CheckWritableBeside(target);
+  return target;
 }
 
 void CheckOutputDirectory(const fs::path& path) {

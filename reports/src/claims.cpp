@@ -292,29 +292,33 @@ Claim EvaluateAdaptationClaim(const StudyData& s, const ClaimContext& ctx) {
   if (ctx.truth.empty())
     return Make("7", text, claimed, "not testable: the study gave no plant truth for θ", Outcome::kNotTestable, false);
   std::string postures, bounds;
-  int learnt = 0;
+  int learnt = 0, from_near = 0;  // sets whose θ̂1 met the criterion; of them, those that started there
   for (int posture = 0; posture < 2; ++posture) {
     std::string per_theta;
     for (int i = 0; i < 3; ++i) {
       const double truth = ctx.truth.theta[posture][i];
-      std::string ends, closed;
+      std::string ends, per_set;
       double start = 0;
       for (int set : kSets) {
         if (s.At(set, "arc").posture != (posture ? "B" : "A")) continue;  // as metrics.csv says
         const auto& th = s.Trace(set, "arc")[fmt::format("theta{}", i + 1)];
         start = th.front();
+        const double near = 0.1 * std::abs(truth);
         const double gap0 = std::abs(th.front() - truth), gap = std::abs(th.back() - truth);
         const double fraction = gap0 > 0 ? 1 - gap / gap0 : 1.0;
         ends += fmt::format("{}{:.3g}", ends.empty() ? "" : ", ", th.back());
-        closed += fmt::format("{}{:.0f}%", closed.empty() ? "" : ", ", 100 * fraction);
-        if (i == 0) learnt += gap <= 0.1 * std::abs(truth) || fraction >= 0.5;
+        if (i != 0) continue;
+        // From within 10% the share of the gap closed is a ratio of two small numbers: say
+        // whether it stayed there instead.
+        per_set += fmt::format("{}Set {} {}", per_set.empty() ? "" : ", ", set,
+                               gap0 <= near ? (gap <= near ? "started and stayed within 10%" : "started within 10% and left it")
+                                            : fmt::format("closed {:.0f}% of the gap", 100 * fraction));
+        const bool met = gap <= near || fraction >= 0.5;
+        learnt += met;
+        from_near += met && gap0 <= near;
       }
-      // A gap that starts inside the claim's 10% makes "closed" a ratio of two roundings.
-      const bool near_from_start = std::abs(start - truth) <= 0.1 * std::abs(truth);
-      per_theta += i != 0           ? fmt::format(", θ̂{} {:.3g} → {} (plant {:.3g})", i + 1, start, ends, truth)
-                   : near_from_start ? fmt::format("θ̂1 {:.3g} → {} (plant {:.3g}; θ̂1(0) already within 10% of it)",
-                                                   start, ends, truth)
-                                     : fmt::format("θ̂1 {:.3g} → {} (plant {:.3g}; gap closed {})", start, ends, truth, closed);
+      per_theta += i == 0 ? fmt::format("θ̂1 {:.3g} → {} (plant {:.3g}; {})", start, ends, truth, per_set)
+                          : fmt::format(", θ̂{} {:.3g} → {} (plant {:.3g})", i + 1, start, ends, truth);
     }
     std::string sets;
     for (int set : kSets)
@@ -342,9 +346,10 @@ Claim EvaluateAdaptationClaim(const StudyData& s, const ClaimContext& ctx) {
     ratios += fmt::format("{}{:.2f}{}", ratios.empty() ? "" : ", ", a / d, c == 0 ? " (tie)" : "");
   }
   const std::string measured = fmt::format(
-      "{}; θ̂1 learnt its posture's value in {} of 4 sets; inertia is {:.1f}%, {:.1f}%, {:.1f}%, {:.1f}% of the "
+      "{}; θ̂1 ended within 10% of its posture's value or half-way there in {} of 4 sets ({} of them started within "
+      "10%); inertia is {:.1f}%, {:.1f}%, {:.1f}%, {:.1f}% of the "
       "rigid-body torque's peak along Sets 1-4 (what the references can teach θ̂1); on a bound > {:.0f}% of a run: {}; ARC μ / DRC μ in Sets 1-4: {}",
-      postures, learnt, 100 * ctx.truth.inertia_share[0], 100 * ctx.truth.inertia_share[1],
+      postures, learnt, from_near, 100 * ctx.truth.inertia_share[0], 100 * ctx.truth.inertia_share[1],
       100 * ctx.truth.inertia_share[2], 100 * ctx.truth.inertia_share[3], 100 * ctx.on_bound_fraction,
       bounds.empty() ? "none" : bounds, ratios);
   const Outcome o = learnt < 4 || larger > 0 ? Outcome::kFail : ties ? Outcome::kTie : Outcome::kPass;

@@ -14,7 +14,8 @@ namespace {
 //   - a pass rate over the held-out plants (the claims that metrics decide): reproduced when
 //     its Wilson interval lies above 90% and every counted study passes; not reproduced when
 //     it lies below 10%, whatever a study shows (the plants say it does not hold on rigs like
-//     these; a passing study is named); else partly reproduced, with the rate and the studies;
+//     these; a passing study is named); where every study and plant agree but the plants are
+//     too few for the interval to leave 10-90%, the verdict says so; else partly reproduced;
 //   - the studies alone: every counted one passes (reproduced), none does, or some (partly).
 // A study that was calibrated to show the claim (StudyEntry::circular) is shown, not counted.
 struct Reading {
@@ -47,11 +48,22 @@ Reading Read(const ReportInputs& in, const std::vector<std::vector<Claim>>& clai
   }
   if (rate && rate->plants) {
     const double p = 100.0 * static_cast<double>(rate->passed) / static_cast<double>(rate->plants);
-    if (rate->lo >= 0.9 && counted > 0 && pass == counted) r.verdict = fmt::format("reproduced (on {:.0f}% of held-out plants [{:.0f}%, {:.0f}%])", p, 100 * rate->lo, 100 * rate->hi);
-    else if (rate->hi <= 0.1)
-      r.verdict = fmt::format("not reproduced ({:.0f}% of held-out plants [{:.0f}%, {:.0f}%]{})", p, 100 * rate->lo,
-                              100 * rate->hi, pass ? fmt::format("; passes on {} of {} studies: {}", pass, counted, passing) : "");
-    else r.verdict = fmt::format("partly reproduced: on {:.0f}% of held-out plants [{:.0f}%, {:.0f}%]; on {} of {} studies", p, 100 * rate->lo, 100 * rate->hi, pass, counted);
+    const std::string plants = fmt::format("{:.0f}% of {} held-out plants [{:.0f}%, {:.0f}%]", p, rate->plants,
+                                           100 * rate->lo, 100 * rate->hi);
+    const bool every_study = counted > 0 && pass == counted;
+    if (rate->hi <= 0.1)
+      r.verdict = fmt::format("not reproduced ({}{})", plants,
+                              pass ? fmt::format("; passes on {} of {} studies: {}", pass, counted, passing) : "");
+    else if (rate->lo >= 0.9 && every_study)
+      r.verdict = fmt::format("reproduced (on {})", plants);
+    else if (every_study && rate->passed == rate->plants)  // too few plants for an interval above 90%
+      r.verdict = fmt::format("reproduced on every study and every plant, but {} plants are too few to bound the rate "
+                              "above 90% ({})", rate->plants, plants);
+    else if (pass == 0 && rate->passed == 0)  // too few plants for an interval below 10%
+      r.verdict = fmt::format("not reproduced on any study or plant, but {} plants are too few to bound the rate below "
+                              "10% ({})", rate->plants, plants);
+    else
+      r.verdict = fmt::format("partly reproduced: on {}; on {} of {} studies", plants, pass, counted);
     return r;
   }
   if (counted == 0) r.verdict = "not counted: every study was calibrated to show it";

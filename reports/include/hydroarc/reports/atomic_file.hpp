@@ -14,9 +14,10 @@ namespace hydroarc::reports {
 /// The file an output named `path` is written to. An existing target must be a regular file,
 /// or a symbolic link to one (then the file it names is written and the link kept, as a shell's
 /// `>` would); a device, FIFO, socket, directory or a link to nothing is refused with the path
-/// and its kind: the rename that makes an output whole would replace it. A file not there yet
-/// must be creatable: its nearest existing ancestor a directory this process may write in.
-/// Throws std::runtime_error.
+/// and its kind: the rename that makes an output whole would replace it. So is a path naming a
+/// directory ("out/", "x/."), and one whose nearest existing ancestor is not a directory this
+/// process may write in (the partial file is made beside the target). Throws
+/// std::runtime_error.
 std::filesystem::path OutputFileTarget(const std::filesystem::path& path);
 
 /// An output directory: absent (it will be created) or a directory, else refused with its kind
