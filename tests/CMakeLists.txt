@@ -50,6 +50,12 @@ add_test(NAME cli_config_unknown_key COMMAND ${cli} config --config ${data}/unkn
 set_tests_properties(cli_config_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "unknown_key.toml: key 'plant.cylinder.bore_mm': unknown key")
 add_test(NAME cli_config_rod_wider COMMAND ${cli} config --config ${data}/rod_wider_than_bore.toml)
 set_tests_properties(cli_config_rod_wider PROPERTIES PASS_REGULAR_EXPRESSION "rod_wider_than_bore.toml: key 'plant.cylinder.rod_m': rod \\(0.05 m\\) must be narrower than the bore")
+# --config twice: the shipped gains, then a plant change on top (the later file wins).
+add_test(NAME cli_config_layered COMMAND ${cli} config --config ${PROJECT_SOURCE_DIR}/bench/configs/population_tuned.toml
+  --config ${data}/too_short_excitation.toml)
+set_tests_properties(cli_config_layered PROPERTIES
+  PASS_REGULAR_EXPRESSION "effective configuration of [^\n]*population_tuned.toml \\+ [^\n]*too_short_excitation.toml\n.*\nduration_s = 1\\.0 "
+  FAIL_REGULAR_EXPRESSION "\nk1 = 160\\.0 ")  # ARC's one-plant k1: the first file ignored
 add_test(NAME cli_config_exit_code COMMAND ${cli} config --config ${data}/rod_wider_than_bore.toml)
 set_tests_properties(cli_config_exit_code PROPERTIES WILL_FAIL TRUE)
 # A rig effect switched on with nonsense: refused with the file, the key and the reason.

@@ -84,6 +84,41 @@ TEST(Config, PrintedConfigReadsBackToTheSameValues) {
   EXPECT_EQ(d.controllers.Get<ArcParams>("arc").gamma[3], 1.5e-6);
 }
 
+TEST(Config, SeveralFilesAreReadInTurnTheLaterWinsAndTheRulesHoldOnTheResult) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string a = (dir / fmt::format("layer_a_{}.toml", getpid())).string();
+  const std::string b = (dir / fmt::format("layer_b_{}.toml", getpid())).string();
+  std::ofstream(a) << "[plant.fluid]\nsupply_pressure_Pa = 12e6\n[plant.cylinder]\nbore_m = 0.05\n";
+  std::ofstream(b) << "[plant.fluid]\nsupply_pressure_Pa = 11e6\n";
+  const StudyConfig c = LoadStudyConfig(std::vector<std::string>{a, b});
+  EXPECT_EQ(c.plant.fluid.supply_pressure_Pa, 11e6);  // b's
+  EXPECT_EQ(c.plant.cylinder.bore_m, 0.05);           // a's, which b leaves
+  // A rule across fields is checked on the result, naming the files: a rod that b makes wider
+  // than a's bore.
+  std::ofstream(b) << "[plant.cylinder]\nrod_m = 0.06\n";
+  try {
+    LoadStudyConfig(std::vector<std::string>{a, b});
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(a + " + " + b + ": key 'plant.cylinder.rod_m': rod (0.06 m)", 0), 0u)
+        << e.what();
+  }
+  // A bad key is named with its own file.
+  std::ofstream(b) << "[plant.fluid]\nsuply_pressure_Pa = 1\n";
+  EXPECT_THROW(
+      {
+        try {
+          LoadStudyConfig(std::vector<std::string>{a, b});
+        } catch (const ConfigError& e) {
+          EXPECT_EQ(std::string(e.what()).rfind(b + ": key 'plant.fluid.suply_pressure_Pa'", 0), 0u) << e.what();
+          throw;
+        }
+      },
+      ConfigError);
+  std::filesystem::remove(a);
+  std::filesystem::remove(b);
+}
+
 TEST(ModelTable, DefaultsToTheNominalPlantButTheControllersBulkModulus) {
   const StudyConfig c;
   ModelParams expected = ModelOf(c.plant);

@@ -38,6 +38,7 @@ py::dict MetricsDict(const RunResult& r) {
   d["oscillation_Hz"] = r.oscillation.frequency_Hz;
   d["oscillation_amp_rad"] = r.oscillation.amplitude_rad;
   d["diverged"] = r.divergence.diverged;
+  d["status"] = r.divergence.diverged ? "diverged" : "ok";  // as metrics.csv's column
   d["diverged_at_s"] = r.divergence.time_s;
   d["reason"] = r.divergence.reason;
   return d;
@@ -47,14 +48,13 @@ py::dict RunDict(const RunResult& r) {
   py::dict d = MetricsDict(r);
   if (!r.trace.empty()) {
     py::dict t;
-    t["t_s"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.t; });
-    t["qd_rad"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.qd; });
-    t["q_rad"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.q; });
-    t["q_meas_rad"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.q_meas; });
-    t["e_rad"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.e; });
-    t["u_V"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.u_V; });
-    t["p1_Pa"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.p1; });
-    t["p2_Pa"] = Column<TraceRow>(r.trace, [](const TraceRow& x) { return x.p2; });
+    // Every column a trace file has, by the same names (kTraceColumns), then the channels.
+    for (std::size_t i = 0; i < std::size(kTraceColumns); ++i) {
+      py::array_t<double> column(static_cast<py::ssize_t>(r.trace.size()));
+      auto out = column.mutable_unchecked<1>();
+      for (std::size_t k = 0; k < r.trace.size(); ++k) out(static_cast<py::ssize_t>(k)) = TraceValues(r.trace[k])[i];
+      t[py::str(std::string(kTraceColumns[i]))] = column;
+    }
     // The controller's log channels by the names it declared (ARC: theta1..theta7).
     for (std::size_t i = 0; i < r.channels.size(); ++i) {
       py::array_t<double> column(static_cast<py::ssize_t>(r.trace.size()));

@@ -174,6 +174,11 @@ def test_study_and_traces():
     # ARC's log channels, by the names it declares; PID declares none
     assert one["trace"]["theta5"].shape == e.shape and one["trace"]["theta1"][0] > 0
     assert "theta1" not in hydroarc.run(config, 3, "pid", trace=True)["trace"]
+    # every column of a trace file, by its name, as a study's .npy has them
+    for name in ("t_s", "qd_rad", "q_rad", "q_meas_rad", "e_rad", "e_true_rad", "u_V", "p1_Pa", "p2_Pa", "ps_Pa",
+                 "xv", "q_link_rad", "ff_m2_s", "fb_m2_s"):
+        assert one["trace"][name].shape == e.shape, name
+    assert one["status"] == "ok" and not one["diverged"]
     assert runs[4]["max_rad"] == one["max_rad"]  # the study's run, the same numbers
     assert {c["name"] for c in hydroarc.controllers()} >= {"arc", "drc", "pid", "ffpid"}
     with pytest.raises(ValueError, match="unknown controller 'nosuch'"):

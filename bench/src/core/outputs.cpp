@@ -59,11 +59,8 @@ void WriteTraceNpy(const std::filesystem::path& path, const RunResult& run) {
   reports::AtomicFile file(path);
   file.Write(reports::NpyHeader(names, run.trace.size()));
   for (std::size_t k = 0; k < run.trace.size(); ++k) {
-    const TraceRow& r = run.trace[k];
-    const double fixed[] = {r.t,  r.qd, r.q,  r.q_meas, r.e,      r.e_true,      r.u_V,
-                            r.p1, r.p2, r.ps, r.xv,     r.q_link, r.feedforward, r.feedback};
-    static_assert(std::size(fixed) == kFixed, "a value per trace column");
-    std::copy(std::begin(fixed), std::end(fixed), row.begin());
+    const auto fixed = TraceValues(run.trace[k]);
+    std::copy(fixed.begin(), fixed.end(), row.begin());
     const std::span<const double> own = run.ChannelsAt(k);
     std::copy(own.begin(), own.end(), row.begin() + kFixed);
     file.Write({reinterpret_cast<const char*>(row.data()), width * sizeof(double)});

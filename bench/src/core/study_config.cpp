@@ -1,6 +1,10 @@
 #include "hydroarc/bench/core/study_config.hpp"
 
 #include <stdexcept>
+#include <vector>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "hydroarc/bench/core/config_io.hpp"
 
@@ -58,9 +62,13 @@ void ApplyConfigToml(const toml::table& t, const std::string& file, StudyConfig&
 }
 
 StudyConfig LoadStudyConfig(const std::string& path) {
+  return LoadStudyConfig(path.empty() ? std::vector<std::string>{} : std::vector<std::string>{path});
+}
+
+StudyConfig LoadStudyConfig(const std::vector<std::string>& paths) {
   StudyConfig c;
-  if (!path.empty()) ApplyConfigToml(ParseTomlFile(path), path, c);
-  CheckStudyConfig(c, path.empty() ? "defaults" : path);
+  for (const std::string& path : paths) ApplyConfigToml(ParseTomlFile(path), path, c);
+  CheckStudyConfig(c, paths.empty() ? "defaults" : fmt::format("{}", fmt::join(paths, " + ")));
   return c;
 }
 

@@ -544,10 +544,10 @@ void PrintClaims(const reports::ReportResult& rep, const std::vector<PlannedStud
 
 }  // namespace
 
-int Reproduce(const std::string& config_path, const std::filesystem::path& out, bool check, unsigned threads,
-              std::size_t sweep_plants) {
+int Reproduce(const std::vector<std::string>& config_paths, const std::filesystem::path& out, bool check,
+              unsigned threads, std::size_t sweep_plants) {
   const Stopwatch clock;
-  StudyConfig seeded = LoadStudyConfig(config_path);  // θ̂(0) from the rig's identification, once it has run
+  StudyConfig seeded = LoadStudyConfig(config_paths);  // θ̂(0) from the rig's identification, once it has run
 
   fmt::print("[1/{}] identification on the emulated plant ({} profile, Posture B) ...\n", kSteps, seeded.plant.profile);
   const Seed seed = SeedFromIdentification(seeded);

@@ -1,6 +1,9 @@
 // hydroarc config: the full effective configuration as TOML, or its parameter table.
 #include <iostream>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include "cli/command.hpp"
 #include "cli/options.hpp"
 #include "hydroarc/bench/core/config_io.hpp"
@@ -12,28 +15,31 @@ class ConfigCommand : public Command {
  public:
   CLI::App* Declare(CLI::App& app) override {
     CLI::App* sub = app.add_subcommand("config", "print the full effective configuration (TOML)");
-    sub->add_option("--config", config_path_, "TOML file overriding any subset of the defaults")->check(CLI::ExistingFile);
+    AddConfigOption(sub, config_paths_, "TOML file overriding any subset of the defaults");
     sub->add_flag("--markdown", markdown_, "print the parameter table (markdown) instead");
     AddPluginOption(sub, plugins);
     return sub;
   }
 
   int Run(int, char**) override {
-    StudyConfig c = LoadStudyConfig(config_path_);
+    StudyConfig c = LoadStudyConfig(config_paths_);
     if (markdown_) {
       std::cout << "| key | value | unit | range | meaning | source |\n|---|---|---|---|---|---|\n";
       MarkdownWriter w(std::cout);
       c.visit(w);
     } else {
-      std::cout << "# hydroarc effective configuration" << (config_path_.empty() ? " (defaults)" : " of " + config_path_)
-                << "\n# every key is optional in a --config file; units in brackets; pressures absolute\n"
+      const std::string of =
+          config_paths_.empty() ? std::string(" (defaults)") : fmt::format(" of {}", fmt::join(config_paths_, " + "));
+      std::cout << "# hydroarc effective configuration" << of
+                << "\n# every key is optional in a --config file; units in brackets; pressures absolute; each note gives "
+                   "the key's meaning and the source of its default value\n"
                 << ToToml(c);
     }
     return 0;
   }
 
  private:
-  std::string config_path_;
+  std::vector<std::string> config_paths_;
   bool markdown_ = false;
 };
 

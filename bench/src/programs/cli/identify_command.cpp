@@ -27,14 +27,14 @@ class IdentifyCommand : public Command {
         ->check(CLI::ExistingFile);
     sub->add_option("--record-out", record_out_, "write the excitation record here");
     sub->add_option("--out", identified_out_, "write θ̂(0) as a TOML overlay for --identified");
-    sub->add_option("--config", config_path_, "TOML config")->check(CLI::ExistingFile);
+    AddConfigOption(sub, config_paths_, "TOML config");
     AddPluginOption(sub, plugins);
     return sub;
   }
   std::vector<std::string> OutputFiles() const override { return {record_out_, identified_out_}; }
 
   int Run(int, char**) override {
-    const StudyConfig cfg = LoadStudyConfig(config_path_);
+    const StudyConfig cfg = LoadStudyConfig(config_paths_);
     std::optional<IdentificationRecord> record;
     if (!record_in_.empty()) record = ReadRecordCsv(record_in_);
     if (!record_out_.empty()) {
@@ -51,7 +51,8 @@ class IdentifyCommand : public Command {
   }
 
  private:
-  std::string method_ = "ols", record_in_, record_out_, identified_out_, config_path_;
+  std::string method_ = "ols", record_in_, record_out_, identified_out_;
+  std::vector<std::string> config_paths_;
 };
 
 }  // namespace

@@ -21,7 +21,8 @@ namespace hydroarc {
 struct SweepArgs {
   std::size_t plants = 0;
   std::int64_t seed = 1;
-  std::string ranges, config, out, shard = "0/1";
+  std::string ranges, out, shard = "0/1";
+  std::vector<std::string> config;
   unsigned threads = 0;
   bool quiet = false;
   std::vector<std::string> plugins;
@@ -61,13 +62,21 @@ inline void LoadPlugins(const std::vector<std::string>& plugins) {
   for (const auto& p : plugins) LoadPlugin(p);
 }
 
+/// --config, repeatable: the files are read in turn, a later one overriding an earlier one
+/// (LoadStudyConfig), so a plant change of one's own goes on top of the shipped gains.
+inline CLI::Option* AddConfigOption(CLI::App* app, std::vector<std::string>& paths,
+                                    const std::string& what = "TOML config") {
+  return app->add_option("--config", paths, what + " (repeatable: a later file overrides an earlier one)")
+      ->check(CLI::ExistingFile);
+}
+
 /// `with_shard`: hydroarc_mpi shards by rank itself.
 inline void AddSweepOptions(CLI::App* app, SweepArgs& a, bool with_shard) {
   app->add_option("--plants", a.plants, "number of plants N")->required()->transform(CountRange(1));
   app->add_option("--seed", a.seed, "the sweep's seed S: plant k is a function of (S, k)")->transform(SeedRange());
   app->add_option("--ranges", a.ranges, "ranges file (default: the shipped bench/configs/sweep_ranges.toml)")
       ->check(CLI::ExistingFile);
-  app->add_option("--config", a.config, "TOML config every plant starts from")->check(CLI::ExistingFile);
+  AddConfigOption(app, a.config, "TOML config every plant starts from");
   app->add_option("--threads", a.threads, "worker threads (0: all cores)")->transform(ThreadsRange());
   if (with_shard)
     app->add_option("--shard", a.shard, "run part K of N (0 <= K < N) of the plants; join the parts with sweep-merge");

@@ -12,7 +12,7 @@ class ReproduceCommand : public Command {
   CLI::App* Declare(CLI::App& app) override {
     CLI::App* sub = app.add_subcommand("reproduce", "the whole study: identify, the five studies, the noise floor, a held-out sweep, report, claims");
     sub->add_option("--out", out_, "output directory (REPORT.md, figures/, study/, ...)");
-    sub->add_option("--config", config_path_, "TOML config")->check(CLI::ExistingFile);
+    AddConfigOption(sub, config_paths_, "TOML config");
     sub->add_option("--threads", threads_, "worker threads (0: all cores)")->transform(ThreadsRange());
     sub->add_flag("--check", check_, "exit non-zero when a gating claim of the paper fails");
     sub->add_option("--sweep-plants", plants_, "plants of the report's sweep (0: none)")->transform(CountRange());
@@ -21,10 +21,11 @@ class ReproduceCommand : public Command {
   }
   std::string OutputDirectory() const override { return out_; }
 
-  int Run(int, char**) override { return Reproduce(config_path_, out_, check_, threads_, plants_); }
+  int Run(int, char**) override { return Reproduce(config_paths_, out_, check_, threads_, plants_); }
 
  private:
-  std::string out_ = "results", config_path_;
+  std::string out_ = "results";
+  std::vector<std::string> config_paths_;
   unsigned threads_ = 0;
   bool check_ = false;
   std::size_t plants_ = 64;

@@ -18,7 +18,7 @@ class RunCommand : public Command {
     sub->add_option("--set", set_, "experiment set 1..4 (1: P2P/A, 2: P2P/B, 3: sine/A, 4: sine/B)")
         ->required()->transform(IntegerIn(1, 4));
     sub->add_option("--controller", controller_, "controller name: " + ControllerNames() + " or a plug-in's")->required();
-    sub->add_option("--config", config_path_, "TOML config")->check(CLI::ExistingFile);
+    AddConfigOption(sub, config_paths_, "TOML config");
     sub->add_option("--out", out_, "write the trace CSV here");
     seed_.Declare(sub, "θ̂(0) overlay written by 'hydroarc identify' (default: identify first)",
                   "use the config's θ̂(0) as it is (the paper's values by default)");
@@ -40,7 +40,7 @@ class RunCommand : public Command {
                            "last bits\n", built, BuildId());
       r = ReplaySweepRun(replay_sweep_, replay_plant_, set_, controller_, !out_.empty());
     } else {
-      StudyConfig cfg = LoadStudyConfig(config_path_);
+      StudyConfig cfg = LoadStudyConfig(config_paths_);
       CheckControllersOf(cfg, {controller_});
       seed_.Apply(cfg);
       r = RunClosedLoop(cfg, set_, controller_, !out_.empty());
@@ -53,7 +53,8 @@ class RunCommand : public Command {
 
  private:
   int set_ = 0;
-  std::string controller_, config_path_, out_, replay_sweep_;
+  std::string controller_, out_, replay_sweep_;
+  std::vector<std::string> config_paths_;
   std::size_t replay_plant_ = 0;
   SeedOptions seed_;
 };

@@ -23,7 +23,7 @@ class SimulateCommand : public Command {
     CLI::App* sub = app.add_subcommand("simulate", "open loop: drive the plant with a voltage CSV (t_s,u_V)");
     sub->add_option("--input", input_, "CSV with header t_s,u_V")->required()->check(CLI::ExistingFile);
     sub->add_option("--posture", posture_, "posture of the arm: A or B")->check(CLI::IsMember({"A", "B", "a", "b"}));
-    sub->add_option("--config", config_path_, "TOML config")->check(CLI::ExistingFile);
+    AddConfigOption(sub, config_paths_, "TOML config");
     sub->add_option("--initial-angle", q0_rad_, "initial joint angle, rad");
     sub->add_option("--out", out_, "output CSV, one row per sample")->required();
     AddPluginOption(sub, plugins);
@@ -32,7 +32,7 @@ class SimulateCommand : public Command {
   std::vector<std::string> OutputFiles() const override { return {out_}; }
 
   int Run(int, char**) override {
-    const StudyConfig cfg = LoadStudyConfig(config_path_);
+    const StudyConfig cfg = LoadStudyConfig(config_paths_);
     const auto volts = ReadVoltageCsv(input_, cfg.plant.sampling.period_s);
     const OpenLoopResult r = RunOpenLoop(cfg.plant, ParsePosture(posture_), volts, q0_rad_);
     WriteOpenLoopCsv(out_, r);
@@ -45,7 +45,8 @@ class SimulateCommand : public Command {
   }
 
  private:
-  std::string input_, out_, config_path_, posture_ = "B";
+  std::string input_, out_, posture_ = "B";
+  std::vector<std::string> config_paths_;
   double q0_rad_ = 0.0;
 };
 

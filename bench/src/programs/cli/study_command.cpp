@@ -18,7 +18,7 @@ class StudyCommand : public Command {
                     "npy: one NumPy trace per run (the default study: 78 MB; np.load); csv: the same as CSV text (98 MB, "
                     "for a spreadsheet; the study takes about twice as long); none: metrics.csv only")
         ->check(CLI::IsMember({"npy", "csv", "none"}));
-    sub->add_option("--config", config_path_, "TOML config")->check(CLI::ExistingFile);
+    AddConfigOption(sub, config_paths_, "TOML config");
     sub->add_option("--threads", threads_, "worker threads (0: all cores)")->transform(ThreadsRange());
     seed_.Declare(sub, "θ̂(0) overlay written by 'hydroarc identify' (default: identify first)",
                   "use the config's θ̂(0) as it is (the paper's values by default)");
@@ -28,7 +28,7 @@ class StudyCommand : public Command {
   std::string OutputDirectory() const override { return out_dir_; }
 
   int Run(int, char**) override {
-    StudyConfig cfg = LoadStudyConfig(config_path_);
+    StudyConfig cfg = LoadStudyConfig(config_paths_);
     seed_.Apply(cfg);
     const bool traces = traces_ != "none";
     const auto runs = RunStudy(cfg, ControllerNameList(), traces, threads_);
@@ -40,7 +40,8 @@ class StudyCommand : public Command {
   }
 
  private:
-  std::string out_dir_ = "results/study", traces_ = "npy", config_path_;
+  std::string out_dir_ = "results/study", traces_ = "npy";
+  std::vector<std::string> config_paths_;
   unsigned threads_ = 0;
   SeedOptions seed_;
 };

@@ -24,7 +24,7 @@ class TuneCommand : public Command {
     sub->add_option("--controller", controller_,
                     fmt::format("a controller that declares tuning axes ({}; drc runs arc's gains)", fmt::join(tunable, ", ")))
         ->required();
-    sub->add_option("--config", config_path_, "TOML config")->check(CLI::ExistingFile);
+    AddConfigOption(sub, config_paths_, "TOML config");
     sub->add_option("--threads", threads_, "worker threads (0: all cores)")->transform(ThreadsRange());
     seed_.Declare(sub, "θ̂(0) overlay (default: identify first, as the study does)", "use the config's θ̂(0) as it is");
     population_option_ =
@@ -53,7 +53,7 @@ class TuneCommand : public Command {
   std::string OutputDirectory() const override { return out_; }
 
   int Run(int argc, char** argv) override {
-    StudyConfig cfg = LoadStudyConfig(config_path_);
+    StudyConfig cfg = LoadStudyConfig(config_paths_);
     return population_option_->count() > 0 ? OverPopulation(cfg, argc, argv) : OnTheNominalPlant(cfg);
   }
 
@@ -96,7 +96,8 @@ class TuneCommand : public Command {
     return 0;
   }
 
-  std::string controller_, config_path_, out_;
+  std::string controller_, out_;
+  std::vector<std::string> config_paths_;
   unsigned threads_ = 0;
   bool quiet_ = false;
   SeedOptions seed_;

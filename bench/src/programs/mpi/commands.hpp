@@ -1,6 +1,7 @@
 #pragma once
 // hydroarc_mpi's two commands, one file each; main.cpp parses the options and calls one.
 #include <string>
+#include <vector>
 
 #include "cli/options.hpp"
 #include "hydroarc/bench/population/population_tuning.hpp"
@@ -14,7 +15,8 @@ int SweepOverRanks(const SweepArgs& args, int rank, int ranks);
 /// The options of `hydroarc_mpi tune`, as `hydroarc tune --population` takes them.
 struct TuneArgs {
   PopulationTuningSpec spec;
-  std::string config, out;
+  std::string out;
+  std::vector<std::string> config;  ///< --config files, read in turn
   unsigned threads = 1;  ///< per rank
   bool quiet = false;
   std::string command;  ///< as `hydroarc tune` records it: the files do not depend on the ranks

@@ -23,7 +23,7 @@ CLI::App* DeclareTune(CLI::App& app, mpi::TuneArgs& a) {
   tune->add_option("--method", a.spec.method, "cmaes, sbplx or grid")->check(CLI::IsMember({"cmaes", "sbplx", "grid"}));
   tune->add_option("--budget", a.spec.budget, "objective evaluations for cmaes")->transform(CountRange());
   tune->add_option("--ranges", a.spec.ranges_path, "the ranges file")->check(CLI::ExistingFile);
-  tune->add_option("--config", a.config, "TOML config")->check(CLI::ExistingFile);
+  AddConfigOption(tune, a.config);
   tune->add_option("--out", a.out, "write gains.toml, search.csv, plants.csv, convergence.png here");
   tune->add_option("--threads", a.threads, "worker threads per rank")->transform(ThreadsRange());
   tune->add_flag("--quiet", a.quiet, "no progress lines");

@@ -31,6 +31,11 @@ struct TraceRow {
   double feedforward = 0, feedback = 0;
 };
 
+/// A row's values in the order of kTraceColumns: what a trace file and Python's trace hold.
+inline std::array<double, std::size(kTraceColumns)> TraceValues(const TraceRow& r) {
+  return {r.t, r.qd, r.q, r.q_meas, r.e, r.e_true, r.u_V, r.p1, r.p2, r.ps, r.xv, r.q_link, r.feedforward, r.feedback};
+}
+
 /// Why a run stopped early. A divergence is a result, reported with its time and reason.
 struct Divergence {
   bool diverged = false;

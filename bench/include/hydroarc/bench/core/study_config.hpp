@@ -3,6 +3,7 @@
 // Defaults are the values in the structs; a TOML file overrides any subset.
 
 #include <string>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -36,6 +37,10 @@ struct StudyConfig {
 /// Defaults, overridden by `path` when it is non-empty. Throws ConfigError naming the file,
 /// the key and the reason (unknown key, wrong type, out of range, inconsistent values).
 StudyConfig LoadStudyConfig(const std::string& path);
+/// Defaults, overridden by each file of `paths` in turn (a later file wins over an earlier
+/// one, as the shipped gains and a plant change of one's own: `--config A --config B`). Each
+/// file's keys are checked as it is read; the rules across fields once, on the result.
+StudyConfig LoadStudyConfig(const std::vector<std::string>& paths);
 
 /// Applies a parsed TOML table to `c` (a `plant.profile` key first sets that profile's
 /// switches), all or nothing; throws ConfigError naming `file`, the key and the reason.

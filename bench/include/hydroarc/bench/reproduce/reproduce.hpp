@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "hydroarc/bench/core/study_config.hpp"
 
@@ -18,8 +19,9 @@ namespace hydroarc {
 
 /// Runs everything; returns the process exit code (0, or 1 when `check` is set and a gating
 /// claim failed). Progress goes to stdout.
-int Reproduce(const std::string& config_path, const std::filesystem::path& out_dir, bool check, unsigned threads,
-              std::size_t sweep_plants = 64);
+/// `config_paths`: --config files, read in turn (LoadStudyConfig).
+int Reproduce(const std::vector<std::string>& config_paths, const std::filesystem::path& out_dir, bool check,
+              unsigned threads, std::size_t sweep_plants = 64);
 
 /// The report's table of gains: the paper's four against the paper's values (`used` the default
 /// study's, `nominal` the one-plant tuning's, `paper` the paper's), then every other registered
