@@ -149,7 +149,13 @@ std::string IdentificationSection(const ReportInputs& in) {
 }
 
 // Section 3: μ, M and σ of every study, ties inside the noise floor marked, Figures 8-10.
-std::string MetricsSection(const ReportInputs& in, const std::vector<StudyData>& data, const NoiseFloor& noise) {
+std::string MetricsSection(const ReportInputs& in, const std::vector<StudyData>& data,
+                           const std::vector<NoiseFloor>& floors) {
+  const NoiseFloor& noise = floors.front();
+  std::string own;  // the other studies' own floors, by file
+  for (std::size_t k = 1; k < in.studies.size(); ++k)
+    if (!in.studies[k].noise_floor.empty())
+      own += fmt::format("{}`noise_floor/{}`", own.empty() ? "" : ", ", in.studies[k].noise_floor.filename().string());
   std::string md;
   md += "## 3. Mean, maximum and standard deviation of the tracking error (Figures 8-10)\n\n";
   md += "Best of each set in bold. σ is taken as the paper prints it, about the mean *absolute* error μ.";
@@ -166,8 +172,11 @@ std::string MetricsSection(const ReportInputs& in, const std::vector<StudyData>&
         "M and {} for σ. Two values whose difference lies within twice the standard deviation of the difference (each "
         "value's own spread) are tied: every value tied with the best is bold and marked (tie). Where a spread is a "
         "small fraction of a percent, a difference the tables' three digits do not show can lie beyond it and count. "
-        "The other studies, run with one seed, use the same relative spreads.\n\n",
-        noise.seeds(), range(Metric::kMu), range(Metric::kMax), range(Metric::kSigma));
+        "{}\n\n",
+        noise.seeds(), range(Metric::kMu), range(Metric::kMax), range(Metric::kSigma),
+        own.empty() ? "The other studies, run with one seed, use the same relative spreads."
+                    : fmt::format("The other studies are rerun with as many seeds ({}), and each study's tables and "
+                                  "claims use its own spreads.", own));
   }
   const std::tuple<const char*, double MetricsRow::*, Metric> tables[] = {
       {"μ = mean |e| (rad)", &MetricsRow::mu, Metric::kMu},
@@ -178,8 +187,8 @@ std::string MetricsSection(const ReportInputs& in, const std::vector<StudyData>&
     md += "### " + e.title + "\n\n";
     int tied = 0;
     for (const auto& [title, field, metric] : tables)
-      md += fmt::format("**{}**\n\n", title) + MetricTable(data[k], field, metric, noise, &tied);
-    if (!noise.empty()) md += fmt::format("Best tied with another inside the noise floor: {} of 12 set-metric cells.\n\n", tied);
+      md += fmt::format("**{}**\n\n", title) + MetricTable(data[k], field, metric, floors[k], &tied);
+    if (!floors[k].empty()) md += fmt::format("Best tied with another inside the noise floor: {} of 12 set-metric cells.\n\n", tied);
     md += LimitCycles(data[k]);
     const std::string p = e.figure_prefix;
     if (k == 0)
@@ -249,8 +258,13 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
 
   ClaimContext ctx = in.claim_context;
   if (!in.noise_floor.empty()) ctx.noise = NoiseFloor::Read(in.noise_floor);
+  // Each study's ties from its own seeds where it has them: the default study's spreads need
+  // not be another gain set's or another plant's.
+  std::vector<NoiseFloor> floors;
+  for (const StudyEntry& e : in.studies) floors.push_back(e.noise_floor.empty() ? ctx.noise : NoiseFloor::Read(e.noise_floor));
   ReportResult r;
   for (std::size_t k = 0; k < data.size(); ++k) {
+    ctx.noise = floors[k];
     ctx.truth = in.studies[k].truth;
     r.claims.push_back(EvaluateClaims(data[k], ctx));
     for (const Claim& c : r.claims.back())
@@ -261,7 +275,8 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
 
   std::optional<SweepData> sweep;
   std::optional<SweepSummary> summary;
-  if (!in.sweep_dir.empty()) sweep = ReadSweep(in.sweep_dir), summary = Summarise(*sweep, ctx.noise);
+  const NoiseFloor& default_floor = floors.front();  // the sweep runs the default study's gains
+  if (!in.sweep_dir.empty()) sweep = ReadSweep(in.sweep_dir), summary = Summarise(*sweep, default_floor);
 
   std::string md;
   md += "# hydroarc: the comparative study of Xia et al. (2022) on an emulated hydraulic swing joint\n\n";
@@ -271,7 +286,7 @@ ReportResult WriteReport(const ReportInputs& in, const std::filesystem::path& ou
   md += VerdictSection(in, r.claims, sweep ? &*sweep : nullptr, summary ? &*summary : nullptr);
   md += RunSection(in);
   md += IdentificationSection(in);
-  md += MetricsSection(in, data, ctx.noise);
+  md += MetricsSection(in, data, floors);
   md += FiguresSection(in, data.front());
   md += ClaimsSection(in, r.claims);
   md += DifferencesSection(in);

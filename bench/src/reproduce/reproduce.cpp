@@ -398,25 +398,26 @@ struct PlannedStudy {
 std::vector<PlannedStudy> PlanStudies(const StudyConfigs& s, const std::filesystem::path& out) {
   const std::string& profile = s.nominal_tuned.plant.profile;  // the user's, under no overlay
   const std::vector<std::string> bounds = {"1", "θ"};
+  // The last field of each entry, its noise floor, is set once RunNoiseFloors has run it.
   return {
       {&s.tuned, {fmt::format("Default study: {} profile, every family tuned over {} training plants by the same procedure "
                               "(bench/configs/population_tuned.toml){}",
                               profile, kTuningPlants, NotInThePaperNote()),
-                  fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds, {}, TruthOf(s.tuned)}},
+                  fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds, {}, TruthOf(s.tuned), {}}},
       {&s.nominal_tuned, {fmt::format("{} profile, every family tuned on the nominal plant alone (the one-plant grid, "
                                       "each family's defaults)", profile),
                           fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false,
-                          bounds, {}, TruthOf(s.nominal_tuned)}},
+                          bounds, {}, TruthOf(s.nominal_tuned), {}}},
       // The rig's free values were calibrated on this study so that ARC errs 1-5e-3 rad, most
       // after a start from standstill: claims 1 and 6 are what it was made to show.
       {&s.paper, {fmt::format("{} profile, the paper's gains (ARC, DRC, PID, FF-PID; the laws the paper did not run "
                               "keep the default study's gains)", profile), fmt::format("{}, paper's gains", profile),
-                  out / "study_paper_gains", "paper", false, bounds, {"1", "6"}, TruthOf(s.paper)}},
+                  out / "study_paper_gains", "paper", false, bounds, {"1", "6"}, TruthOf(s.paper), {}}},
       {&s.ideal, {"Ideal profile, every family tuned on it by the same procedure (bench/configs/ideal_profile.toml)",
-                  "ideal, tuned", out / "study_ideal", "ideal", false, bounds, {}, TruthOf(s.ideal)}},
+                  "ideal, tuned", out / "study_ideal", "ideal", false, bounds, {}, TruthOf(s.ideal), {}}},
       {&s.first, {"Ideal profile, the first study's gains and seed: ARC tuned without a valve-gain margin, θ̂(0) "
                   "from the paper's three-column fit (bench/configs/ideal_first_study.toml)",
-                  "ideal, first study's gains", out / "study_ideal_first", "first", false, bounds, {}, TruthOf(s.first)}},
+                  "ideal, first study's gains", out / "study_ideal_first", "first", false, bounds, {}, TruthOf(s.first), {}}},
   };
 }
 
@@ -434,21 +435,32 @@ void RunStudies(const std::vector<PlannedStudy>& plan, std::size_t first_step, u
   }
 }
 
-// The noise floor: the default study again with other sensor-noise seeds, metrics only. The
-// spread of each metric over the seeds decides which of the report's comparisons are ties.
-void RunNoiseFloor(const StudyConfig& tuned, const std::filesystem::path& file, std::size_t step, unsigned threads,
-                   const Stopwatch& clock) {
-  constexpr int kNoiseSeeds = 16;
-  fmt::print("[{}/{}] noise floor: the default study with {} sensor-noise seeds ...\n", step, kSteps, kNoiseSeeds);
+// The noise floor: a study again with other sensor-noise seeds, metrics only. The spread of
+// each metric over the seeds decides which of the report's comparisons on that study are ties.
+constexpr int kNoiseSeeds = 16;
+void RunNoiseFloor(const StudyConfig& study, const std::filesystem::path& file, unsigned threads) {
   std::string csv = "seed,set,controller,mu_rad,max_rad,sigma_rad\n";
   for (int k = 0; k < kNoiseSeeds; ++k) {
-    StudyConfig c = tuned;
-    c.plant.sensors.seed = tuned.plant.sensors.seed + k;
+    StudyConfig c = study;
+    c.plant.sensors.seed = study.plant.sensors.seed + k;
     for (const RunResult& r : RunStudy(c, ControllerNameList(), false, threads))
       csv += fmt::format("{},{},{},{:.9e},{:.9e},{:.9e}\n", c.plant.sensors.seed, r.set, r.controller,
                          r.metrics.mu_rad, r.metrics.max_rad, r.metrics.sigma_rad);
   }
   WriteFileAtomically(file, [&](std::ostream& os) { os << csv; });
+}
+
+// Every study's noise floor: the default study's in noise_floor/metrics.csv, each other's in
+// noise_floor/<its directory>.csv (its PlannedStudy entry names the file for the report).
+void RunNoiseFloors(std::vector<PlannedStudy>& plan, const std::filesystem::path& default_file, std::size_t step,
+                    unsigned threads, const Stopwatch& clock) {
+  fmt::print("[{}/{}] noise floor: every study with {} sensor-noise seeds ...\n", step, kSteps, kNoiseSeeds);
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    const std::filesystem::path file =
+        k == 0 ? default_file : default_file.parent_path() / (plan[k].entry.dir.filename().string() + ".csv");
+    RunNoiseFloor(*plan[k].config, file, threads);
+    plan[k].entry.noise_floor = file;
+  }
   fmt::print("      [{:.1f} s]\n", clock.seconds());
 }
 
@@ -564,12 +576,12 @@ int Reproduce(const std::vector<std::string>& config_paths, const std::filesyste
   }
 
   const StudyConfigs studies = MakeStudyConfigs(seeded);
-  const std::vector<PlannedStudy> plan = PlanStudies(studies, out);
+  std::vector<PlannedStudy> plan = PlanStudies(studies, out);
   if (plan.size() + 4 != kSteps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
   const std::filesystem::path noise_file = out / "noise_floor" / "metrics.csv";
   const std::filesystem::path sweep_dir = sweep_plants > 0 ? out / "sweep" : std::filesystem::path();
   RunStudies(plan, 2, threads, clock);
-  RunNoiseFloor(studies.tuned, noise_file, kSteps - 2, threads, clock);
+  RunNoiseFloors(plan, noise_file, kSteps - 2, threads, clock);
   if (!sweep_dir.empty()) RunHeldOutSweep(as_given, sweep_plants, sweep_dir, kSteps - 1, threads, clock);
 
   fmt::print("[{}/{}] report and figures (gnuplot) ...\n", kSteps, kSteps);

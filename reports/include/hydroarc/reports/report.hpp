@@ -30,6 +30,9 @@ struct StudyEntry {
   /// paper's gains' error level and where it peaks). Shown, marked, never counted.
   std::vector<std::string> circular;
   AdaptationTruth truth;  ///< the plant's θ1..θ3 per posture (claim 7 and the θ̂ figure); empty: not given
+  /// This study rerun with other sensor-noise seeds (metrics.csv's columns and a seed column):
+  /// its own ties. Empty: ReportInputs::noise_floor's spreads.
+  std::filesystem::path noise_floor;
   bool CalibratedFor(const std::string& claim_id) const {
     return std::find(circular.begin(), circular.end(), claim_id) != circular.end();
   }
@@ -49,7 +52,7 @@ struct ReportInputs {
   std::filesystem::path sweep_dir;        ///< a sweep's directory for section 7 (empty: no section)
   std::string sweep_replay;               ///< the command prefix that replays one of its runs
   std::string sweep_note;                 ///< a paragraph at the top of section 7 (e.g. its seed against the tuning's)
-  std::filesystem::path noise_floor;      ///< noise_floor/metrics.csv of the default study's seeds (empty: no ties)
+  std::filesystem::path noise_floor;      ///< the default study's seeds (empty: no ties); the sweep's ties, and a study's without its own
 };
 
 struct ReportResult {
