@@ -10,6 +10,7 @@
 
 #include "hydroarc/bench/core/identify.hpp"
 #include "hydroarc/bench/core/runner.hpp"
+#include "hydroarc/plant/hydraulic_joint.hpp"
 
 namespace hydroarc {
 namespace {
@@ -121,6 +122,20 @@ TEST(Divergence, IsAReportedResultNotACrash) {
   EXPECT_TRUE(r.divergence.diverged);
   EXPECT_FALSE(r.divergence.reason.empty());
   EXPECT_GT(r.divergence.time_s, 0.0);
+}
+
+TEST(Divergence, ARestTheOilCannotHoldIsReportedAtTheStartWithItsCause) {
+  StudyConfig c;  // the rig: its rest at Set 1's start holds the hoses' -4 N m
+  EXPECT_EQ(HydraulicJoint(c.plant, Posture::A).RestProblem(HydraulicJoint(c.plant, Posture::A).RestState(-0.7)), "");
+  // Hoses 1000 times as stiff: -3000 N m at q0 = -0.7 rad needs p2 beyond 3 ps.
+  c.plant.hoses.stiffness_Nm_rad = 3000;
+  const RunResult r = RunClosedLoop(c, 1, "pid", false);
+  EXPECT_TRUE(r.divergence.diverged);
+  EXPECT_EQ(r.divergence.time_s, 0.0);
+  EXPECT_NE(r.divergence.reason.find("at rest at q0 = -0.700 rad the cylinder cannot hold the static torque (hoses -3000 "
+                                     "N m, gravity 0 N m): it would need p1 = "),
+            std::string::npos)
+      << r.divergence.reason;
 }
 
 }  // namespace

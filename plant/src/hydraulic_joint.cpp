@@ -6,6 +6,9 @@
 #include <numbers>
 #include <stdexcept>
 #include <utility>
+
+#include <fmt/format.h>
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -259,6 +262,20 @@ JointState HydraulicJoint::RestState(double q, double mean_pressure_Pa) const {
   x[kPs] = ps_set_;
   x[kQLink] = q_link;  // k (q − q2) = −T_g(q2)
   return x;
+}
+
+std::string HydraulicJoint::RestProblem(const JointState& rest) const {
+  const double p1 = rest[kP1], p2 = rest[kP2], limit = 3.0 * ps_set_;
+  if (p1 > 0.0 && p2 > 0.0 && p1 <= limit && p2 <= limit) return {};
+  const double q = rest[kQ];
+  std::string added;
+  for (const AddedEffect* e : AddedEffects())
+    if (params_.added.At(e->key).Enabled()) added += fmt::format("{}plant.{}", added.empty() ? "" : ", ", e->key);
+  return fmt::format("at rest at q0 = {:.3f} rad the cylinder cannot hold the static torque (hoses {:.4g} N m, gravity "
+                     "{:.4g} N m{}): it would need p1 = {:.3g} Pa and p2 = {:.3g} Pa, outside (0, 3 ps = {:.3g} Pa]",
+                     q, HoseTorque(q), GravityTorque(rest[kQLink]),
+                     has_added_ ? fmt::format(", added effects ({}) {:.4g} N m", added, AddedTorque(0.0, q, 0.0)) : "",
+                     p1, p2, limit);
 }
 
 double HydraulicJoint::RestStiffness(double q) const {

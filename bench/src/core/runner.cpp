@@ -104,6 +104,9 @@ RunResult RunClosedLoopOn(const StudyConfig& c, Posture posture, const Trajector
 
   SampledState s;
   s.x = plant.joint().RestState(reference.Evaluate(0).q);
+  // A rest the oil cannot hold is the run's result, with its cause, at t = 0 (it would fail the
+  // first period's health check with only the pressures).
+  const std::string cannot_rest = plant.joint().RestProblem(s.x);
   ControlLog log;
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * T;
@@ -121,6 +124,10 @@ RunResult RunClosedLoopOn(const StudyConfig& c, Posture posture, const Trajector
     }
     if (std::abs(e) > stop_beyond_rad) {
       r.stopped_at_s = t;
+      break;
+    }
+    if (!cannot_rest.empty()) {
+      r.divergence = {true, 0.0, cannot_rest};
       break;
     }
     plant.Step(s, u);

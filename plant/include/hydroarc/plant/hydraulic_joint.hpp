@@ -14,6 +14,7 @@
 // state lives in JointState, so one joint can run any number of simulations.
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "hydroarc/plant/actuator_model.hpp"
@@ -90,6 +91,11 @@ class HydraulicJoint {
   JointState RestState(double q, double mean_pressure_Pa) const;
   /// The same around the middle of supply and return, where every run starts.
   JointState RestState(double q) const;
+  /// Empty when the oil can hold `rest` (a RestState): both chamber pressures above 0 Pa and
+  /// at most 3 ps, the range a run is healthy in. Else why not, with the static torques it
+  /// was asked to hold (a spring or a load beyond what the cylinder's areas take at these
+  /// pressures): a run that starts there is reported as diverged at t = 0 with this reason.
+  std::string RestProblem(const JointState& rest) const;
 
   /// Effective bulk modulus beta(p) = beta0 (1 - exp(-p / p_knee)), Pa.
   double BulkModulus(double p) const { return oil_.BulkModulus(p); }
