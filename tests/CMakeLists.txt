@@ -54,7 +54,7 @@ set_tests_properties(cli_config_rod_wider PROPERTIES PASS_REGULAR_EXPRESSION "ro
 add_test(NAME cli_config_layered COMMAND ${cli} config --config ${PROJECT_SOURCE_DIR}/bench/configs/population_tuned.toml
   --config ${data}/too_short_excitation.toml)
 set_tests_properties(cli_config_layered PROPERTIES
-  PASS_REGULAR_EXPRESSION "effective configuration of [^\n]*population_tuned.toml \\+ [^\n]*too_short_excitation.toml\n.*\nduration_s = 1\\.0 "
+  PASS_REGULAR_EXPRESSION "effective configuration of [^\n]*population_tuned.toml \\+ [^\n]*too_short_excitation.toml\n.*\nduration_s = 1\\.0 [^\n]*; set by the config \\(default: [0-9.]+\\)\n"
   FAIL_REGULAR_EXPRESSION "\nk1 = 160\\.0 ")  # ARC's one-plant k1: the first file ignored
 add_test(NAME cli_config_exit_code COMMAND ${cli} config --config ${data}/rod_wider_than_bore.toml)
 set_tests_properties(cli_config_exit_code PROPERTIES WILL_FAIL TRUE)

@@ -23,6 +23,7 @@ class ConfigCommand : public Command {
 
   int Run(int, char**) override {
     StudyConfig c = LoadStudyConfig(config_paths_);
+    const ValueTexts defaults = ValueTextsOf(StudyConfig{});  // the plug-ins' tables are registered by now
     if (markdown_) {
       std::cout << "| key | value | unit | range | meaning | source |\n|---|---|---|---|---|---|\n";
       MarkdownWriter w(std::cout);
@@ -32,8 +33,8 @@ class ConfigCommand : public Command {
           config_paths_.empty() ? std::string(" (defaults)") : fmt::format(" of {}", fmt::join(config_paths_, " + "));
       std::cout << "# hydroarc effective configuration" << of
                 << "\n# every key is optional in a --config file; units in brackets; pressures absolute; each note gives "
-                   "the key's meaning and the source of its default value\n"
-                << ToToml(c);
+                   "the key's meaning and the source of its default value, and a value the config changed its default\n"
+                << ToToml(c, true, &defaults);
     }
     return 0;
   }

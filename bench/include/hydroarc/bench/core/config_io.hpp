@@ -10,7 +10,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
+#include <map>
 #include <span>
 #include <sstream>
 #include <stdexcept>
@@ -210,16 +212,22 @@ class TomlReader {
   std::vector<std::string> seen_;
 };
 
+/// Each key's value as TomlWriter prints it, by its dotted key.
+using ValueTexts = std::map<std::string, std::string, std::less<>>;
+
 /// Prints the effective config as TOML, each value commented with its unit, meaning and source
 /// unless `comments` is false (the values alone, e.g. for a digest that a doc edit must not move).
+/// Given `defaults` (ValueTextsOf the defaults), a value that differs says so and gives the
+/// default: the source in its comment is the default's.
 class TomlWriter {
  public:
-  explicit TomlWriter(std::ostream& os, std::string prefix = {}, bool comments = true)
-      : os_(os), prefix_(std::move(prefix)), comments_(comments) {}
+  explicit TomlWriter(std::ostream& os, std::string prefix = {}, bool comments = true,
+                      const ValueTexts* defaults = nullptr, ValueTexts* record = nullptr)
+      : os_(os), prefix_(std::move(prefix)), comments_(comments), defaults_(defaults), record_(record) {}
   template <class T> void section(std::string_view key, T& sub) {
     const std::string name = prefix_ + std::string(key);
-    os_ << "\n[" << name << "]\n";
-    TomlWriter inner(os_, name + ".", comments_);
+    if (!record_) os_ << "\n[" << name << "]\n";
+    TomlWriter inner(os_, name + ".", comments_, defaults_, record_);
     sub.visit(inner);
   }
   void operator()(std::string_view key, double& v, const ParamMeta& m) { Line(key, Number(v), m); }
@@ -238,9 +246,18 @@ class TomlWriter {
     return s.find_first_of(".eEn") == std::string::npos ? s + ".0" : s;
   }
   void Line(std::string_view key, const std::string& value, const ParamMeta& m) {
+    const std::string dotted = prefix_ + std::string(key);
+    if (record_) {
+      (*record_)[dotted] = value;
+      return;
+    }
+    std::string changed;
+    if (defaults_)
+      if (const auto d = defaults_->find(dotted); d != defaults_->end() && d->second != value)
+        changed = fmt::format("; set by the config (default: {})", d->second);
     if (comments_)
-      os_ << fmt::format("{:<34} # [{}] {}; {}; {}\n", fmt::format("{} = {}", key, value), m.unit, m.doc,
-                         m.source, Admissible(value, m));
+      os_ << fmt::format("{:<34} # [{}] {}; {}; {}{}\n", fmt::format("{} = {}", key, value), m.unit, m.doc,
+                         m.source, Admissible(value, m), changed);
     else
       os_ << key << " = " << value << "\n";
   }
@@ -251,6 +268,8 @@ class TomlWriter {
   std::ostream& os_;
   std::string prefix_;
   bool comments_;
+  const ValueTexts* defaults_;
+  ValueTexts* record_;  ///< set: record the values instead of printing them
 };
 
 /// Prints the parameters as a markdown table (plant/README.md is made from it).
@@ -408,11 +427,20 @@ inline std::string ReadTomlText(const std::string& path) {
 /// Every TOML file the programs and the Python module read comes through here (or ParseToml).
 inline toml::table ParseTomlFile(const std::string& path) { return ParseToml(ReadTomlText(path), path); }
 
-template <class P> std::string ToToml(P params, bool comments = true) {
+template <class P> std::string ToToml(P params, bool comments = true, const ValueTexts* defaults = nullptr) {
   std::ostringstream os;
-  TomlWriter w(os, {}, comments);
+  TomlWriter w(os, {}, comments, defaults);
   params.visit(w);
   return os.str();
+}
+
+/// Every key's value as ToToml prints it (what `defaults` compares).
+template <class P> ValueTexts ValueTextsOf(P params) {
+  ValueTexts texts;
+  std::ostringstream unused;
+  TomlWriter w(unused, {}, false, nullptr, &texts);
+  params.visit(w);
+  return texts;
 }
 
 }  // namespace hydroarc
