@@ -5,9 +5,11 @@
 
 #include "bindings.hpp"
 #include "hydroarc/bench/core/plugins.hpp"
+#include "hydroarc/bench/core/study_config.hpp"
 #include "hydroarc/common/velocity_filter.hpp"
 #include "hydroarc/controllers/controller.hpp"
 #include "hydroarc/controllers/registry.hpp"
+#include "hydroarc/plant/actuator_model.hpp"
 
 namespace hydroarc::python {
 
@@ -32,6 +34,36 @@ void BindControllerIo(py::module_& m) {
       .def(py::init<double, double, double>(), py::arg("wn_rad_s"), py::arg("xi"), py::arg("period_s"))
       .def("reset", &VelocityFilter::Reset, py::arg("q"))
       .def("update", &VelocityFilter::Update, py::arg("q"), "feeds one sample, returns the velocity estimate (rad/s)");
+
+  // The nominal actuator a controller is told about ([model]: a data sheet and a tape measure),
+  // never the plant's truth: what a Python law needs for a valve inverse, as FF-PID and ARC have.
+  py::class_<ActuatorModel>(m, "ActuatorModel",
+                            "the controllers' nominal actuator, from a config's [model] table (never the plant's truth)")
+      .def(py::init([](const StudyConfig& c) { return ActuatorModel::FromModel(c.model); }), py::arg("config"))
+      .def_readonly("A1", &ActuatorModel::A1, "head-side area, m^2")
+      .def_readonly("A2", &ActuatorModel::A2, "rod-side (annulus) area, m^2")
+      .def_readonly("stroke", &ActuatorModel::stroke, "m")
+      .def_readonly("kv", &ActuatorModel::kv, "nominal edge flow gain: Q = kv U sqrt(dp), m^3/(s V sqrt(Pa))")
+      .def_readonly("ps", &ActuatorModel::ps, "nominal supply pressure, Pa")
+      .def_readonly("pr", &ActuatorModel::pr, "nominal return pressure, Pa")
+      .def("lever", [](const ActuatorModel& a, double q) { return a.Lever(q); }, py::arg("q"),
+           "x'(q) = dx_L/dq, m/rad")
+      .def("kinematics", [](const ActuatorModel& a, double q) {
+             const ActuatorModel::Kinematics k = a.KinematicsAt(a.AngleAt(q));
+             py::dict d;
+             d["length_m"] = k.length;
+             d["lever_m_rad"] = k.lever;
+             d["lever_rate_m_rad2"] = k.lever_rate;
+             d["travel_m"] = k.travel;
+             d["V1_m3"] = k.V1;
+             d["V2_m3"] = k.V2;
+             d["stiffness_factor_m"] = a.StiffnessFactor(k);  // A1^2/V1 + A2^2/V2: Q_L = this x' q̇ at steady speed
+             return d;
+           }, py::arg("q"), "everything that depends on q alone: x_L, x', x'', travel, V1, V2, A1^2/V1 + A2^2/V2")
+      .def("valve_flow_gain", [](const ActuatorModel& a, double q, double p1, double p2, double ps, bool positive) {
+             return a.ValveFlowGain(a.KinematicsAt(a.AngleAt(q)), p1, p2, ps, positive);
+           }, py::arg("q"), py::arg("p1"), py::arg("p2"), py::arg("ps"), py::arg("positive"),
+           "the bracket of the paper's (5) and (26): Q_L = U * gain, m^2/(s V), on the branch of the command's sign");
 
   m.def("controllers", [] {
     py::list l;

@@ -210,3 +210,30 @@ def test_plugins_load_into_the_module():
     assert "[controllers.smc]" in str(config)
     r = hydroarc.run(config, 2, "smc")
     assert not r["diverged"] and r["max_rad"] < 0.01
+
+
+def test_the_nominal_actuator_for_a_valve_inverse():
+    # What a Python law may know: the [model] table's actuator, never the plant's truth.
+    config = hydroarc.Config()
+    model = hydroarc.ActuatorModel(config)
+    h = 1e-6
+    k = model.kinematics(0.1)
+    dl = (model.kinematics(0.1 + h)["length_m"] - model.kinematics(0.1 - h)["length_m"]) / (2 * h)
+    assert model.lever(0.1) == pytest.approx(dl, rel=1e-7) and k["lever_m_rad"] == pytest.approx(dl, rel=1e-7)
+    assert k["V1_m3"] > 0 and k["V2_m3"] > 0 and model.A1 > model.A2 > 0
+    config.set("model.bore_m", 2 * config.get("model.bore_m"))
+    assert hydroarc.ActuatorModel(config).A1 == pytest.approx(4 * model.A1)  # the model table, not the plant
+    # A velocity command through the valve inverse (the flow of the paper's (7) at steady speed,
+    # Q_L = (A1^2/V1 + A2^2/V2) x' q̇, and u = Q_L / gain), as FF-PID's feedforward.
+    class VelocityThroughTheValveInverse:
+        def reset(self, first):
+            pass
+
+        def step(self, inp):
+            y, q = inp.y, inp.y.q_rad
+            qdot = inp.ref.qd - 30.0 * (q - inp.ref.q)
+            k = model.kinematics(q)
+            gain = model.valve_flow_gain(q, y.p1_Pa, y.p2_Pa, y.ps_Pa, qdot >= 0)
+            return k["stiffness_factor_m"] * k["lever_m_rad"] * qdot / gain if gain > 0 else 0.0
+    r = hydroarc.run(hydroarc.Config(), 1, VelocityThroughTheValveInverse())
+    assert r["status"] == "ok" and r["max_rad"] < 5e-3, r  # 2.5e-3 measured; the wrong inverse (x' q̇ alone) gives 3e-2
