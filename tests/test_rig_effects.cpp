@@ -418,8 +418,8 @@ double LinearSpoolTime(const PlantParams& p, double fraction) {
 // spool's closed form from that state. Asserted: the peak speed is 1/T_slew (1%: the RK4 at
 // 10 µs is exact to 1e-6; measured −0.07%) and the 10–90% time is the piecewise closed form's
 // (1%; equal to 1e-5). The last part of the travel, where the error is below e_s, is the
-// linear spool's approach, slower than the slew: with T_slew = 8 ms a full step first reaches
-// 100% after about 11 ms (the 4WRPEH6 class's 10-12 ms).
+// linear spool's approach, slower than the slew: with T_slew = 8 ms a full step reaches 90%
+// after about 11 ms and 99% after 13 ms (the 4WRPEH6 class's 10-12 ms).
 // A 5% step (0.5 V) is not slew limited: its 10–90% time is the linear 2nd-order spool's
 // (1%), the same as the ideal valve's.
 // Fails with valve_imperfections.enabled = false: peak speed 213 1/s, full step 10–90% in 4.9 ms.

@@ -51,7 +51,7 @@ struct CylinderParams {
     v("stroke_m", stroke_m, {"m", "cylinder stroke x_max", "chosen: the +-0.7 rad references use 0.070 m of it", 1e-3, 5});
     v("x_at_zero_m", x_at_zero_m, {"m", "piston travel at q = 0", "chosen: mid stroke", 0, 5});
     v("leakage_m3_s_Pa", leakage_m3_s_Pa, {"m^3/(s Pa)", "internal cross-port leakage, Q = C (p1 - p2)",
-      "chosen: 0.012 L/min at 10 bar, a worn but serviceable seal", 0, 1e-9});
+      "chosen: 0.0012 L/min at 10 bar, a worn but serviceable seal", 0, 1e-9});
     v("endstop_stiffness_N_m", endstop_stiffness_N_m, {"N/m", "end-stop contact stiffness",
       "chosen: steel stop behind an oil cushion", kPositive, 1e10});
     v("endstop_damping_N_s_m", endstop_damping_N_s_m, {"N s/m", "end-stop contact damping",

@@ -14,7 +14,7 @@
 // than a velocity reversal, which rests for milliseconds. Memory off: F_s = F_s∞ always.
 // Stiff parts: the bristles' relaxation σ0|v|/F_s* (linear in z, integrated exactly by the
 // sampled plant: only its change within a step counts), friction's damping of the speed
-// (σ1 (1 + F_s/F_c) + σ2)/J, and the age's relaxation |v − ż|/D_c.
+// (σ1 (1 + σ0|z|/F_c) + σ2)/J, and the age's relaxation |v − ż|/D_c.
 
 #include <cmath>
 #include <string>

@@ -45,7 +45,7 @@ struct ValveParams {
       "4WRPEH6 nominal flow 12 L/min (range 4...40 L/min); sine peak needs ~25% opening", 1e-6, 1e-2});
     v("rated_dp_Pa", rated_dp_Pa, {"Pa", "pressure drop per edge of the rated flow", "4WRPEH6 data: 35 bar per edge", 1e4, 1e7});
     v("natural_frequency_Hz", natural_frequency_Hz, {"Hz", "spool 2nd-order natural frequency (small signal)",
-      "chosen: order of the 4WRPEH6 class (-3 dB near 100 Hz at small signal)", 1, 1000});
+      "chosen: order of the 4WRPEH6 class (-3 dB near 100 Hz at small signal); with ζ = 0.8 this spool's -3 dB is at 70 Hz", 1, 1000});
     v("damping_ratio", damping_ratio, {"-", "spool damping ratio", "chosen: well damped position loop of the on-board electronics", 0.05, 5});
     v("command_limit_V", command_limit_V, {"V", "command saturation +-U_max", "usual +-10 V of the on-board electronics (EQUATIONS.md)", 0.1, 100});
     v("gain_PA", gain_PA, {"-", "relative gain of edge P-A", "chosen: +-3% edge mismatch of a series valve", 0.5, 1.5});
