@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <optional>
+#include <vector>
 
 #include "bindings.hpp"
 #include "python_controller.hpp"
@@ -49,12 +50,14 @@ py::dict RunDict(const RunResult& r) {
   if (!r.trace.empty()) {
     py::dict t;
     // Every column a trace file has, by the same names (kTraceColumns), then the channels.
-    for (std::size_t i = 0; i < std::size(kTraceColumns); ++i) {
-      py::array_t<double> column(static_cast<py::ssize_t>(r.trace.size()));
-      auto out = column.mutable_unchecked<1>();
-      for (std::size_t k = 0; k < r.trace.size(); ++k) out(static_cast<py::ssize_t>(k)) = TraceValues(r.trace[k])[i];
-      t[py::str(std::string(kTraceColumns[i]))] = column;
+    constexpr std::size_t kColumns = std::size(kTraceColumns);
+    std::vector<py::array_t<double>> columns;
+    for (std::size_t i = 0; i < kColumns; ++i) columns.emplace_back(static_cast<py::ssize_t>(r.trace.size()));
+    for (std::size_t k = 0; k < r.trace.size(); ++k) {
+      const auto row = TraceValues(r.trace[k]);
+      for (std::size_t i = 0; i < kColumns; ++i) columns[i].mutable_at(static_cast<py::ssize_t>(k)) = row[i];
     }
+    for (std::size_t i = 0; i < kColumns; ++i) t[py::str(std::string(kTraceColumns[i]))] = columns[i];
     // The controller's log channels by the names it declared (ARC: theta1..theta7).
     for (std::size_t i = 0; i < r.channels.size(); ++i) {
       py::array_t<double> column(static_cast<py::ssize_t>(r.trace.size()));

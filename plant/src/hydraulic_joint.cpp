@@ -265,7 +265,7 @@ JointState HydraulicJoint::RestState(double q, double mean_pressure_Pa) const {
 }
 
 std::string HydraulicJoint::RestProblem(const JointState& rest) const {
-  const double p1 = rest[kP1], p2 = rest[kP2], limit = 3.0 * ps_set_;
+  const double p1 = rest[kP1], p2 = rest[kP2], limit = PressureLimit();
   if (p1 > 0.0 && p2 > 0.0 && p1 <= limit && p2 <= limit) return {};
   const double q = rest[kQ];
   std::string added;

@@ -28,8 +28,8 @@ std::unique_ptr<Trajectory> MakeTrajectory(const StudyConfig& c, int set_id) {
 std::string CheckHealth(const SampledPlant& plant, const JointState& x, double u_V) {
   if (!x.allFinite()) return "the plant state is not finite (NaN or Inf)";
   if (!std::isfinite(u_V)) return "the controller returned a non-finite command";
-  const double ps = plant.joint().params().fluid.supply_pressure_Pa;
-  if (x[kP1] > 3 * ps || x[kP2] > 3 * ps)
+  const double limit = plant.joint().PressureLimit();
+  if (x[kP1] > limit || x[kP2] > limit)
     return fmt::format("chamber pressure out of range (p1 = {:.3g} Pa, p2 = {:.3g} Pa > 3 ps)", x[kP1], x[kP2]);
   if (!plant.joint().WithinStroke(x[kQ])) {
     const double travel = plant.joint().geometry().Travel(x[kQ]);

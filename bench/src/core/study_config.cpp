@@ -68,8 +68,12 @@ StudyConfig LoadStudyConfig(const std::string& path) {
 StudyConfig LoadStudyConfig(const std::vector<std::string>& paths) {
   StudyConfig c;
   for (const std::string& path : paths) ApplyConfigToml(ParseTomlFile(path), path, c);
-  CheckStudyConfig(c, paths.empty() ? "defaults" : fmt::format("{}", fmt::join(paths, " + ")));
+  CheckStudyConfig(c, ConfigFilesName(paths));
   return c;
+}
+
+std::string ConfigFilesName(const std::vector<std::string>& paths) {
+  return paths.empty() ? "defaults" : fmt::format("{}", fmt::join(paths, " + "));
 }
 
 void ApplyOverlay(StudyConfig& c, const std::string& path) {

@@ -53,6 +53,13 @@ toml::table PopulationTunedToml() {
   return ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
 }
 
+// `c` with every family's population-tuned gains (the default study's, the seed table's and
+// the held-out sweep's); its plant and θ̂(0) as they were.
+StudyConfig WithPopulationTunedGains(StudyConfig c) {
+  ApplyConfigToml(PopulationTunedToml(), "bench/configs/population_tuned.toml", c);
+  return c;
+}
+
 }  // namespace
 
 std::string ProfileNote(const PlantParams& p) {
@@ -373,8 +380,8 @@ struct StudyConfigs {
 // `seeded` is the user's config with θ̂(0) from the rig's identification.
 StudyConfigs MakeStudyConfigs(const StudyConfig& seeded) {
   StudyConfigs s;
-  s.nominal_tuned = s.tuned = seeded;
-  ApplyConfigToml(PopulationTunedToml(), "bench/configs/population_tuned.toml", s.tuned);
+  s.nominal_tuned = seeded;
+  s.tuned = WithPopulationTunedGains(seeded);
   s.paper = s.ideal = s.first = s.tuned;
   ApplyConfigToml(ParseToml(PaperGainsToml(), "bench/configs/paper_gains.toml"), "bench/configs/paper_gains.toml",
                   s.paper);
@@ -469,8 +476,7 @@ void RunNoiseFloors(std::vector<PlannedStudy>& plan, const std::filesystem::path
 // user's config before the rig's seed: each plant is identified on itself.
 void RunHeldOutSweep(const StudyConfig& as_given, std::size_t plants, const std::filesystem::path& dir,
                      std::size_t step, unsigned threads, const Stopwatch& clock) {
-  StudyConfig swept = as_given;
-  ApplyConfigToml(PopulationTunedToml(), "bench/configs/population_tuned.toml", swept);
+  const StudyConfig swept = WithPopulationTunedGains(as_given);
   fmt::print("[{}/{}] {} held-out plants (seed {}) drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n",
              step, kSteps, plants, kHeldOutSeed);
   const SweepSpec spec = MakeSweepSpecFromFile(swept, "", kHeldOutSeed, plants);
@@ -510,9 +516,7 @@ reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& se
   in.identification = seed.identified ? IdentificationTableOf(*seed.identified) : RefusedTable(seed);
   // The default study's gains (its θ̂(0) as the config gives it, for the table's first row):
   // the table's default row is then the default study's ARC.
-  StudyConfig seed_study = as_given;
-  ApplyConfigToml(PopulationTunedToml(), "bench/configs/population_tuned.toml", seed_study);
-  in.seeds = SeedTable(seed_study, seed, threads);
+  in.seeds = SeedTable(WithPopulationTunedGains(as_given), seed, threads);
   in.identification_note = IdentificationNote(as_given.identification, seed, s.ideal);
   for (const PlannedStudy& p : plan) in.studies.push_back(p.entry);
   in.claim_context.encoder_resolution_rad = tuned.plant.sensors.angle_resolution_rad;

@@ -1,9 +1,6 @@
 // hydroarc config: the full effective configuration as TOML, or its parameter table.
 #include <iostream>
 
-#include <fmt/format.h>
-#include <fmt/ranges.h>
-
 #include "cli/command.hpp"
 #include "cli/options.hpp"
 #include "hydroarc/bench/core/config_io.hpp"
@@ -30,7 +27,7 @@ class ConfigCommand : public Command {
       c.visit(w);
     } else {
       const std::string of =
-          config_paths_.empty() ? std::string(" (defaults)") : fmt::format(" of {}", fmt::join(config_paths_, " + "));
+          config_paths_.empty() ? std::string(" (defaults)") : " of " + ConfigFilesName(config_paths_);
       std::cout << "# hydroarc effective configuration" << of
                 << "\n# every key is optional in a --config file; units in brackets; pressures absolute; each note gives "
                    "the key's meaning and the source of its default value, and a value the config changed its default\n"

@@ -96,6 +96,9 @@ class HydraulicJoint {
   /// was asked to hold (a spring or a load beyond what the cylinder's areas take at these
   /// pressures): a run that starts there is reported as diverged at t = 0 with this reason.
   std::string RestProblem(const JointState& rest) const;
+  /// Pa, the highest chamber pressure of a healthy run, 3 ps (the runner's health check and
+  /// RestProblem): beyond it the emulation has left what a relief-protected rig can show.
+  double PressureLimit() const { return 3.0 * ps_set_; }
 
   /// Effective bulk modulus beta(p) = beta0 (1 - exp(-p / p_knee)), Pa.
   double BulkModulus(double p) const { return oil_.BulkModulus(p); }

@@ -41,6 +41,8 @@ StudyConfig LoadStudyConfig(const std::string& path);
 /// one, as the shipped gains and a plant change of one's own: `--config A --config B`). Each
 /// file's keys are checked as it is read; the rules across fields once, on the result.
 StudyConfig LoadStudyConfig(const std::vector<std::string>& paths);
+/// How messages name the files LoadStudyConfig read: "A + B", or "defaults" for none.
+std::string ConfigFilesName(const std::vector<std::string>& paths);
 
 /// Applies a parsed TOML table to `c` (a `plant.profile` key first sets that profile's
 /// switches), all or nothing; throws ConfigError naming `file`, the key and the reason.
