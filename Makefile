@@ -9,7 +9,7 @@ DEB_PKGS   := cmake g++ make libeigen3-dev libceres-dev libfmt-dev libgtest-dev 
               libpagmo-dev libnlopt-cxx-dev
 SUDO       := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: all deps configure build test reproduce bench sanitize tune clean
+.PHONY: all deps configure build test reproduce bench sanitize tune tune-spread clean
 
 all: build
 
@@ -40,25 +40,53 @@ bench: build
 	$(BUILD)/bin/hydroarc_benchmarks --benchmark_out=results/bench.json --benchmark_out_format=json
 
 # The shipped population-tuned gains: every family by one procedure (the same training plants,
-# objective, optimiser and budget), assembled into bench/configs/population_tuned.toml.
-# Deterministic: a rerun writes the same bytes. Measured on 2 cores (sixth round, 2026-12-18):
-# ARC 710 s beside a build (579 s lightly loaded, the session before), PID 440 s, FF-PID
-# 405 s, ESO-BS 309 s, ADRC 310 s, PF-PI 372 s: 42 min for the six (DRC shares ARC's gains).
+# objective, optimiser and budget, each search started from the one-plant gains), assembled into
+# bench/configs/population_tuned.toml, every program's default. Deterministic: a rerun writes
+# the same bytes. The race (bench/include/hydroarc/bench/population/race.hpp) drops only
+# candidates CMA-ES cannot use, so the gains are those of every candidate run in full.
+# Measured on 2 cores (2026-12-22, bench/README.md): TUNE_WALL_TIME.
 TUNE_PLANTS ?= 96
 TUNE_SEED   ?= 101
 TUNE_BUDGET ?= 112
-TUNE_FAMILIES := arc pid ffpid esobs adrc pfpi
+TUNE_FAMILIES := arc arcpg pid ffpid esobs adrc pfpi
+TUNE_START  := --config bench/configs/one_plant.toml
 tune: build
 	@for c in $(TUNE_FAMILIES); do \
 	  $(BUILD)/bin/hydroarc tune --controller $$c --population $(TUNE_PLANTS) --seed $(TUNE_SEED) \
-	    --budget $(TUNE_BUDGET) --out results/tune/$$c || exit 1; \
+	    --budget $(TUNE_BUDGET) $(TUNE_START) --out results/tune/$$c || exit 1; \
 	done
 	@{ echo "# Population-tuned gains of every family, written by 'make tune' (do not edit by hand):"; \
-	   echo "# hydroarc tune --controller NAME --population $(TUNE_PLANTS) --seed $(TUNE_SEED) --budget $(TUNE_BUDGET)"; \
+	   echo "# hydroarc tune --controller NAME --population $(TUNE_PLANTS) --seed $(TUNE_SEED) --budget $(TUNE_BUDGET) $(TUNE_START)"; \
 	   echo "# for NAME in $(TUNE_FAMILIES); each section keeps its own run's header."; \
 	   for c in $(TUNE_FAMILIES); do echo; cat results/tune/$$c/gains.toml; done; } > bench/configs/population_tuned.toml.partial
 	@mv bench/configs/population_tuned.toml.partial bench/configs/population_tuned.toml
 	@echo "wrote bench/configs/population_tuned.toml"
+
+# The tuning's own spread (not in CI): every family tuned with each optimiser seed of
+# SPREAD_SEEDS (the first, 101, the shipped tuning's: make tune's results are taken as they are,
+# the tuning being deterministic) on the same training plants, budget and objective; each seed's gains judged on the same SPREAD_PLANTS held-out plants of
+# SPREAD_HELDOUT_SEED, which no tuning or design decision used. The summary,
+# bench/configs/tuning_spread.csv, is what the report's ranking calls a tie by.
+# Measured on 2 cores (2026-12-22): SPREAD_WALL_TIME.
+SPREAD_SEEDS        ?= 101 202 303 404 505
+SPREAD_PLANTS       ?= 500
+SPREAD_HELDOUT_SEED ?= 2039
+tune-spread: build
+	@for s in $(SPREAD_SEEDS); do \
+	  for c in $(TUNE_FAMILIES); do \
+	    if [ $$s = $(TUNE_SEED) ] && [ -f results/tune/$$c/gains.toml ]; then \
+	      mkdir -p results/tune-spread/$$s && rm -rf results/tune-spread/$$s/$$c && cp -r results/tune/$$c results/tune-spread/$$s/$$c; \
+	    else \
+	      $(BUILD)/bin/hydroarc tune --controller $$c --population $(TUNE_PLANTS) --seed $(TUNE_SEED) --optimiser-seed $$s \
+	        --budget $(TUNE_BUDGET) $(TUNE_START) --quiet --out results/tune-spread/$$s/$$c || exit 1; \
+	    fi; \
+	  done; \
+	  cat $(foreach c,$(TUNE_FAMILIES),results/tune-spread/$$s/$(c)/gains.toml) > results/tune-spread/$$s/gains.toml; \
+	  $(BUILD)/bin/hydroarc sweep --plants $(SPREAD_PLANTS) --seed $(SPREAD_HELDOUT_SEED) \
+	    --config results/tune-spread/$$s/gains.toml --out results/tune-spread/$$s/heldout || exit 1; \
+	done
+	python3 bench/scripts/tune_spread.py bench/configs/tuning_spread.csv \
+	  $(foreach s,$(SPREAD_SEEDS),$(s)=results/tune-spread/$(s)/heldout)
 
 # The unit tests under AddressSanitizer and UBSan, in a build tree of their own. Debug keeps
 # every assertion (ours and Eigen's); -O1, as ASan's authors advise, makes it run in minutes.

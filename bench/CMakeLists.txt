@@ -17,12 +17,13 @@ add_library(hydroarc_bench
   src/core/study_config.cpp
   src/core/tuning.cpp)
 target_include_directories(hydroarc_bench PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(hydroarc_bench PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)  # the shipped configs
 hydroarc_library(hydroarc_bench bench)
 target_link_libraries(hydroarc_bench PRIVATE hydroarc_reports)
 target_link_libraries(hydroarc_bench PUBLIC hydroarc_identification hydroarc_controllers hydroarc_plant hydroarc_trajectories
   tomlplusplus::tomlplusplus fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
 
-add_library(hydroarc_population src/population/population_tuning.cpp src/population/sweep.cpp
+add_library(hydroarc_population src/population/population_tuning.cpp src/population/race.cpp src/population/sweep.cpp
   src/population/sweep_ranges.cpp)
 target_include_directories(hydroarc_population PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 hydroarc_library(hydroarc_population population)
@@ -36,11 +37,18 @@ target_link_libraries(hydroarc_reproduce PUBLIC hydroarc_population PRIVATE hydr
 # The configs the report runs ship as TOML files; the program embeds them so it runs from
 # anywhere. configure_file rewrites the header only when a config changed (no relink else).
 set(embedded "#pragma once\n// Generated from bench/configs/*.toml by CMake.\n")
-foreach(name paper_gains ideal_profile ideal_first_study sweep_ranges population_tuned)
+foreach(name paper_gains ideal_profile ideal_first_study sweep_ranges population_tuned one_plant)
   file(READ ${CMAKE_CURRENT_SOURCE_DIR}/configs/${name}.toml text)
   string(APPEND embedded "inline constexpr const char* k_${name}_toml = R\"toml(${text})toml\";\n")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS configs/${name}.toml)
 endforeach()
+# The tuning's spread (make tune-spread), which the report's ranking reads; none until measured.
+set(spread "")
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/configs/tuning_spread.csv)
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/configs/tuning_spread.csv spread)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS configs/tuning_spread.csv)
+endif()
+string(APPEND embedded "inline constexpr const char* k_tuning_spread_csv = R\"csv(${spread})csv\";\n")
 file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/configs_toml.hpp.in "${embedded}")
 configure_file(${CMAKE_CURRENT_BINARY_DIR}/generated/configs_toml.hpp.in
   ${CMAKE_CURRENT_BINARY_DIR}/generated/configs_toml.hpp COPYONLY)

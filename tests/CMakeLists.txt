@@ -43,19 +43,19 @@ set_tests_properties(cli_unknown_subcommand_exit_code PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli_unknown_controller COMMAND ${cli} run --set 1 --controller nosuch)
 set_tests_properties(cli_unknown_controller PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli_unknown_controller_message COMMAND ${cli} run --set 1 --controller nosuch)
-set_tests_properties(cli_unknown_controller_message PROPERTIES PASS_REGULAR_EXPRESSION "unknown controller 'nosuch' \\(known: arc, drc, pid, ffpid, esobs, adrc, pfpi\\)")
+set_tests_properties(cli_unknown_controller_message PROPERTIES PASS_REGULAR_EXPRESSION "unknown controller 'nosuch' \\(known: arc, drc, pid, ffpid, arcpg, esobs, adrc, pfpi\\)")
 add_test(NAME cli_bad_set COMMAND ${cli} run --set 7 --controller arc)
 set_tests_properties(cli_bad_set PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli_config_unknown_key COMMAND ${cli} config --config ${data}/unknown_key.toml)
 set_tests_properties(cli_config_unknown_key PROPERTIES PASS_REGULAR_EXPRESSION "unknown_key.toml: key 'plant.cylinder.bore_mm': unknown key")
 add_test(NAME cli_config_rod_wider COMMAND ${cli} config --config ${data}/rod_wider_than_bore.toml)
 set_tests_properties(cli_config_rod_wider PROPERTIES PASS_REGULAR_EXPRESSION "rod_wider_than_bore.toml: key 'plant.cylinder.rod_m': rod \\(0.05 m\\) must be narrower than the bore")
-# --config twice: the shipped gains, then a plant change on top (the later file wins).
-add_test(NAME cli_config_layered COMMAND ${cli} config --config ${PROJECT_SOURCE_DIR}/bench/configs/population_tuned.toml
+# --config twice: the one-plant gains, then a plant change on top (the later file wins); each
+# value a file set is marked against the programs' defaults, the shipped population-tuned gains.
+add_test(NAME cli_config_layered COMMAND ${cli} config --config ${PROJECT_SOURCE_DIR}/bench/configs/one_plant.toml
   --config ${data}/too_short_excitation.toml)
 set_tests_properties(cli_config_layered PROPERTIES
-  PASS_REGULAR_EXPRESSION "effective configuration of [^\n]*population_tuned.toml \\+ [^\n]*too_short_excitation.toml\n.*\nduration_s = 1\\.0 [^\n]*; set by the config \\(default: [0-9.]+\\)\n"
-  FAIL_REGULAR_EXPRESSION "\nk1 = 160\\.0 ")  # ARC's one-plant k1: the first file ignored
+  PASS_REGULAR_EXPRESSION "effective configuration of [^\n]*one_plant.toml \\+ [^\n]*too_short_excitation.toml\n.*\nk1 = 160\\.0 [^\n]*; set by the config \\(default: [0-9.]+\\)\n.*\nduration_s = 1\\.0 [^\n]*; set by the config \\(default: [0-9.]+\\)\n")
 add_test(NAME cli_config_exit_code COMMAND ${cli} config --config ${data}/rod_wider_than_bore.toml)
 set_tests_properties(cli_config_exit_code PROPERTIES WILL_FAIL TRUE)
 # A rig effect switched on with nonsense: refused with the file, the key and the reason.
@@ -120,11 +120,18 @@ if(TARGET hydroarc_mpi)
   set_tests_properties(mpi_tune_equals_one_process PROPERTIES TIMEOUT 300)
 endif()
 
+# Every program's default gains are the shipped population-tuned ones (bench/configs/).
+add_test(NAME cli_default_is_population_tuned COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:hydroarc>
+  -DDIR=${CMAKE_CURRENT_BINARY_DIR}/default_config -DTUNED=${PROJECT_SOURCE_DIR}/bench/configs/population_tuned.toml
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_default_config.cmake)
+set_tests_properties(cli_default_is_population_tuned PROPERTIES TIMEOUT 300 LABELS study)
+
 hydroarc_test(test_oscillation hydroarc_bench)
 hydroarc_test(test_limit_cycles hydroarc_bench)
 hydroarc_test(test_study hydroarc_bench)
 hydroarc_test(test_sweep hydroarc_population hydroarc_reports)
 hydroarc_test(test_claims hydroarc_reports)
+hydroarc_test(test_tuning_spread hydroarc_reports)
 hydroarc_test(test_no_allocation hydroarc_bench)
 
 # The whole pipeline of `make reproduce`, with the claims check: a change that breaks one of

@@ -297,3 +297,27 @@ TEST(Integers, TheShardsOfAHugePopulationTileItWithoutOverflow) {
 
 }  // namespace
 }  // namespace hydroarc
+
+namespace hydroarc {
+namespace {
+
+// The programs' defaults (issue 36): every family's shipped population-tuned gains on top of the
+// structs' values; the structs' own gains are the one-plant grid's, which one_plant.toml names.
+TEST(Defaults, TheProgramsStartFromThePopulationTunedGainsAndOnePlantTomlIsTheStructs) {
+  const StudyConfig programs = DefaultStudyConfig();
+  StudyConfig tuned;
+  ApplyOverlay(tuned, std::string(HYDROARC_SOURCE_DIR) + "/bench/configs/population_tuned.toml");
+  EXPECT_EQ(ToToml(programs, false), ToToml(tuned, false));
+  EXPECT_NE(ToToml(programs, false), ToToml(StudyConfig{}, false));  // the shipped gains are not the structs'
+  EXPECT_EQ(ToToml(LoadStudyConfig(std::vector<std::string>{}), false), ToToml(programs, false));
+  // one_plant.toml changes nothing of the structs: it is their gains, written down.
+  StudyConfig one_plant;
+  ApplyOverlay(one_plant, std::string(HYDROARC_SOURCE_DIR) + "/bench/configs/one_plant.toml");
+  EXPECT_EQ(ToToml(one_plant, false), ToToml(StudyConfig{}, false));
+  // and on top of the programs' defaults it undoes every shipped gain: the report's one-plant study.
+  EXPECT_EQ(ToToml(WithShippedConfig(programs, "one_plant.toml"), false), ToToml(StudyConfig{}, false));
+  EXPECT_THROW(ShippedConfigText("nosuch.toml"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hydroarc

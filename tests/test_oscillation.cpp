@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <span>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -86,6 +87,36 @@ TEST(Oscillation, ARingingAfterEachStartIsNotSustained) {
 TEST(Oscillation, ARunTooShortToJudgeHoldsNone) {
   const auto e = Measured(1.5, [](double t) { return 1e-3 * std::sin(2 * std::numbers::pi * 80 * t); });
   EXPECT_FALSE(DetectOscillation(e, Spec()).limit_cycle);
+}
+
+TEST(Oscillation, TheTrackerIsCertainOnlyWhenNoLaterWindowCanUndoTheVerdict) {
+  // A line that starts at 4 s of a 26 s run (a sine set's length): 24 windows, so 6 must
+  // oscillate, 3 of them in a row. Fed sample by sample, the tracker is certain at the end of
+  // the sixth oscillating window, not before, and its verdict then is the whole run's.
+  const auto e = Measured(26.0, [](double t) { return t < 4.0 ? 0.0 : 1e-3 * std::sin(2 * std::numbers::pi * 55 * t); });
+  const Oscillation whole = DetectOscillation(e, Spec());
+  ASSERT_TRUE(whole.limit_cycle);
+  OscillationTracker tracker(Spec(), e.size());
+  std::size_t certain_at = 0;
+  for (std::size_t n = 1; n <= e.size() && !certain_at; ++n) {
+    tracker.Update(std::span(e).first(n));
+    if (tracker.Certain()) certain_at = n;
+  }
+  const std::size_t window = 1024, skip = 1000;
+  const std::size_t first_oscillating = (4000 - skip) / window + 1;  // the first window wholly past 4 s
+  EXPECT_EQ(certain_at, skip + (first_oscillating + 6) * window);
+  EXPECT_TRUE(tracker.Result().limit_cycle);
+  EXPECT_EQ(tracker.Result().frequency_Hz, whole.frequency_Hz);
+  // Fed whole, the tracker is DetectOscillation, bit for bit, for a cycle and for none.
+  for (const auto& signal : {e, Measured(12.0, [](double) { return 0.0; })}) {
+    OscillationTracker all(Spec(), signal.size());
+    all.Update(signal);
+    const Oscillation a = all.Result(), b = DetectOscillation(signal, Spec());
+    EXPECT_EQ(a.limit_cycle, b.limit_cycle);
+    EXPECT_EQ(a.frequency_Hz, b.frequency_Hz);
+    EXPECT_EQ(a.amplitude_rad, b.amplitude_rad);
+    EXPECT_EQ(a.fraction, b.fraction);
+  }
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <span>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 #include "hydroarc/bench/core/runner.hpp"
 #include "hydroarc/bench/core/tuning.hpp"
 #include "hydroarc/bench/population/population_tuning.hpp"
+#include "hydroarc/bench/population/race.hpp"
 #include "hydroarc/plant/params.hpp"
 
 namespace hydroarc {
@@ -42,11 +45,14 @@ TEST(PopulationTuning, IsTheSameWhateverTheThreadsAndFollowsItsObjective) {
   const PopulationTuningResult two = TuneOverPopulation(base, Small("pid"), 2, false);
   ASSERT_EQ(one.log.size(), MinimumBudget(3));
   ASSERT_EQ(one.log.size(), two.log.size());
-  for (std::size_t i = 0; i < one.log.size(); ++i) {
+  for (std::size_t i = 0; i < one.log.size(); ++i) {  // the charge too: the race decides plant by plant
     EXPECT_EQ(one.log[i].gains, two.log[i].gains) << "evaluation " << i + 1;
-    EXPECT_EQ(one.log[i].plant_costs, two.log[i].plant_costs) << "evaluation " << i + 1;
+    EXPECT_EQ(one.log[i].robust_cost, two.log[i].robust_cost) << "evaluation " << i + 1;
+    EXPECT_EQ(one.log[i].plants_run, two.log[i].plants_run) << "evaluation " << i + 1;
+    EXPECT_EQ(one.log[i].runs, two.log[i].runs) << "evaluation " << i + 1;
   }
   EXPECT_EQ(one.best.gains, two.best.gains);
+  EXPECT_EQ(one.runs, two.runs);
 
   // The search starts at the config's own gains, exactly, and stays inside the axes' bounds.
   for (std::size_t i = 0; i < one.keys.size(); ++i)
@@ -59,6 +65,7 @@ TEST(PopulationTuning, IsTheSameWhateverTheThreadsAndFollowsItsObjective) {
   // Robust cost = CVaR 0.9 (with 4 plants: the worst one) + the penalty per failing plant.
   for (const PopulationEvaluation& e : one.log) {
     ASSERT_EQ(e.plant_costs.size(), one.plants.size());
+    if (!e.Complete()) continue;  // dropped by the race: a bound (RaceIsExact checks those)
     const double worst = *std::max_element(e.plant_costs.begin(), e.plant_costs.end());
     EXPECT_DOUBLE_EQ(e.tail_cost, worst);
     EXPECT_DOUBLE_EQ(e.robust_cost,
@@ -75,7 +82,7 @@ TEST(PopulationTuning, AFailingPlantCostsTheFixedAmountAndItsRunStopsAtTheBound)
   const RunResult full = RunClosedLoop(c, 1, "pid", false);
   EXPECT_LT(full.stopped_at_s, 0);
   EXPECT_GT(full.metrics.max_rad, 1e-4);
-  const RunResult stopped = RunClosedLoop(c, 1, "pid", false, 1e-4);
+  const RunResult stopped = RunClosedLoop(c, 1, "pid", false, {1e-4});
   ASSERT_GE(stopped.stopped_at_s, 0);
   EXPECT_GT(stopped.metrics.max_rad, 1e-4);
   EXPECT_LT(stopped.metrics.max_rad, full.metrics.max_rad);
@@ -85,11 +92,13 @@ TEST(PopulationTuning, AFailingPlantCostsTheFixedAmountAndItsRunStopsAtTheBound)
   const PlantCost pass = CostOn(c, "pid");
   EXPECT_FALSE(pass.failed);
   EXPECT_LT(pass.cost, kFailedPlantCost_rad);
+  EXPECT_EQ(pass.runs, 4u);
   SetTuningGains(c, "pid", {"kp_V_rad"}, {7.0});
   EXPECT_GT(RunClosedLoop(c, 1, "pid", false).metrics.max_rad, 5e-3);
   const PlantCost fail = CostOn(c, "pid");
   EXPECT_TRUE(fail.failed);
   EXPECT_EQ(fail.cost, kFailedPlantCost_rad);
+  EXPECT_EQ(fail.runs, 1u);  // Set 1 failed: Sets 2-4 cannot change the plant's cost and are not run
 }
 
 TEST(PopulationTuning, APlantWhoseRunHoldsALimitCycleFailsEvenBelowTheBound) {
@@ -101,14 +110,160 @@ TEST(PopulationTuning, APlantWhoseRunHoldsALimitCycleFailsEvenBelowTheBound) {
   StudyConfig c;
   ASSERT_TRUE(ApplyProfile(c.plant, "ideal"));
   SetTuningGains(c, "arc", {"k1", "k2s1", "k3s1"}, {440.0, 20.0, 70.0});
-  const RunResult r = RunClosedLoop(c, 2, "drc", false, 5e-3);
+  const RunResult r = RunClosedLoop(c, 2, "drc", false, {5e-3});
   ASSERT_LT(r.stopped_at_s, 0);
   EXPECT_LT(r.metrics.max_rad, 5e-3);
   EXPECT_TRUE(r.oscillation.limit_cycle);
+  // Asked to, the run stops at the window that makes the cycle certain, with the same verdict
+  // and line, long before the reference ends.
+  const RunResult early = RunClosedLoop(c, 2, "drc", false, {5e-3, true});
+  ASSERT_GE(early.stopped_at_s, 0);
+  EXPECT_LT(early.stopped_at_s, 0.6 * MakeTrajectory(c, 2)->duration());
+  EXPECT_TRUE(early.oscillation.limit_cycle);
+  EXPECT_NEAR(early.oscillation.frequency_Hz, r.oscillation.frequency_Hz, 1.0);
   for (int set : {1, 3, 4}) EXPECT_LT(RunClosedLoop(c, set, "drc", false).metrics.max_rad, 5e-3) << "Set " << set;
   const PlantCost cycling = CostOn(c, "drc");
   EXPECT_TRUE(cycling.failed);
   EXPECT_EQ(cycling.cost, kFailedPlantCost_rad);
+}
+
+// A constructed objective, cheap enough for a whole CMA-ES run: in the unit cube of the
+// family's axes, plant k's cost is a bowl about a point that moves with k, and the plant fails
+// (the fixed cost, after one run) where the gains lie far from it. Every call is counted.
+struct ConstructedPlants {
+  explicit ConstructedPlants(const std::string& family) {
+    for (const TuningAxis& a : TunableController(family).tuning) {
+      const auto [lo, hi] = std::minmax_element(a.values.begin(), a.values.end());
+      axes.emplace_back(*lo, *hi);
+    }
+  }
+  std::vector<std::pair<double, double>> axes;
+  std::size_t plants = 40;
+  std::size_t asked = 0;  ///< training plants run
+  std::vector<PlantCost> operator()(const std::vector<double>& g, const std::vector<std::size_t>& positions) {
+    std::vector<PlantCost> out;
+    for (std::size_t p : positions) {
+      const double k = static_cast<double>(p % plants) / static_cast<double>(plants);
+      double d = 0;
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const auto [lo, hi] = axes[i];
+        const double unit = lo > 0 ? std::log(g[i] / lo) / std::log(hi / lo) : (g[i] - lo) / (hi - lo);
+        const double x = unit - (0.4 + 0.2 * k * static_cast<double>(i + 1) / static_cast<double>(g.size()));
+        d += x * x;
+      }
+      if (p < plants) ++asked;
+      if (d > 0.5 - 0.2 * k) out.push_back({kFailedPlantCost_rad, true, 1});
+      else out.push_back({1e-3 * (1 + 10 * d) * (1 + k), false, 4});
+    }
+    return out;
+  }
+};
+
+PopulationTuningResult TuneConstructed(ConstructedPlants& plants, bool race, std::size_t block) {
+  PopulationTuningSpec spec;
+  spec.controller = "arc";  // its five axes: λ = 8, μ = 4
+  spec.population = plants.plants;
+  spec.budget = kDefaultBudget;
+  spec.race = race;
+  std::vector<std::size_t> index(plants.plants);
+  for (std::size_t k = 0; k < index.size(); ++k) index[k] = k;
+  return TuneOverPopulation(StudyConfig{}, spec, index, std::ref(plants), false, block);
+}
+
+TEST(PopulationTuning, RaceIsExact) {
+  // The race drops only candidates the optimiser cannot use: CMA-ES asks for the same gains in
+  // the same order and the best is the same, bit for bit, as with every candidate run in full;
+  // a candidate that is complete has the same cost; a dropped one is ranked by a bound that
+  // lies below its true cost and above the best of its generation's that CMA-ES uses.
+  ConstructedPlants full_plants("arc"), raced_plants("arc"), raced_in_blocks("arc");
+  const PopulationTuningResult full = TuneConstructed(full_plants, false, 1);
+  const PopulationTuningResult raced = TuneConstructed(raced_plants, true, 1);
+  const PopulationTuningResult blocks = TuneConstructed(raced_in_blocks, true, 7);
+  ASSERT_EQ(full.log.size(), kDefaultBudget);
+  ASSERT_EQ(raced.log.size(), full.log.size());
+  std::size_t dropped = 0;
+  for (std::size_t i = 0; i < full.log.size(); ++i) {
+    const PopulationEvaluation &f = full.log[i], &r = raced.log[i];
+    ASSERT_EQ(f.gains, r.gains) << "evaluation " << i + 1;
+    ASSERT_TRUE(f.Complete());
+    if (r.Complete()) {
+      EXPECT_EQ(r.robust_cost, f.robust_cost) << "evaluation " << i + 1;
+      EXPECT_EQ(r.plant_costs, f.plant_costs) << "evaluation " << i + 1;
+    } else {
+      ++dropped;
+      EXPECT_LE(r.robust_cost, f.robust_cost) << "evaluation " << i + 1;  // a lower bound
+      EXPECT_GT(r.robust_cost, raced.best.robust_cost) << "evaluation " << i + 1;
+    }
+    // The block size changes what runs at once, never a decision.
+    EXPECT_EQ(blocks.log[i].robust_cost, r.robust_cost) << "evaluation " << i + 1;
+    EXPECT_EQ(blocks.log[i].plants_run, r.plants_run) << "evaluation " << i + 1;
+  }
+  EXPECT_EQ(raced.best.gains, full.best.gains);
+  EXPECT_EQ(raced.best.robust_cost, full.best.robust_cost);
+  EXPECT_GT(dropped, full.log.size() / 10);  // the race has something to do here
+  EXPECT_LT(raced_plants.asked, full_plants.asked);
+  EXPECT_LT(raced.runs, full.runs);
+}
+
+TEST(PopulationTuning, ACandidateThatFailsItsFirstPlantCostsOneRun) {
+  // The grid keeps its best: each point is raced against the best complete one so far. A point
+  // far outside every plant's box fails the first plant it runs, and the bound (the fixed cost
+  // over the tail's m = 4 plants + the penalty of one failure in 40) already passes a good
+  // point's cost, so nothing more of it runs and it is charged that plant's one run, whatever
+  // the block (the evaluator is asked for more at once; the race counts them in order).
+  for (std::size_t block : {std::size_t{1}, std::size_t{5}}) {
+    ConstructedPlants plants("pid");
+    PopulationTuningSpec spec;
+    spec.controller = "pid";
+    spec.population = plants.plants;
+    spec.method = "grid";  // every grid point once, the best kept: the first of them sets the bar
+    std::vector<std::size_t> index(plants.plants);
+    for (std::size_t k = 0; k < index.size(); ++k) index[k] = k;
+    const PopulationTuningResult r = TuneOverPopulation(StudyConfig{}, spec, index, std::ref(plants), false, block);
+    std::size_t one_run = 0;
+    for (const PopulationEvaluation& e : r.log) {
+      if (e.Complete() || e.failures == 0) continue;
+      if (e.plants_run == 1) ++one_run;
+      EXPECT_EQ(e.runs, 4 * (e.plants_run - e.failures) + e.failures);  // the charge: the plants in order only
+    }
+    EXPECT_GT(one_run, 0u) << "block " << block;
+  }
+}
+
+TEST(PopulationTuning, TheBoundNeverExceedsTheCostAndMeetsItWhenEveryPlantIsIn) {
+  const std::vector<double> costs{3e-3, 0.06, 1e-3, 2e-3, 0.06, 5e-4, 4e-3, 7e-3, 1e-4, 2e-3, 6e-3, 8e-3};
+  const std::size_t failures = 2;
+  const double r = RobustCost(costs, failures);
+  // m = ⌈12/10⌉ = 2: the two failing plants' mean plus the penalty of two failures in 12.
+  EXPECT_DOUBLE_EQ(r, 0.06 + kFailurePenalty_rad * 2 / 12);
+  for (std::size_t n = 0; n <= costs.size(); ++n) {
+    std::size_t f = 0;
+    for (std::size_t k = 0; k < n; ++k) f += costs[k] == 0.06 ? 1 : 0;
+    const double bound = RobustCostAtLeast(std::span(costs).first(n), f, costs.size());
+    EXPECT_LE(bound, r) << n << " plants known";
+    if (n > 0) {
+      EXPECT_GE(bound, RobustCostAtLeast(std::span(costs).first(n - 1), f - (costs[n - 1] == 0.06), costs.size()));
+    }
+  }
+  EXPECT_EQ(RobustCostAtLeast(costs, failures, costs.size()), r);
+  // The bar: the keep-th best complete cost of the generation, none while fewer are complete.
+  RaceBar bar(3, 1, 4, 2);  // initial population of 3 keeps its best; generations of 4 their 2 best
+  EXPECT_TRUE(std::isinf(bar.For(0)));
+  bar.Complete(0, 5.0);
+  EXPECT_EQ(bar.For(1), 5.0);
+  bar.Complete(1, 2.0);
+  EXPECT_EQ(bar.For(2), 2.0);
+  EXPECT_TRUE(std::isinf(bar.For(3)));  // a new generation
+  bar.Complete(3, 4.0);
+  EXPECT_TRUE(std::isinf(bar.For(4)));
+  bar.Complete(4, 1.0);
+  EXPECT_EQ(bar.For(5), 4.0);
+  bar.Complete(5, 3.0);
+  EXPECT_EQ(bar.For(6), 3.0);
+  EXPECT_TRUE(std::isinf(RaceBar::Never().For(9)));
+  // Hardest first, ties by position.
+  EXPECT_EQ(PlantOrder(std::vector<double>{1, 3, 2, 3}, 4), (std::vector<std::size_t>{1, 3, 2, 0}));
+  EXPECT_EQ(PlantOrder({}, 3), (std::vector<std::size_t>{0, 1, 2}));
 }
 
 TEST(PopulationTuning, WritesGainsAConfigAcceptsTheLogAndTheFigure) {
@@ -174,13 +329,16 @@ TEST(PopulationTuning, EveryBuiltInFamilyHasTheSameBudgetAndPlants) {
   // The fairness of the comparison: one procedure for every family. The budget counts whole
   // CMA-ES generations of λ, and λ depends on the number of axes only: a family with another
   // number of axes would get another budget, which this test refuses.
-  std::size_t budget = 0;
-  for (const char* name : {"arc", "pid", "ffpid", "esobs", "adrc", "pfpi"}) {
-    const std::size_t axes = TunableController(name).tuning.size();
+  std::size_t budget = 0, families = 0;
+  for (const ControllerEntry& e : Registry()) {
+    if (e.tuning.empty()) continue;
+    const std::size_t axes = e.tuning.size();
     const std::size_t b = kDefaultBudget / CmaesPopulation(axes) * CmaesPopulation(axes);
     if (budget == 0) budget = b;
-    EXPECT_EQ(b, budget) << name;
+    EXPECT_EQ(b, budget) << e.name;
+    ++families;
   }
+  EXPECT_GE(families, 7u);  // arc, arcpg, pid, ffpid, esobs, adrc, pfpi
 }
 
 TEST(PopulationTuning, TheShippedGainsOfEveryFamilyCameFromTheSamePlantsObjectiveAndBudget) {
@@ -194,14 +352,18 @@ TEST(PopulationTuning, TheShippedGainsOfEveryFamilyCameFromTheSamePlantsObjectiv
   const std::string t = text.str();
   const std::string plants = "# training plants: " + std::to_string(kTuningPlants) + " of seed " + std::to_string(kTuningSeed);
   const std::string method = "# method: cmaes, budget: " + std::to_string(kDefaultBudget) + " evaluations";
-  for (const char* family : {"arc", "pid", "ffpid", "esobs", "adrc", "pfpi"}) {
-    const std::size_t head = t.find(std::string("# ") + family + " gains tuned over a population");
+  for (const ControllerEntry& e : Registry()) {  // every built-in family that declares axes
+    if (e.tuning.empty()) continue;
+    const std::string& family = e.name;
+    const std::size_t head = t.find("# " + family + " gains tuned over a population");
     ASSERT_NE(head, std::string::npos) << family;
-    const std::size_t table = t.find(std::string("[controllers.") + family + "]", head);
+    const std::size_t table = t.find("[controllers." + e.table + "]", head);
     ASSERT_NE(table, std::string::npos) << family;
     const std::string header = t.substr(head, table - head);
     EXPECT_NE(header.find(plants), std::string::npos) << family << ": " << header;
     EXPECT_NE(header.find(method), std::string::npos) << family << ": " << header;
+    // every search started from the one-plant gains (the programs' defaults are the result)
+    EXPECT_NE(header.find("--config bench/configs/one_plant.toml"), std::string::npos) << family << ": " << header;
   }
   StudyConfig c;  // and a --config accepts it
   ApplyOverlay(c, std::string(HYDROARC_SOURCE_DIR) + "/bench/configs/population_tuned.toml");

@@ -68,7 +68,8 @@ TEST_F(DefaultStudy, ParallelStudyEqualsSerialRuns) {
 TEST(IdealProfile, ReproducesTheStudyOfThePlantBeforeTheRigBitForBit) {
   // The rig's effects switched off, the old gains: identification, then the 4 x 4 study, must
   // give the metrics.csv of commit aa9da77 (to its printed 7 digits; in fact byte for byte).
-  StudyConfig c = LoadStudyConfig(HYDROARC_SOURCE_DIR "/bench/configs/ideal_first_study.toml");
+  StudyConfig c;  // on the structs' gains, as that commit had them (the programs' defaults came later)
+  ApplyOverlay(c, HYDROARC_SOURCE_DIR "/bench/configs/ideal_first_study.toml");
   SeedControllers(c.controllers, {Identify(c, std::nullopt, "paper").theta0});  // that study's seed: the paper's 3 columns
   const auto runs = RunStudy(c, {"arc", "drc", "pid", "ffpid"}, false);
   std::ifstream in(HYDROARC_TEST_DATA "/ideal_profile_metrics.csv");

@@ -83,8 +83,10 @@ py::object GetField(const Field& f) {
 }  // namespace
 
 void BindConfig(py::module_& m) {
-  py::class_<StudyConfig>(m, "Config", "a study's whole configuration (the defaults, or a TOML file over them)")
-      .def(py::init<>())
+  py::class_<StudyConfig>(m, "Config",
+                          "a study's whole configuration (the defaults: every family's shipped population-tuned gains, "
+                          "bench/configs/population_tuned.toml; or a TOML file over them)")
+      .def(py::init([] { return DefaultStudyConfig(); }))
       .def_static("load",
                   [](const std::string& path) {
                     RequireRegularFile(path, "Config.load");

@@ -163,7 +163,7 @@ py::dict SweepDict(const reports::SweepData& d, const std::string& out) {
 // sweep(plants, seed, out, base, ranges, threads): `hydroarc sweep` into out, read back.
 py::dict Sweep(std::size_t plants, std::uint64_t seed, const std::string& out, std::optional<StudyConfig> base,
                std::optional<std::string> ranges, unsigned threads) {
-  const StudyConfig b = base ? *base : StudyConfig{};
+  const StudyConfig b = base ? *base : DefaultStudyConfig();
   if (ranges) RequireRegularFile(*ranges, "sweep(ranges=)");
   {
     InFlight in_flight;

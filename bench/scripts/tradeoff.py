@@ -5,8 +5,8 @@
         --base bench/configs/population_tuned.toml --top 6 --plants 500 --seed 2037 \\
         --cli build/bin/hydroarc --out results/tradeoff/arc
 
-Takes the `--top` candidates of a `hydroarc tune` search log with the lowest robust cost on
-the training plants, runs `hydroarc sweep` on the held-out plants with each (the base config,
+Takes the `--top` complete candidates of a `hydroarc tune` search log with the lowest robust
+cost on the training plants (the race's dropped ones left out; `tune --no-race` for all), runs `hydroarc sweep` on the held-out plants with each (the base config,
 the family's [controllers.TABLE] gains replaced by the candidate's), and prints one row per
 candidate: its gains, its training cost, the family's failing plants on the held-out seed with
 the 99 % Clopper-Pearson bound, and its median M; then the held-out plants that no candidate
@@ -27,6 +27,10 @@ def candidates(search_csv, top):
         reader = csv.DictReader(f)
         keys = reader.fieldnames[1:reader.fieldnames.index("robust_cost_rad")]
         rows = list(reader)
+    # A candidate the race dropped has a bound, not its cost, and an empty median: only the
+    # complete ones are ranked. The race keeps each generation's best few complete, not the
+    # run's: a --no-race search gives the true top N.
+    rows = [r for r in rows if r.get("median_cost_rad", "x") != ""]
     rows.sort(key=lambda r: (float(r["robust_cost_rad"]), int(r["evaluation"])))
     chosen, seen = [], set()
     for r in rows:

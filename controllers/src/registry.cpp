@@ -57,6 +57,19 @@ std::deque<ControllerEntry> BuiltIns() {
                {{"kp_m2_s_rad", {0.005, 0.01, 0.02, 0.04, 0.06, 0.08, 0.1}},
                 {"ti_s", {0.003, 0.005, 0.01, 0.02, 0.05, 0.1, 0.3, 2.4}},
                 {"td_s", {0, 0.003, 0.006, 0.03}}}});
+  // ARC with Γ as the paper prints it: the same law and table type, a table of its own whose
+  // population tuning searches k1, k2s1, k3s1 alone. Beside "arc" (whose tuning also scales
+  // Γ, to 11% and Γ1..Γ4 to 0.16% of the paper's), so that the law and its throttled
+  // adaptation can be told apart (issue 36). Not the paper's tuning, so not among its four.
+  e.push_back({"arcpg", "ARC (paper Γ)", "ARC with the paper's Γ, only k1, k2s1, k3s1 tuned; not the paper's tuning",
+               "arcpg", DefaultTable<ArcParams>,
+               [](const ControllerContext& c) -> std::unique_ptr<Controller> {
+                 return std::make_unique<ArcController>(c.Params<ArcParams>(), c.model, c.period_s);
+               },
+               {{"k1", {80, 120, 160, 200, 240, 320, 480, 720, 960}},
+                {"k2s1", {15, 30, 60, 100, 150, 250, 400, 600}},
+                {"k3s1", {10, 30, 60, 100, 200, 400}}},
+               [](ControllerTable& t, const IdentifiedPlant& id) { TableValue<ArcParams>(t).theta0 = id.theta; }});
   // Not in the paper (issue 24): the laws the hydraulic-servo literature compares with ARC.
   // Four axes (λ = 8) or three (λ = 7), so that 112 evaluations are whole generations for every
   // family (test PopulationTuning.EveryBuiltInFamilyHasTheSameBudgetAndPlants); every grid

@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "hydroarc/reports/tuning_spread.hpp"
+
 namespace hydroarc::reports {
 
 namespace {
@@ -75,8 +77,10 @@ Reading Read(const ReportInputs& in, const std::vector<std::vector<Claim>>& clai
 }
 
 // Choosing a controller: every family over the held-out plants, ranked by the share of plants
-// on which the paper's bound breaks (what a guarantee is about), then by the median M.
-std::string RankingTable(const SweepData& data, const SweepSummary& sweep) {
+// on which the paper's bound breaks (what a guarantee is about), then by the median M; beside
+// it, where `make tune-spread` measured it, how far the optimiser's luck moves each family, and
+// whether it can undo the order of two neighbours (a tie).
+std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const std::vector<TuningSpread>& spread) {
   std::vector<const BoundRate*> rows;
   for (const BoundRate& b : sweep.bound) rows.push_back(&b);
   auto rate = [](const BoundRate& b) {
@@ -89,6 +93,13 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep) {
   t.header = {"rank", "controller", fmt::format("plants with M > {:.0e} rad or diverged", kPaperBound_rad),
               "99% Clopper-Pearson bound", "median μ (rad)", "median M (rad)", "95th percentile of M (rad)",
               "limit-cycling runs"};
+  const bool spread_known = !spread.empty();
+  std::size_t spread_plants = 0, spread_seeds = 0;
+  if (spread_known) {
+    spread_plants = spread.front().plants, spread_seeds = spread.front().seeds;
+    t.header.push_back("tuning spread: failing plants, median M (rad)");
+    t.header.push_back("against the next");
+  }
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const BoundRate& b = *rows[k];
     t.rows.push_back({fmt::format("{}", k + 1),
@@ -96,15 +107,35 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep) {
                       fmt::format("{} of {} ({:.1f}%)", b.failing, b.plants, 100 * rate(b)),
                       fmt::format("{:.2f}%", 100 * b.upper99), SciOrDiverged(b.mu_p50), SciOrDiverged(b.max_p50), SciOrDiverged(b.max_p95),
                       fmt::format("{} of {}", b.limit_cycles, 4 * b.plants)});
+    if (!spread_known) continue;
+    const std::optional<TuningSpread> mine = SpreadOf(spread, b.controller);
+    t.rows.back().push_back(mine ? fmt::format("{}-{}; {:.2e} [{:.2e}, {:.2e}]", mine->failing_min, mine->failing_max,
+                                               mine->M_median, mine->M_min, mine->M_max)
+                                 : "not measured");
+    std::string next;
+    if (k + 1 < rows.size()) {
+      const std::optional<TuningSpread> theirs = SpreadOf(spread, rows[k + 1]->controller);
+      next = !mine || !theirs ? "-" : TuningCanReorder(*mine, *theirs) ? "tie: inside both tuning spreads" : "ahead";
+    }
+    t.rows.back().push_back(next);
   }
+  std::string spread_note;
+  if (spread_known)
+    spread_note = fmt::format(
+        " The tuning spread (`make tune-spread`, bench/configs/tuning_spread.csv): each family tuned again with {} "
+        "optimiser seeds on the same training plants, budget and objective, each judged on the same {} held-out "
+        "plants of another seed; its failing plants' range and its median M's median [range]. Where the optimiser's "
+        "luck alone can reorder two neighbours (their failing ranges overlap, or their counts agree and their median "
+        "M ranges overlap), their order here is a tie.",
+        spread_seeds, spread_plants);
   return fmt::format("**Choosing a controller.** Over the {} held-out plants, every family ranked by the share of "
                      "plants on which the paper's bound breaks (a plant fails if any of its four runs diverged or "
                      "exceeds it), then by the median M. With 99% confidence, the share of rigs drawn like these on "
                      "which a family breaks the bound is at most its 99% bound (one-sided Clopper-Pearson); where two "
                      "families' bounds overlap, the plants cannot tell them apart. Medians and the 95th percentile pool the four sets' runs (a diverged run counts as "
                      "infinite). The paper's claims above stay about the paper's four; a ranking on the nominal plant "
-                     "alone (section 3) is one plant's.\n\n",
-                     sweep.plants) +
+                     "alone (section 3) is one plant's.{}\n\n",
+                     sweep.plants, spread_note) +
          MarkdownTable(t) + "\n";
 }
 
@@ -133,7 +164,7 @@ std::string VerdictSection(const ReportInputs& in, const std::vector<std::vector
   }
   md += MarkdownTable(t);
 
-  if (sweep && data && !sweep->bound.empty()) md += RankingTable(*data, *sweep);
+  if (sweep && data && !sweep->bound.empty()) md += RankingTable(*data, *sweep, ReadTuningSpread(in.tuning_spread));
   return md;
 }
 

@@ -237,3 +237,17 @@ def test_the_nominal_actuator_for_a_valve_inverse():
             return k["stiffness_factor_m"] * k["lever_m_rad"] * qdot / gain if gain > 0 else 0.0
     r = hydroarc.run(hydroarc.Config(), 1, VelocityThroughTheValveInverse())
     assert r["status"] == "ok" and r["max_rad"] < 5e-3, r  # 2.5e-3 measured; the wrong inverse (x' q̇ alone) gives 3e-2
+
+
+def test_the_default_config_holds_the_shipped_population_tuned_gains():
+    """hydroarc.Config() is what every program runs without --config: the gains of
+    bench/configs/population_tuned.toml, not the one-plant ones of the structs."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    configs = os.path.join(here, "..", "..", "bench", "configs")
+    tuned = hydroarc.Config.load(os.path.join(configs, "population_tuned.toml"))
+    one_plant = hydroarc.Config.load(os.path.join(configs, "one_plant.toml"))
+    default = hydroarc.Config()
+    assert default.toml(False) == tuned.toml(False)
+    for key in ("controllers.arc.k1", "controllers.pid.kp_V_rad", "controllers.ffpid.ti_s"):
+        assert default.get(key) == tuned.get(key) != one_plant.get(key), key
+    assert one_plant.get("controllers.arc.k1") == 160.0

@@ -67,30 +67,48 @@ Line AnalyseWindow(std::span<const double> x, const OscillationSpec& s, Eigen::F
 
 }  // namespace
 
-Oscillation DetectOscillation(std::span<const double> e, const OscillationSpec& s) {
-  Oscillation out;
-  const auto skip = static_cast<std::size_t>(std::lround(s.settle_s / s.period_s));
-  const auto n = static_cast<std::size_t>(std::lround(s.window_s / s.period_s));
-  if (n < 16 || e.size() < skip + n) return out;
+OscillationTracker::OscillationTracker(const OscillationSpec& s, std::size_t samples)
+    : spec_(s), skip_(static_cast<std::size_t>(std::lround(s.settle_s / s.period_s))),
+      window_(static_cast<std::size_t>(std::lround(s.window_s / s.period_s))) {
+  if (window_ >= 16 && samples >= skip_ + window_) windows_ = (samples - skip_) / window_;
+}
+
+void OscillationTracker::Update(std::span<const double> e) {
+  if (analysed_ >= windows_ || skip_ + (analysed_ + 1) * window_ > e.size()) return;  // no window ended
   Eigen::FFT<double> fft;
-  std::vector<double> buf;
+  std::vector<double> buffer;
   std::vector<std::complex<double>> spectrum;
-  std::vector<double> frequencies;
-  std::size_t windows = 0, run = 0, longest = 0;
-  for (std::size_t start = skip; start + n <= e.size(); start += n, ++windows) {
-    const Line l = AnalyseWindow(e.subspan(start, n), s, fft, buf, spectrum);
-    run = l.oscillates ? run + 1 : 0;
-    longest = std::max(longest, run);
+  for (; analysed_ < windows_ && skip_ + (analysed_ + 1) * window_ <= e.size(); ++analysed_) {
+    const Line l = AnalyseWindow(e.subspan(skip_ + analysed_ * window_, window_), spec_, fft, buffer, spectrum);
+    in_a_row_ = l.oscillates ? in_a_row_ + 1 : 0;
+    longest_ = std::max(longest_, in_a_row_);
     if (!l.oscillates) continue;
-    frequencies.push_back(l.frequency_Hz);
-    out.amplitude_rad = std::max(out.amplitude_rad, l.amplitude_rad);
+    frequencies_.push_back(l.frequency_Hz);
+    amplitude_rad_ = std::max(amplitude_rad_, l.amplitude_rad);
   }
-  if (frequencies.empty()) return out;
-  std::nth_element(frequencies.begin(), frequencies.begin() + static_cast<long>(frequencies.size() / 2), frequencies.end());
-  out.frequency_Hz = frequencies[frequencies.size() / 2];
-  out.fraction = static_cast<double>(frequencies.size()) / static_cast<double>(windows);
-  out.limit_cycle = out.fraction >= s.min_fraction && longest >= 3;
+}
+
+bool OscillationTracker::Certain() const {
+  return windows_ > 0 && longest_ >= 3 &&
+         static_cast<double>(frequencies_.size()) / static_cast<double>(windows_) >= spec_.min_fraction;
+}
+
+Oscillation OscillationTracker::Result() const {
+  Oscillation out;
+  if (frequencies_.empty()) return out;
+  std::vector<double> f = frequencies_;
+  std::nth_element(f.begin(), f.begin() + static_cast<long>(f.size() / 2), f.end());
+  out.frequency_Hz = f[f.size() / 2];
+  out.amplitude_rad = amplitude_rad_;
+  out.fraction = static_cast<double>(f.size()) / static_cast<double>(windows_);
+  out.limit_cycle = Certain();
   return out;
+}
+
+Oscillation DetectOscillation(std::span<const double> e, const OscillationSpec& s) {
+  OscillationTracker tracker(s, e.size());
+  tracker.Update(e);
+  return tracker.Result();
 }
 
 }  // namespace hydroarc

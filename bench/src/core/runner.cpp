@@ -48,12 +48,12 @@ OscillationSpec OscillationSpecFor(const StudyConfig& c) {
 }
 
 RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& controller, bool keep_trace,
-                        double stop_beyond_rad) {
+                        EarlyStop stop) {
   const ControllerEntry& entry = ControllerNamed(controller);
   // The controller's own nominal model, from the [model] table: never from the plant it runs on.
   const ActuatorModel model = ActuatorModel::FromModel(c.model);
   const auto ctrl = MakeController(entry, c.controllers, model, c.model.command_limit_V, c.plant.sampling.period_s);
-  return RunClosedLoop(c, set_id, controller, *ctrl, keep_trace, stop_beyond_rad);
+  return RunClosedLoop(c, set_id, controller, *ctrl, keep_trace, stop);
 }
 
 void CheckLogChannels(const std::string& controller, std::span<const LogChannel> channels) {
@@ -73,17 +73,17 @@ void CheckLogChannels(const std::string& controller, std::span<const LogChannel>
 }
 
 RunResult RunClosedLoop(const StudyConfig& c, int set_id, const std::string& name, Controller& controller,
-                        bool keep_trace, double stop_beyond_rad) {
+                        bool keep_trace, EarlyStop stop) {
   const ExperimentSet& set = SetById(set_id);
   const auto trajectory = MakeTrajectory(c, set_id);
   RunResult r = RunClosedLoopOn(c, set.posture, *trajectory, static_cast<unsigned>(set_id), name, controller,
-                                keep_trace, stop_beyond_rad);
+                                keep_trace, stop);
   r.set = set_id;
   return r;
 }
 
 RunResult RunClosedLoopOn(const StudyConfig& c, Posture posture, const Trajectory& reference, unsigned sensor_stream,
-                          const std::string& name, Controller& controller, bool keep_trace, double stop_beyond_rad) {
+                          const std::string& name, Controller& controller, bool keep_trace, EarlyStop stop) {
   const SampledPlant plant(c.plant, posture);
   Sensors sensors(c.plant.sensors, sensor_stream);
 
@@ -93,6 +93,7 @@ RunResult RunClosedLoopOn(const StudyConfig& c, Posture posture, const Trajector
   r.controller = name;
   std::vector<double> errors;
   errors.reserve(static_cast<std::size_t>(n));
+  OscillationTracker cycle(OscillationSpecFor(c), static_cast<std::size_t>(n));
 
   const std::span<const LogChannel> channels = controller.Channels();
   CheckLogChannels(name, channels);
@@ -122,9 +123,17 @@ RunResult RunClosedLoopOn(const StudyConfig& c, Posture posture, const Trajector
       const auto own = log.channels.begin();
       r.channel_values.insert(r.channel_values.end(), own, own + static_cast<std::ptrdiff_t>(channels.size()));
     }
-    if (std::abs(e) > stop_beyond_rad) {
+    if (std::abs(e) > stop.beyond_rad) {
       r.stopped_at_s = t;
       break;
+    }
+    if (stop.at_limit_cycle) {
+      cycle.Update(errors);  // analyses a window only when this sample ends one
+      if (cycle.Certain()) {
+        r.stopped_at_s = t;
+        r.oscillation = cycle.Result();
+        break;
+      }
     }
     if (!cannot_rest.empty()) {
       r.divergence = {true, 0.0, cannot_rest};
@@ -140,7 +149,10 @@ RunResult RunClosedLoopOn(const StudyConfig& c, Posture posture, const Trajector
     }
   }
   r.metrics = ComputeMetrics(errors);
-  if (!r.divergence.diverged && r.stopped_at_s < 0) r.oscillation = DetectOscillation(errors, OscillationSpecFor(c));
+  if (!r.divergence.diverged && r.stopped_at_s < 0) {
+    cycle.Update(errors);
+    r.oscillation = cycle.Result();
+  }
   r.rk4_steps_per_period = static_cast<double>(s.rk4_steps) / static_cast<double>(std::max<std::size_t>(errors.size(), 1));
   return r;
 }

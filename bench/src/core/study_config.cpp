@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "hydroarc/bench/core/config_io.hpp"
+#include "configs_toml.hpp"
 
 namespace hydroarc {
 
@@ -65,8 +66,27 @@ StudyConfig LoadStudyConfig(const std::string& path) {
   return LoadStudyConfig(path.empty() ? std::vector<std::string>{} : std::vector<std::string>{path});
 }
 
+const char* ShippedConfigText(std::string_view name) {
+  static const std::pair<std::string_view, const char*> shipped[] = {
+      {"population_tuned.toml", k_population_tuned_toml}, {"one_plant.toml", k_one_plant_toml},
+      {"paper_gains.toml", k_paper_gains_toml},           {"ideal_profile.toml", k_ideal_profile_toml},
+      {"ideal_first_study.toml", k_ideal_first_study_toml}, {"sweep_ranges.toml", k_sweep_ranges_toml}};
+  for (const auto& [file, text] : shipped)
+    if (file == name) return text;
+  throw std::invalid_argument(fmt::format("no shipped config named '{}'", name));
+}
+
+StudyConfig WithShippedConfig(StudyConfig c, std::string_view name) {
+  const std::string file = "bench/configs/" + std::string(name);
+  ApplyConfigToml(ParseToml(ShippedConfigText(name), file), file, c);
+  CheckStudyConfig(c, file);
+  return c;
+}
+
+StudyConfig DefaultStudyConfig() { return WithShippedConfig(StudyConfig{}, "population_tuned.toml"); }
+
 StudyConfig LoadStudyConfig(const std::vector<std::string>& paths) {
-  StudyConfig c;
+  StudyConfig c = DefaultStudyConfig();
   for (const std::string& path : paths) ApplyConfigToml(ParseTomlFile(path), path, c);
   CheckStudyConfig(c, ConfigFilesName(paths));
   return c;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -20,6 +21,7 @@
 #include "hydroarc/bench/core/files.hpp"
 #include "hydroarc/bench/core/runner.hpp"
 #include "hydroarc/bench/core/tuning.hpp"
+#include "hydroarc/bench/population/race.hpp"
 #include "hydroarc/bench/population/sweep.hpp"
 #include "hydroarc/reports/claims.hpp"
 #include "hydroarc/reports/figures.hpp"
@@ -50,15 +52,6 @@ std::vector<Axis> AxesOf(const ControllerEntry& e) {
   return axes;
 }
 
-double Cvar(std::vector<double> costs, double tail) {
-  std::sort(costs.begin(), costs.end(), std::greater<>());
-  const auto m = static_cast<std::size_t>(std::ceil(tail * static_cast<double>(costs.size()) - 1e-12));
-  const std::size_t n = std::clamp<std::size_t>(m, 1, costs.size());
-  double sum = 0;
-  for (std::size_t i = 0; i < n; ++i) sum += costs[i];
-  return sum / static_cast<double>(n);
-}
-
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -77,20 +70,23 @@ PlantCost CostOn(const StudyConfig& c, const std::string& controller) {
     // gains (seeds 2031, 2033) was a plant that cycles (controllers/README.md), and cycles are
     // five to seven times as common as failures, so counting them shows the search the tail
     // that the bound hides on N plants.
-    const RunResult r = RunClosedLoop(c, set, controller, false, reports::kPaperBound_rad);
+    // The same for a limit cycle: the run stops at the window that makes it certain.
+    const RunResult r = RunClosedLoop(c, set, controller, false, {reports::kPaperBound_rad, true});
+    ++p.runs;
     if (r.divergence.diverged || reports::BreaksBound(true, r.metrics.max_rad) || r.oscillation.limit_cycle)
-      return {kFailedPlantCost_rad, true};
+      return {kFailedPlantCost_rad, true, p.runs};
     p.cost += r.metrics.mu_rad + r.metrics.sigma_rad + r.metrics.max_rad;
   }
   return p;
 }
 
-std::vector<PlantCost> EvaluateOn(const std::vector<const StudyConfig*>& plants, const std::string& controller,
+std::vector<PlantCost> EvaluateOn(const std::vector<const StudyConfig*>& plants,
+                                  const std::vector<std::size_t>& positions, const std::string& controller,
                                   const std::string& table, const std::vector<std::string>& keys,
                                   const std::vector<double>& gains, unsigned threads) {
-  std::vector<PlantCost> costs(plants.size());
-  ParallelFor(plants.size(), threads, [&](std::size_t k) {
-    StudyConfig c = *plants[k];
+  std::vector<PlantCost> costs(positions.size());
+  ParallelFor(positions.size(), threads, [&](std::size_t k) {
+    StudyConfig c = *plants.at(positions[k]);
     SetTuningGains(c, table, keys, gains);
     costs[k] = CostOn(c, controller);
   });
@@ -119,13 +115,14 @@ TrainingPlants DrawTrainingPlants(const StudyConfig& base, const PopulationTunin
 namespace {
 
 // The robust objective over the training plants (and the nominal plant, logged only); the
-// evaluator runs a candidate's gains on all of them (here, or over MPI ranks).
+// evaluator runs a candidate's gains on the plants asked (here, or over MPI ranks), the race
+// (race.hpp) decides after each plant, in the plants' order, whether to go on.
 class Objective {
  public:
   Objective(PlantEvaluator evaluator, std::size_t plants, std::string controller, std::vector<Axis> axes,
-            bool progress, std::size_t budget)
+            bool progress, std::size_t budget, RaceBar bar, std::size_t block)
       : evaluator_(std::move(evaluator)), plant_count_(plants), controller_(std::move(controller)), axes_(std::move(axes)),
-        progress_(progress), budget_(budget) {}
+        progress_(progress), budget_(budget), bar_(std::move(bar)), block_(std::max<std::size_t>(block, 1)) {}
 
   double Evaluate(const std::vector<double>& unit, const std::vector<double>* exact_gains = nullptr) {
     PopulationEvaluation e;
@@ -133,19 +130,11 @@ class Objective {
     for (std::size_t i = 0; i < axes_.size(); ++i) e.gains.push_back(axes_[i].Gain(std::clamp(unit[i], 0.0, 1.0)));
     if (exact_gains) e.gains = *exact_gains;
     if (unit == start_unit_) e.gains = start_gains_;  // the config's own gains, not their round trip
-    std::vector<PlantCost> costs = evaluator_(e.gains);
-    if (costs.size() != plant_count_ + 1) throw std::logic_error("the evaluator returned another number of plants");
-    e.nominal_cost = costs.back().cost;
-    costs.pop_back();
-    for (std::size_t k = 0; k < costs.size(); ++k) {
-      e.plant_costs.push_back(costs[k].cost);
-      e.failures += costs[k].failed ? 1 : 0;
-      if (k == 0 || costs[k].cost > e.worst_cost) e.worst_cost = costs[k].cost, e.worst_plant = k;
+    Race(e, bar_.For(log_.size()));
+    if (e.Complete()) {
+      bar_.Complete(log_.size(), e.robust_cost);
+      if (!best_ || e.robust_cost < log_[*best_].robust_cost) best_ = log_.size();
     }
-    e.tail_cost = Cvar(e.plant_costs, kTailFraction);
-    e.median_cost = Median(e.plant_costs);
-    e.robust_cost = e.tail_cost + kFailurePenalty_rad * static_cast<double>(e.failures) /
-                                      static_cast<double>(costs.size());
     log_.push_back(std::move(e));
     Report();
     return log_.back().robust_cost;
@@ -158,25 +147,72 @@ class Objective {
   }
 
  private:
+  // Runs e's plants, hardest first, a block at a time, until all are run (then the nominal
+  // plant) or the bound of its robust cost passes `bar`.
+  void Race(PopulationEvaluation& e, double bar) {
+    constexpr double kNotRun = std::numeric_limits<double>::quiet_NaN();
+    e.plant_costs.assign(plant_count_, kNotRun);
+    const std::vector<std::size_t> order =
+        PlantOrder(best_ ? std::span<const double>(log_[*best_].plant_costs) : std::span<const double>(), plant_count_);
+    std::vector<double> known;
+    for (std::size_t next = 0; next < plant_count_;) {
+      std::vector<std::size_t> positions(order.begin() + static_cast<long>(next),
+                                         order.begin() + static_cast<long>(std::min(plant_count_, next + block_)));
+      const bool last = next + positions.size() == plant_count_;
+      if (last) positions.push_back(plant_count_);  // the nominal plant with the last block
+      const std::vector<PlantCost> costs = evaluator_(e.gains, positions);
+      if (costs.size() != positions.size()) throw std::logic_error("the evaluator returned another number of plants");
+      for (std::size_t i = 0; i < costs.size(); ++i) {
+        if (positions[i] == plant_count_) {
+          e.nominal_cost = costs[i].cost;
+          continue;
+        }
+        e.plant_costs[positions[i]] = costs[i].cost;
+        known.push_back(costs[i].cost);
+        e.failures += costs[i].failed ? 1 : 0;
+        e.runs += costs[i].runs;
+        ++e.plants_run;
+        e.robust_cost = RobustCostAtLeast(known, e.failures, plant_count_);
+        if (e.plants_run < plant_count_ && e.robust_cost > bar) {  // dropped: later plants do not count
+          e.tail_cost = e.median_cost = e.nominal_cost = e.worst_cost = kNotRun;
+          return;
+        }
+      }
+      next += last ? positions.size() - 1 : positions.size();
+    }
+    for (std::size_t k = 0; k < plant_count_; ++k)
+      if (k == 0 || e.plant_costs[k] > e.worst_cost) e.worst_cost = e.plant_costs[k], e.worst_plant = k;
+    e.tail_cost = RobustCostAtLeast(e.plant_costs, 0, plant_count_);
+    e.median_cost = Median(e.plant_costs);
+  }
+
   void Report() {
     if (!progress_) return;
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
     const std::size_t done = log_.size();
     double best = std::numeric_limits<double>::infinity();
-    for (const auto& e : log_) best = std::min(best, e.robust_cost);
+    for (const auto& e : log_)
+      if (e.Complete()) best = std::min(best, e.robust_cost);
     const double left = budget_ > done ? elapsed / static_cast<double>(done) * static_cast<double>(budget_ - done) : 0;
-    fmt::print(stderr, "tune {}: evaluation {} of {}, robust cost {:.4g} rad (best {:.4g}), {} of {} plants failed, "
-                       "{:.0f} s left\n",
-               controller_, done, budget_, log_.back().robust_cost, best, log_.back().failures, plant_count_, left);
+    const PopulationEvaluation& e = log_.back();
+    const std::string what =
+        e.Complete() ? fmt::format("robust cost {:.4g} rad (best {:.4g}), {} of {} plants failed", e.robust_cost, best,
+                                   e.failures, plant_count_)
+                     : fmt::format("dropped after {} of {} plants: robust cost >= {:.4g} rad, not among the best of "
+                                   "its generation", e.plants_run, plant_count_, e.robust_cost);
+    fmt::print(stderr, "tune {}: evaluation {} of {}, {}, {:.0f} s left\n", controller_, done, budget_, what, left);
   }
 
   using Clock = std::chrono::steady_clock;
   PlantEvaluator evaluator_;
-  std::size_t plant_count_;  ///< training plants (the evaluator returns one more: the nominal)
+  std::size_t plant_count_;  ///< training plants (position plant_count_ is the nominal)
   std::string controller_;
   std::vector<Axis> axes_;
   bool progress_;
   std::size_t budget_;
+  RaceBar bar_;
+  std::size_t block_;
+  std::optional<std::size_t> best_;  ///< the best complete evaluation so far
   std::vector<PopulationEvaluation> log_;
   std::vector<double> start_unit_, start_gains_;
   Clock::time_point start_ = Clock::now();
@@ -201,6 +237,15 @@ std::size_t EvaluationsOf(const PopulationTuningSpec& spec, const ControllerEntr
   if (spec.method == "sbplx") return spec.budget ? spec.budget : kDefaultBudget;
   const std::size_t lambda = CmaesPopulation(e.tuning.size());
   return (spec.budget ? spec.budget : kDefaultBudget) / lambda * lambda;
+}
+
+// Which evaluations the method's choice depends on (race.hpp): CMA-ES the best of its initial
+// population and the μ = ⌊λ/2⌋ best of each generation, the grid its best; Subplex every value.
+RaceBar RaceFor(const PopulationTuningSpec& spec, const ControllerEntry& e, std::size_t evaluations) {
+  if (!spec.race || spec.method == "sbplx") return RaceBar::Never();
+  if (spec.method == "grid") return RaceBar(evaluations, 1, std::max<std::size_t>(evaluations, 1), 1);
+  const std::size_t lambda = CmaesPopulation(e.tuning.size());
+  return RaceBar(lambda, 1, lambda, lambda / 2);  // pagmo: mu = lam / 2
 }
 
 }  // namespace
@@ -240,14 +285,16 @@ PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const Populat
   const ControllerEntry& entry = TunableController(spec.controller);
   std::vector<std::string> keys;
   for (const TuningAxis& a : entry.tuning) keys.push_back(a.key);
-  return TuneOverPopulation(base, spec, plants.index, [&](const std::vector<double>& gains) {
-    return EvaluateOn(all, spec.controller, entry.table, keys, gains, threads);
-  }, progress);
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  return TuneOverPopulation(base, spec, plants.index, [&](const std::vector<double>& gains,
+                                                          const std::vector<std::size_t>& positions) {
+    return EvaluateOn(all, positions, spec.controller, entry.table, keys, gains, threads);
+  }, progress, 2 * threads);  // two plants a worker: little idle at a block's end, little run past a drop
 }
 
 PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const PopulationTuningSpec& spec,
                                           const std::vector<std::size_t>& plants, const PlantEvaluator& evaluator,
-                                          bool progress) {
+                                          bool progress, std::size_t block) {
   CheckPopulationTuning(base, spec);
   const ControllerEntry& entry = TunableController(spec.controller);
   PopulationTuningResult r;
@@ -266,7 +313,8 @@ PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const Populat
                                             "was inconsistent (hydroarc sweep lists why)",
                                             spec.population, spec.seed));
 
-  Objective objective(evaluator, plants.size(), spec.controller, axes, progress, r.spec.budget);
+  Objective objective(evaluator, plants.size(), spec.controller, axes, progress, r.spec.budget,
+                      RaceFor(spec, entry, r.spec.budget), block);
   if (spec.method == "grid") {
     for (const std::vector<double>& gains : GridPoints(entry)) {
       std::vector<double> unit;
@@ -304,8 +352,8 @@ PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const Populat
       // the cube by the run's seed; then generations of λ until the budget is spent.
       const std::size_t lambda = CmaesPopulation(axes.size());
       pagmo::problem problem{UnitCubeProblem{&objective, axes.size()}};
-      pagmo::population pop{problem, 0u, static_cast<unsigned>(spec.seed)};
-      std::mt19937_64 rng(spec.seed ^ 0x9e3779b97f4a7c15ULL);
+      pagmo::population pop{problem, 0u, static_cast<unsigned>(spec.OptimiserSeed())};
+      std::mt19937_64 rng(spec.OptimiserSeed() ^ 0x9e3779b97f4a7c15ULL);
       std::uniform_real_distribution<double> uniform(0.0, 1.0);
       for (std::size_t j = 0; j < lambda; ++j) {
         pagmo::vector_double x(axes.size());
@@ -316,16 +364,18 @@ PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const Populat
       if (generations > 0) {
         // σ0 = 0.3 of the cube; no early stop (ftol = xtol = 0): the budget is the budget.
         pagmo::algorithm cmaes{pagmo::cmaes(generations, -1, -1, -1, -1, 0.3, 0.0, 0.0, false, true,
-                                            static_cast<unsigned>(spec.seed))};
+                                            static_cast<unsigned>(spec.OptimiserSeed()))};
         pop = cmaes.evolve(pop);
       }
     }
   }
   r.log = std::move(objective.log());
   r.spec.budget = r.log.size();  // what was spent (Subplex may stop early on round-off)
-  r.best = r.log.front();
-  for (const PopulationEvaluation& e : r.log)
-    if (e.robust_cost < r.best.robust_cost) r.best = e;  // first of equals: deterministic
+  r.best = r.log.front();        // complete: the first of a run is never raced
+  for (const PopulationEvaluation& e : r.log) {
+    r.runs += e.runs;
+    if (e.Complete() && e.robust_cost < r.best.robust_cost) r.best = e;  // first of equals: deterministic
+  }
   return r;
 }
 
@@ -335,13 +385,15 @@ std::string PopulationTuningToml(const PopulationTuningResult& r, const std::str
       "# {} gains tuned over a population of plants (hydroarc tune --population).\n"
       "# command: {}\n"
       "# training plants: {} of seed {} ({} valid), ranges: {}\n"
-      "# method: {}, budget: {} evaluations (each: every training plant on Sets 1-4)\n"
+      "# method: {}, budget: {} evaluations (each: every training plant on Sets 1-4){}\n"
       "# robust cost (CVaR 0.9 of the per-plant Σ(μ+σ+M) + {} rad x failure rate): {} rad\n"
       "# CVaR 0.9: {} rad, median plant: {} rad, failing plants: {} of {}, nominal plant: {} rad\n"
       "[controllers.{}]\n",
       r.spec.controller, command, r.spec.population, r.spec.seed, r.plants.size(),
       r.spec.ranges_path.empty() ? "bench/configs/sweep_ranges.toml (shipped)" : r.spec.ranges_path, r.spec.method,
-      r.spec.budget, kFailurePenalty_rad, b.robust_cost, b.tail_cost, b.median_cost, b.failures, r.plants.size(),
+      r.spec.budget,
+      r.spec.optimiser_seed ? fmt::format(", optimiser seed {}", *r.spec.optimiser_seed) : std::string(),
+      kFailurePenalty_rad, b.robust_cost, b.tail_cost, b.median_cost, b.failures, r.plants.size(),
       b.nominal_cost, r.table);
   for (std::size_t i = 0; i < r.keys.size(); ++i) t += fmt::format("{} = {}\n", r.keys[i], b.gains[i]);
   return t;
@@ -352,16 +404,25 @@ void WritePopulationTuning(const PopulationTuningResult& r, const std::filesyste
   std::filesystem::create_directories(dir);
   std::string search = "evaluation";
   for (const std::string& k : r.keys) search += "," + k;
-  search += ",robust_cost_rad,tail_cost_rad,median_cost_rad,nominal_cost_rad,failures,worst_plant,worst_cost_rad\n";
-  for (const PopulationEvaluation& e : r.log)
-    search += fmt::format("{},{},{},{},{},{},{},{},{}\n", e.index, fmt::join(e.gains, ","), e.robust_cost, e.tail_cost,
-                          e.median_cost, e.nominal_cost, e.failures, r.plants[e.worst_plant], e.worst_cost);
+  // A dropped candidate: its robust cost is the bound that dropped it; the statistics it has not
+  // got are empty.
+  search += ",robust_cost_rad,tail_cost_rad,median_cost_rad,nominal_cost_rad,failures,worst_plant,worst_cost_rad,"
+            "plants_run,runs\n";
+  for (const PopulationEvaluation& e : r.log) {
+    const bool c = e.Complete();
+    search += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", e.index, fmt::join(e.gains, ","), e.robust_cost,
+                          c ? fmt::format("{}", e.tail_cost) : "", c ? fmt::format("{}", e.median_cost) : "",
+                          c ? fmt::format("{}", e.nominal_cost) : "", e.failures,
+                          c ? fmt::format("{}", r.plants[e.worst_plant]) : "", c ? fmt::format("{}", e.worst_cost) : "",
+                          e.plants_run, e.runs);
+  }
   std::string plants = "plant,cost_rad\n";
   for (std::size_t k = 0; k < r.plants.size(); ++k) plants += fmt::format("{},{}\n", r.plants[k], r.best.plant_costs[k]);
   // The figure: each evaluation's robust cost and the best so far.
   std::string csv = "evaluation,robust_cost_rad,best_so_far_rad\n";
   double best = std::numeric_limits<double>::infinity();
   for (const PopulationEvaluation& e : r.log) {
+    if (!e.Complete()) continue;  // a dropped candidate has a bound, not a cost
     best = std::min(best, e.robust_cost);
     csv += fmt::format("{},{},{}\n", e.index, e.robust_cost, best);
   }

@@ -50,15 +50,13 @@ std::string OnOff(bool on) { return on ? "on" : "off"; }
 
 // The shipped population-tuned gains (`make tune`), embedded at build time.
 toml::table PopulationTunedToml() {
-  return ParseToml(k_population_tuned_toml, "bench/configs/population_tuned.toml");
+  return ParseToml(ShippedConfigText("population_tuned.toml"), "bench/configs/population_tuned.toml");
 }
 
 // `c` with every family's population-tuned gains (the default study's, the seed table's and
-// the held-out sweep's); its plant and θ̂(0) as they were.
-StudyConfig WithPopulationTunedGains(StudyConfig c) {
-  ApplyConfigToml(PopulationTunedToml(), "bench/configs/population_tuned.toml", c);
-  return c;
-}
+// the held-out sweep's); its plant and θ̂(0) as they were. The programs' defaults hold them
+// already; a user's config may have set others, which the default study does not run.
+StudyConfig WithPopulationTunedGains(StudyConfig c) { return WithShippedConfig(std::move(c), "population_tuned.toml"); }
 
 }  // namespace
 
@@ -380,7 +378,7 @@ struct StudyConfigs {
 // `seeded` is the user's config with θ̂(0) from the rig's identification.
 StudyConfigs MakeStudyConfigs(const StudyConfig& seeded) {
   StudyConfigs s;
-  s.nominal_tuned = seeded;
+  s.nominal_tuned = WithShippedConfig(seeded, "one_plant.toml");
   s.tuned = WithPopulationTunedGains(seeded);
   s.paper = s.ideal = s.first = s.tuned;
   ApplyConfigToml(ParseToml(PaperGainsToml(), "bench/configs/paper_gains.toml"), "bench/configs/paper_gains.toml",
@@ -412,7 +410,7 @@ std::vector<PlannedStudy> PlanStudies(const StudyConfigs& s, const std::filesyst
                               profile, kTuningPlants, NotInThePaperNote()),
                   fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds, {}, TruthOf(s.tuned), {}}},
       {&s.nominal_tuned, {fmt::format("{} profile, every family tuned on the nominal plant alone (the one-plant grid, "
-                                      "each family's defaults)", profile),
+                                      "bench/configs/one_plant.toml)", profile),
                           fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false,
                           bounds, {}, TruthOf(s.nominal_tuned), {}}},
       // The rig's free values were calibrated on this study so that ARC errs 1-5e-3 rad, most
@@ -503,7 +501,8 @@ std::string IdentificationNote(const ExcitationParams& id, const Seed& seed, con
 // tables: the seed table runs ARC once more from each θ̂(0). `sweep_dir` is empty without a sweep.
 reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& seed, const StudyConfigs& s,
                                      const std::vector<PlannedStudy>& plan, const std::filesystem::path& noise_file,
-                                     const std::filesystem::path& sweep_dir, unsigned threads) {
+                                     const std::filesystem::path& sweep_dir, const std::filesystem::path& out_dir,
+                                     unsigned threads) {
   const StudyConfig& tuned = s.tuned;
   reports::ReportInputs in;
   in.commit = HYDROARC_COMMIT;
@@ -527,6 +526,10 @@ reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& se
         "not testable: the swing axis is level, so gravity loads neither posture, and inertia is a few percent of the "
         "torque on these references; nothing here biases DRC in one posture";
   in.noise_floor = noise_file;
+  if (*k_tuning_spread_csv) {  // measured by make tune-spread: beside the report's other inputs
+    in.tuning_spread = out_dir / "tuning_spread.csv";
+    WriteFileAtomically(in.tuning_spread, [](std::ostream& os) { os << k_tuning_spread_csv; });
+  }
   in.differences = Differences(tuned);
   if (!sweep_dir.empty()) {
     in.sweep_dir = sweep_dir;
@@ -590,7 +593,7 @@ int Reproduce(const std::vector<std::string>& config_paths, const std::filesyste
 
   fmt::print("[{}/{}] report and figures (gnuplot) ...\n", kSteps, kSteps);
   const reports::ReportResult rep =
-      reports::WriteReport(ReportInputsOf(as_given, seed, studies, plan, noise_file, sweep_dir, threads), out);
+      reports::WriteReport(ReportInputsOf(as_given, seed, studies, plan, noise_file, sweep_dir, out, threads), out);
   fmt::print("      [{:.1f} s]\n", clock.seconds());
   PrintClaims(rep, plan);
   if (check && !rep.gating_ok()) {

@@ -20,7 +20,8 @@ class ConfigCommand : public Command {
 
   int Run(int, char**) override {
     StudyConfig c = LoadStudyConfig(config_paths_);
-    const ValueTexts defaults = ValueTextsOf(StudyConfig{});  // the plug-ins' tables are registered by now
+    // The programs' defaults and the structs' values: the plug-ins' tables are registered by now.
+    const ValueTexts defaults = ValueTextsOf(DefaultStudyConfig()), structs = ValueTextsOf(StudyConfig{});
     if (markdown_) {
       std::cout << "| key | value | unit | range | meaning | source |\n|---|---|---|---|---|---|\n";
       MarkdownWriter w(std::cout);
@@ -31,7 +32,7 @@ class ConfigCommand : public Command {
       std::cout << "# hydroarc effective configuration" << of
                 << "\n# every key is optional in a --config file; units in brackets; pressures absolute; each note gives "
                    "the key's meaning and the source of its default value, and a value the config changed its default\n"
-                << ToToml(c, true, &defaults);
+                << ToToml(c, true, &defaults, &structs);
     }
     return 0;
   }

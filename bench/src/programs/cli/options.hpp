@@ -66,7 +66,10 @@ inline void LoadPlugins(const std::vector<std::string>& plugins) {
 /// (LoadStudyConfig), so a plant change of one's own goes on top of the shipped gains.
 inline CLI::Option* AddConfigOption(CLI::App* app, std::vector<std::string>& paths,
                                     const std::string& what = "TOML config") {
-  return app->add_option("--config", paths, what + " (repeatable: a later file overrides an earlier one)")
+  return app->add_option("--config", paths,
+                         what + " over the defaults, which hold every family's shipped population-tuned gains "
+                                "(bench/configs/population_tuned.toml; the one-plant gains: bench/configs/one_plant.toml); "
+                                "repeatable: a later file overrides an earlier one")
       ->check(CLI::ExistingFile);
 }
 

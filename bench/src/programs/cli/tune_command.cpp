@@ -33,6 +33,11 @@ class TuneCommand : public Command {
                         "draws them) with a robust objective; without it, the grid on the nominal plant")
             ->transform(PopulationRange());
     sub->add_option("--seed", spec_.seed, "the training plants' seed")->transform(SeedRange())->needs(population_option_);
+    sub->add_option("--optimiser-seed", optimiser_seed_,
+                    "the optimiser's own seed (default: --seed); the same plants with other luck, for the tuning's "
+                    "spread (make tune-spread)")
+        ->transform(SeedRange())
+        ->needs(population_option_);
     sub->add_option("--method", spec_.method,
                     "cmaes (pagmo2's CMA-ES), sbplx (NLopt's local Subplex from the config's gains) or grid")
         ->check(CLI::IsMember({"cmaes", "sbplx", "grid"}))
@@ -45,6 +50,10 @@ class TuneCommand : public Command {
         ->check(CLI::ExistingFile)
         ->needs(population_option_);
     sub->add_option("--out", out_, "write gains.toml, search.csv, plants.csv and convergence.png/.svg here")
+        ->needs(population_option_);
+    sub->add_flag("--no-race", no_race_,
+                  "run every candidate on every training plant (the race drops only candidates the optimiser cannot "
+                  "use, so the search and its best are the same; this checks it, at the full cost)")
         ->needs(population_option_);
     sub->add_flag("--quiet", quiet_, "no progress lines")->needs(population_option_);
     AddPluginOption(sub, plugins);
@@ -60,16 +69,21 @@ class TuneCommand : public Command {
  private:
   int OverPopulation(StudyConfig& cfg, int argc, char** argv) {
     spec_.controller = controller_;
+    spec_.race = !no_race_;
+    if (optimiser_seed_) spec_.optimiser_seed = *optimiser_seed_;
     CheckPopulationTuning(cfg, spec_);  // before any second is spent
     seed_.Apply(cfg);
     const PopulationTuningResult t = TuneOverPopulation(cfg, spec_, threads_, !quiet_);
     std::string best;
     for (std::size_t i = 0; i < t.keys.size(); ++i)
       best += fmt::format("{}{} = {:.5g}", i ? ", " : "", t.keys[i], t.best.gains[i]);
+    std::size_t dropped = 0;
+    for (const PopulationEvaluation& e : t.log) dropped += e.Complete() ? 0 : 1;
     fmt::print("best {} ([controllers.{}]) of {} evaluations over {} training plants: {}\n"
-               "robust cost {:.5g} rad (CVaR 0.9 {:.5g}, median plant {:.5g}, {} failing), nominal plant {:.5g} rad\n",
+               "robust cost {:.5g} rad (CVaR 0.9 {:.5g}, median plant {:.5g}, {} failing), nominal plant {:.5g} rad\n"
+               "{} closed-loop runs; {} of the {} candidates dropped by the race\n",
                t.spec.controller, t.table, t.log.size(), t.plants.size(), best, t.best.robust_cost, t.best.tail_cost,
-               t.best.median_cost, t.best.failures, t.best.nominal_cost);
+               t.best.median_cost, t.best.failures, t.best.nominal_cost, t.runs, dropped, t.log.size());
     if (!out_.empty()) {
       std::string command = "hydroarc";  // as typed, for gains.toml's header
       for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
@@ -99,7 +113,8 @@ class TuneCommand : public Command {
   std::string controller_, out_;
   std::vector<std::string> config_paths_;
   unsigned threads_ = 0;
-  bool quiet_ = false;
+  bool quiet_ = false, no_race_ = false;
+  std::optional<std::uint64_t> optimiser_seed_;
   SeedOptions seed_;
   PopulationTuningSpec spec_;
   CLI::Option* population_option_ = nullptr;

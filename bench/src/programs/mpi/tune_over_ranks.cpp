@@ -1,9 +1,13 @@
 // hydroarc_mpi tune: rank r identifies and keeps a contiguous block of the training plants;
-// rank 0 runs the optimiser and, for each candidate, broadcasts its gains, runs its own block
-// and the nominal plant, and gathers the others' costs in plant order. A plant's cost does not
-// depend on the rank that ran it, so the gains are those of one process, bit for bit.
+// rank 0 runs the optimiser and its race and, for each block of plants the race asks for,
+// broadcasts the candidate's gains and the plants' positions; each rank runs those it holds,
+// rank 0 the nominal plant too, and rank 0 gathers the costs in the order asked. A plant's
+// cost does not depend on the rank that ran it, and the race decides on each plant in its own
+// order whatever the block, so the gains are those of one process, bit for bit.
+#include <algorithm>
 #include <cstddef>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -33,9 +37,10 @@ std::string LoadBlock(const TuneArgs& args, int rank, int ranks, StudyConfig& ba
   return {};
 }
 
-// Which plants each rank holds (invalid draws are left out), gathered on rank 0 in plant order.
+// Which plants each rank holds (invalid draws are left out): the counts on every rank, the
+// indices gathered on rank 0 in plant order.
 struct Layout {
-  std::vector<int> counts, offsets;  ///< per rank, in plants
+  std::vector<int> counts, offsets;  ///< per rank, in plants (every rank's)
   int total = 0;
   std::vector<std::size_t> plants;   ///< every rank's plant indices in order (rank 0 only)
 };
@@ -45,7 +50,8 @@ Layout GatherLayout(const TrainingPlants& mine, int ranks) {
   const int n_mine = static_cast<int>(mine.index.size());
   l.counts.resize(static_cast<std::size_t>(ranks));
   l.offsets.resize(static_cast<std::size_t>(ranks));
-  MPI_Gather(&n_mine, 1, MPI_INT, l.counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  // Every rank needs the layout: each finds, for the positions asked, which are its own.
+  MPI_Allgather(&n_mine, 1, MPI_INT, l.counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
   for (std::size_t r = 0; r < l.counts.size(); ++r) l.offsets[r] = l.total, l.total += l.counts[r];
   std::vector<unsigned long long> my_index(mine.index.begin(), mine.index.end());
   std::vector<unsigned long long> all_index(static_cast<std::size_t>(l.total));
@@ -55,7 +61,8 @@ Layout GatherLayout(const TrainingPlants& mine, int ranks) {
   return l;
 }
 
-// One candidate on this rank's block: cost and failure as pairs of doubles, gathered on rank 0.
+// One candidate on the positions asked: each rank runs those of its own plants, in the order
+// asked; (cost, failed, runs) triples gathered on rank 0 and put back in that order.
 class BlockEvaluator {
  public:
   BlockEvaluator(const TuneArgs& args, const TrainingPlants& mine, const Layout& layout, int rank)
@@ -68,24 +75,52 @@ class BlockEvaluator {
   const std::vector<std::string>& keys() const { return keys_; }
   int axes() const { return static_cast<int>(keys_.size()); }
 
+  /// The rank holding training-plant position p (p < total).
+  std::size_t OwnerOf(std::size_t p) const {
+    std::size_t r = 0;
+    while (r + 1 < layout_.offsets.size() && p >= static_cast<std::size_t>(layout_.offsets[r + 1])) ++r;
+    return r;
+  }
+
   /// A rank whose evaluation throws still takes part in the gather (every rank meets the same
   /// collectives, so none hangs) and reports its message; returns the lowest failed rank, or -1.
-  /// `gathered` (rank 0's): every plant's pair, in plant order.
-  int Run(const std::vector<double>& gains, std::vector<double>* gathered) const {
+  /// `gathered` (rank 0's): each training position's triple, in the order of `positions`
+  /// (positions ≥ total, the nominal plant, are left to the caller).
+  int Run(const std::vector<double>& gains, const std::vector<std::size_t>& positions,
+          std::vector<double>* gathered) const {
+    const std::size_t R = layout_.counts.size();
+    std::vector<int> counts(R, 0), offsets(R, 0);
+    std::vector<std::size_t> local;  // this rank's plants among the positions, as its own indices
+    for (std::size_t p : positions) {
+      if (p >= static_cast<std::size_t>(layout_.total)) continue;
+      const std::size_t owner = OwnerOf(p);
+      counts[owner] += 3;
+      if (owner == static_cast<std::size_t>(rank_)) local.push_back(p - static_cast<std::size_t>(layout_.offsets[owner]));
+    }
+    for (std::size_t r = 1; r < R; ++r) offsets[r] = offsets[r - 1] + counts[r - 1];
     std::vector<double> block;
     std::string failure;
     try {
-      for (const PlantCost& p : EvaluateOn(own_, args_.spec.controller, entry_.table, keys_, gains, args_.threads))
-        block.push_back(p.cost), block.push_back(p.failed ? 1.0 : 0.0);
+      for (const PlantCost& p : EvaluateOn(own_, local, args_.spec.controller, entry_.table, keys_, gains, args_.threads))
+        block.push_back(p.cost), block.push_back(p.failed ? 1.0 : 0.0), block.push_back(static_cast<double>(p.runs));
     } catch (const std::exception& e) {
       failure = e.what();
-      block.assign(2 * own_.size(), 0.0);
+      block.assign(3 * local.size(), 0.0);
     }
-    std::vector<int> c2(layout_.counts.size()), o2(layout_.counts.size());
-    for (std::size_t r = 0; r < c2.size(); ++r) c2[r] = 2 * layout_.counts[r], o2[r] = 2 * layout_.offsets[r];
-    if (gathered) gathered->assign(2 * static_cast<std::size_t>(layout_.total), 0.0);
-    MPI_Gatherv(block.data(), static_cast<int>(2 * own_.size()), MPI_DOUBLE, gathered ? gathered->data() : nullptr,
-                c2.data(), o2.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    std::vector<double> by_rank;
+    if (gathered) by_rank.assign(static_cast<std::size_t>(offsets[R - 1] + counts[R - 1]), 0.0);
+    MPI_Gatherv(block.data(), static_cast<int>(block.size()), MPI_DOUBLE, gathered ? by_rank.data() : nullptr,
+                counts.data(), offsets.data(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    if (gathered) {  // rank by rank, each in the order asked → the order asked
+      gathered->clear();
+      std::vector<int> next = offsets;
+      for (std::size_t p : positions) {
+        if (p >= static_cast<std::size_t>(layout_.total)) continue;
+        int& at = next[OwnerOf(p)];
+        gathered->insert(gathered->end(), by_rank.begin() + at, by_rank.begin() + at + 3);
+        at += 3;
+      }
+    }
     const int failed = FirstFailure(failure.empty(), rank_);
     if (failed == rank_) fmt::print(stderr, "hydroarc_mpi: error: rank {}: {}\n", rank_, failure);
     return failed;
@@ -100,6 +135,17 @@ class BlockEvaluator {
   std::vector<const StudyConfig*> own_;
 };
 
+// The gains and the positions of one block, from rank 0 to every rank.
+void Broadcast(std::vector<double>& gains, std::vector<std::size_t>& positions) {
+  MPI_Bcast(gains.data(), static_cast<int>(gains.size()), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  int n = static_cast<int>(positions.size());
+  MPI_Bcast(&n, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::vector<unsigned long long> p(positions.begin(), positions.end());
+  p.resize(static_cast<std::size_t>(n));
+  MPI_Bcast(p.data(), n, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  positions.assign(p.begin(), p.end());
+}
+
 // A worker rank: candidates until rank 0 says stop (also after a failed one), then its status.
 int Worker(const BlockEvaluator& block) {
   for (;;) {
@@ -107,8 +153,9 @@ int Worker(const BlockEvaluator& block) {
     MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);
     if (!go) break;
     std::vector<double> gains(static_cast<std::size_t>(block.axes()));
-    MPI_Bcast(gains.data(), block.axes(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
-    (void)block.Run(gains, nullptr);
+    std::vector<std::size_t> positions;
+    Broadcast(gains, positions);
+    (void)block.Run(gains, positions, nullptr);
   }
   int status = 0;
   MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
@@ -119,25 +166,36 @@ int Worker(const BlockEvaluator& block) {
 // plant's; then the stop and the status to the workers.
 int Leader(const TuneArgs& args, const StudyConfig& base, const BlockEvaluator& block, const Layout& layout,
            int ranks) {
-  auto evaluate = [&](const std::vector<double>& g) {
+  auto evaluate = [&](const std::vector<double>& g, const std::vector<std::size_t>& asked) {
     int go = 1;
     MPI_Bcast(&go, 1, MPI_INT, 0, MPI_COMM_WORLD);
     std::vector<double> gains = g;
-    MPI_Bcast(gains.data(), block.axes(), MPI_DOUBLE, 0, MPI_COMM_WORLD);
+    std::vector<std::size_t> positions = asked;
+    Broadcast(gains, positions);
     std::vector<double> gathered;
-    if (const int failed = block.Run(gains, &gathered); failed >= 0)
+    if (const int failed = block.Run(gains, positions, &gathered); failed >= 0)
       throw ReportedError(fmt::format("rank {} could not evaluate a candidate (its message above)", failed));
     std::vector<PlantCost> costs;
-    for (std::size_t k = 0; k < static_cast<std::size_t>(layout.total); ++k)
-      costs.push_back({gathered[2 * k], gathered[2 * k + 1] != 0.0});
-    StudyConfig nominal = base;
-    SetTuningGains(nominal, block.entry().table, block.keys(), gains);
-    costs.push_back(CostOn(nominal, args.spec.controller));
+    std::size_t k = 0;
+    for (std::size_t p : positions) {
+      if (p < static_cast<std::size_t>(layout.total)) {
+        costs.push_back({gathered[3 * k], gathered[3 * k + 1] != 0.0, static_cast<std::size_t>(gathered[3 * k + 2])});
+        ++k;
+      } else {  // the nominal plant, here
+        StudyConfig nominal = base;
+        SetTuningGains(nominal, block.entry().table, block.keys(), gains);
+        costs.push_back(CostOn(nominal, args.spec.controller));
+      }
+    }
     return costs;
   };
   int status = 0;
   try {
-    const PopulationTuningResult t = TuneOverPopulation(base, args.spec, layout.plants, evaluate, !args.quiet);
+    // Two plants a worker of every rank per block, as one process does with its threads.
+    const unsigned threads = args.threads ? args.threads : std::max(1u, std::thread::hardware_concurrency());
+    const std::size_t block_size = 2 * static_cast<std::size_t>(ranks) * threads;
+    const PopulationTuningResult t =
+        TuneOverPopulation(base, args.spec, layout.plants, evaluate, !args.quiet, block_size);
     fmt::print("best {} of {} evaluations over {} training plants on {} ranks: robust cost {:.5g} rad\n",
                t.spec.controller, t.log.size(), t.plants.size(), ranks, t.best.robust_cost);
     if (!args.out.empty()) WritePopulationTuning(t, args.out, args.command);

@@ -53,6 +53,8 @@ struct ReportInputs {
   std::string sweep_replay;               ///< the command prefix that replays one of its runs
   std::string sweep_note;                 ///< a paragraph at the top of section 7 (e.g. its seed against the tuning's)
   std::filesystem::path noise_floor;      ///< the default study's seeds (empty: no ties); the sweep's ties, and a study's without its own
+  /// The tuning's spread over optimiser seeds (make tune-spread's CSV; empty or absent: not shown).
+  std::filesystem::path tuning_spread;
 };
 
 struct ReportResult {

@@ -218,16 +218,20 @@ using ValueTexts = std::map<std::string, std::string, std::less<>>;
 /// Prints the effective config as TOML, each value commented with its unit, meaning and source
 /// unless `comments` is false (the values alone, e.g. for a digest that a doc edit must not move).
 /// Given `defaults` (ValueTextsOf the defaults), a value that differs says so and gives the
-/// default: the source in its comment is the default's.
+/// default. The source in a comment is the struct's value's; given `structs` (ValueTextsOf
+/// StudyConfig{}), a default that is not the struct's (the shipped population-tuned gains) says
+/// where it comes from and which value the source describes.
 class TomlWriter {
  public:
   explicit TomlWriter(std::ostream& os, std::string prefix = {}, bool comments = true,
-                      const ValueTexts* defaults = nullptr, ValueTexts* record = nullptr)
-      : os_(os), prefix_(std::move(prefix)), comments_(comments), defaults_(defaults), record_(record) {}
+                      const ValueTexts* defaults = nullptr, ValueTexts* record = nullptr,
+                      const ValueTexts* structs = nullptr)
+      : os_(os), prefix_(std::move(prefix)), comments_(comments), defaults_(defaults), record_(record),
+        structs_(structs) {}
   template <class T> void section(std::string_view key, T& sub) {
     const std::string name = prefix_ + std::string(key);
     if (!record_) os_ << "\n[" << name << "]\n";
-    TomlWriter inner(os_, name + ".", comments_, defaults_, record_);
+    TomlWriter inner(os_, name + ".", comments_, defaults_, record_, structs_);
     sub.visit(inner);
   }
   void operator()(std::string_view key, double& v, const ParamMeta& m) { Line(key, Number(v), m); }
@@ -252,9 +256,14 @@ class TomlWriter {
       return;
     }
     std::string changed;
+    const std::string* default_value = nullptr;
     if (defaults_)
-      if (const auto d = defaults_->find(dotted); d != defaults_->end() && d->second != value)
-        changed = fmt::format("; set by the config (default: {})", d->second);
+      if (const auto d = defaults_->find(dotted); d != defaults_->end()) default_value = &d->second;
+    if (default_value && *default_value != value) changed = fmt::format("; set by the config (default: {})", *default_value);
+    if (structs_ && default_value)
+      if (const auto st = structs_->find(dotted); st != structs_->end() && st->second != *default_value)
+        changed += fmt::format("; the default is the shipped population-tuned gain (bench/configs/population_tuned.toml), "
+                               "the source is of the one-plant value {} (bench/configs/one_plant.toml)", st->second);
     if (comments_)
       os_ << fmt::format("{:<34} # [{}] {}; {}; {}{}\n", fmt::format("{} = {}", key, value), m.unit, m.doc,
                          m.source, Admissible(value, m), changed);
@@ -270,6 +279,7 @@ class TomlWriter {
   bool comments_;
   const ValueTexts* defaults_;
   ValueTexts* record_;  ///< set: record the values instead of printing them
+  const ValueTexts* structs_;
 };
 
 /// Prints the parameters as a markdown table (plant/README.md is made from it).
@@ -427,9 +437,10 @@ inline std::string ReadTomlText(const std::string& path) {
 /// Every TOML file the programs and the Python module read comes through here (or ParseToml).
 inline toml::table ParseTomlFile(const std::string& path) { return ParseToml(ReadTomlText(path), path); }
 
-template <class P> std::string ToToml(P params, bool comments = true, const ValueTexts* defaults = nullptr) {
+template <class P> std::string ToToml(P params, bool comments = true, const ValueTexts* defaults = nullptr,
+                                      const ValueTexts* structs = nullptr) {
   std::ostringstream os;
-  TomlWriter w(os, {}, comments, defaults);
+  TomlWriter w(os, {}, comments, defaults, nullptr, structs);
   params.visit(w);
   return os.str();
 }

@@ -18,7 +18,9 @@
 // as a line; a stick-slip hunting at rest (a cycle of seconds) is not looked for here: it
 // shows as the error at rest of claim 2.
 
+#include <cstddef>
 #include <span>
+#include <vector>
 
 namespace hydroarc {
 
@@ -41,5 +43,32 @@ struct Oscillation {
 };
 
 Oscillation DetectOscillation(std::span<const double> e, const OscillationSpec& spec);
+
+/// The same test as the samples of a run arrive, for a run that may stop as soon as its verdict
+/// is certain (the tuning's failed plant: hydroarc/bench/core/runner.hpp's EarlyStop). Given the
+/// run's length, the windows it will have are known; a limit cycle is *certain* once three in
+/// a row oscillate and the oscillating ones reach `min_fraction` of all the run's windows,
+/// whatever the later ones hold. Fed the whole run, Result() equals DetectOscillation's, bit
+/// for bit (DetectOscillation is this tracker).
+class OscillationTracker {
+ public:
+  /// `samples`: the run's length in samples (its windows follow from it and the spec).
+  OscillationTracker(const OscillationSpec& spec, std::size_t samples);
+  /// Analyses the windows that `e` (every sample so far, from the run's first) now completes.
+  void Update(std::span<const double> e);
+  /// A limit cycle is the verdict whatever the remaining windows hold.
+  bool Certain() const;
+  /// The verdict on the windows analysed so far, as if the run had as many windows as it will
+  /// have (the run's whole verdict once every window is in).
+  Oscillation Result() const;
+
+ private:
+  OscillationSpec spec_;
+  std::size_t skip_ = 0, window_ = 0;   ///< samples
+  std::size_t windows_ = 0;             ///< the run's windows in all
+  std::size_t analysed_ = 0, longest_ = 0, in_a_row_ = 0;
+  double amplitude_rad_ = 0;
+  std::vector<double> frequencies_;     ///< of the oscillating windows
+};
 
 }  // namespace hydroarc

@@ -50,7 +50,7 @@ struct RunResult {
   Oscillation oscillation;  ///< a limit cycle in e(t) (none looked for in a diverged run)
   Divergence divergence;
   double rk4_steps_per_period = 0;  ///< the integration's cost (1: one RK4 step per period)
-  double stopped_at_s = -1;  ///< ≥ 0: the run stopped at this sample, its |e| beyond the stop bound asked for
+  double stopped_at_s = -1;  ///< ≥ 0: the run stopped early at this sample, as its EarlyStop asked
   std::vector<TraceRow> trace;  ///< empty unless asked for
   /// The names of the controller's log channels (Controller::Channels()); copied, so that a
   /// result outlives its controller.
@@ -78,24 +78,33 @@ std::string CheckHealth(const SampledPlant& plant, const JointState& x, double u
 /// No stop bound: a run goes to its end (or its divergence).
 inline constexpr double kRunToTheEnd = std::numeric_limits<double>::infinity();
 
+/// When a run may end before its reference does: as soon as its verdict is known (the
+/// tuning's failed plant, whose cost is fixed whatever the error did next). The metrics then
+/// cover the samples up to and with the one it stopped at.
+struct EarlyStop {
+  /// At the first sample whose measured |e| exceeds this, rad (no limit cycle is looked for).
+  double beyond_rad = kRunToTheEnd;
+  /// At the end of the window that makes a limit cycle certain (OscillationTracker::Certain):
+  /// the result's `oscillation` is then that verdict, on the windows so far.
+  bool at_limit_cycle = false;
+};
+
 /// Closed-loop run of one controller on one set. Throws std::invalid_argument for an
-/// unknown controller; never throws for a diverging run. A finite `stop_beyond_rad` ends the
-/// run at the first sample whose measured |e| exceeds it (the tuning's failed plant: its
-/// metrics then cover the samples up to and with that one; no limit cycle is looked for).
+/// unknown controller; never throws for a diverging run. `stop` may end it early.
 RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& controller, bool keep_trace,
-                        double stop_beyond_rad = kRunToTheEnd);
+                        EarlyStop stop = {});
 
 /// The same loop with a controller object made elsewhere (e.g. one written in Python), named
 /// `name` in the result. It is Reset() at the first sample.
 RunResult RunClosedLoop(const StudyConfig& config, int set, const std::string& name, Controller& controller,
-                        bool keep_trace, double stop_beyond_rad = kRunToTheEnd);
+                        bool keep_trace, EarlyStop stop = {});
 
 /// The loop itself, on any reference in either posture (a set is one posture, one of the two
 /// references and the sensors' noise stream of its number; a test holds a law at rest here).
 /// The result's `set` is 0.
 RunResult RunClosedLoopOn(const StudyConfig& config, Posture posture, const Trajectory& reference,
                           unsigned sensor_stream, const std::string& name, Controller& controller, bool keep_trace,
-                          double stop_beyond_rad = kRunToTheEnd);
+                          EarlyStop stop = {});
 
 /// Throws std::invalid_argument naming the controller if its log channels cannot be traced:
 /// more than kMaxLogChannels, an empty name, a name of kTraceColumns or one declared twice.

@@ -1,8 +1,10 @@
 #pragma once
 // The whole configuration of a study: the plant, the references, the controllers' gains.
-// Defaults are the values in the structs; a TOML file overrides any subset.
+// The structs hold the library's values (the one-plant gains); the programs start from
+// DefaultStudyConfig() (the shipped population-tuned gains on top); a TOML file overrides any subset.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -34,10 +36,22 @@ struct StudyConfig {
   }
 };
 
-/// Defaults, overridden by `path` when it is non-empty. Throws ConfigError naming the file,
+/// The programs' defaults (every command without --config, Python's hydroarc.Config()): the
+/// structs' values with the shipped population-tuned gains of every family on top
+/// (bench/configs/population_tuned.toml, written by `make tune`, embedded at build time). The
+/// structs' own gains are the one-plant grid's (bench/configs/one_plant.toml), which fail on
+/// held-out plants: a program never starts from them unless a config asks.
+StudyConfig DefaultStudyConfig();
+/// The shipped configs, embedded at build time, by file name (e.g. "one_plant.toml"), as
+/// bench/configs/ holds them; throws std::invalid_argument for a name not shipped.
+const char* ShippedConfigText(std::string_view name);
+/// `c` with a shipped config on top (checked as a file is).
+StudyConfig WithShippedConfig(StudyConfig c, std::string_view name);
+
+/// The defaults, overridden by `path` when it is non-empty. Throws ConfigError naming the file,
 /// the key and the reason (unknown key, wrong type, out of range, inconsistent values).
 StudyConfig LoadStudyConfig(const std::string& path);
-/// Defaults, overridden by each file of `paths` in turn (a later file wins over an earlier
+/// The defaults, overridden by each file of `paths` in turn (a later file wins over an earlier
 /// one, as the shipped gains and a plant change of one's own: `--config A --config B`). Each
 /// file's keys are checked as it is read; the rules across fields once, on the result.
 StudyConfig LoadStudyConfig(const std::vector<std::string>& paths);

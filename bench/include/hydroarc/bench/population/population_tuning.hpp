@@ -19,11 +19,17 @@
 //   tuning axes, each axis mapped to [min, max] of its grid (logarithmically where min > 0,
 //   linearly where the grid holds 0); started from the config's gains. Or the grid itself.
 //   The budget counts objective evaluations (one = every training plant on Sets 1-4).
+// - Racing (race.hpp): a candidate's plants run hardest first, and it is dropped the moment its
+//   robust cost provably cannot be among the few of its generation that CMA-ES (or the grid)
+//   uses; a failing plant's runs stop at the first sample beyond the bound or once a limit
+//   cycle is certain. The optimiser asks for the same gains in the same order and chooses the
+//   same best as with every candidate run in full: only the work is less.
 // - Each candidate's plants run in parallel (threads); the result does not depend on them.
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,6 +51,11 @@ struct PopulationTuningSpec {
   std::string method = "cmaes"; ///< "cmaes", "sbplx" (NLopt's local Subplex) or "grid"
   std::size_t budget = 0;       ///< objective evaluations for cmaes (0: kDefaultBudget); grid: its size
   std::string ranges_path;      ///< the ranges file (empty: the shipped bench/configs/sweep_ranges.toml)
+  bool race = true;             ///< false: every candidate on every plant (the race's check: the same search)
+  /// The optimiser's own seed (CMA-ES's initial draws and samples); unset: `seed`, as every
+  /// shipped tuning. Another value tunes on the same plants with other luck (make tune-spread).
+  std::optional<std::uint64_t> optimiser_seed;
+  std::uint64_t OptimiserSeed() const { return optimiser_seed.value_or(seed); }
 };
 
 /// 16 CMA-ES generations of 7 (3 axes: PID, FF-PID) = 14 of 8 (5 axes: ARC): every family the same budget.
@@ -72,7 +83,13 @@ struct PopulationEvaluation {
   std::size_t failures = 0;         ///< training plants that failed
   std::size_t worst_plant = 0;      ///< the training plant of the largest cost
   double worst_cost = 0;            ///< rad
-  std::vector<double> plant_costs;  ///< rad, per training plant (in plant order)
+  std::vector<double> plant_costs;  ///< rad, per training plant (in plant order; NaN: not run)
+  /// Training plants run: all of them, or fewer for a candidate the race dropped. A dropped
+  /// candidate's robust_cost is the bound that dropped it (what the optimiser ranked it by),
+  /// its failures those seen, its other costs NaN.
+  std::size_t plants_run = 0;
+  std::size_t runs = 0;             ///< closed-loop runs charged (a plant's stop at its first failing set)
+  bool Complete() const { return plants_run == plant_costs.size(); }
 };
 
 struct PopulationTuningResult {
@@ -82,7 +99,8 @@ struct PopulationTuningResult {
   std::vector<double> lower, upper;        ///< each axis's bounds
   std::vector<std::size_t> plants;         ///< the training plants run (invalid draws left out)
   std::vector<PopulationEvaluation> log;   ///< every evaluation, in order
-  PopulationEvaluation best;               ///< the lowest robust cost (first of equals)
+  PopulationEvaluation best;               ///< the lowest robust cost (first of equals); always complete
+  std::size_t runs = 0;                    ///< closed-loop runs charged in all (the training plants')
 };
 
 /// Checks the spec without running anything: the controller declares tuning axes, N ≥ 1, the
@@ -105,10 +123,12 @@ PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const Populat
 struct PlantCost {
   double cost = 0;  ///< rad (kFailedPlantCost_rad if the plant failed)
   bool failed = false;
+  std::size_t runs = 0;  ///< closed-loop runs made: a failing plant stops at its first failing set
 };
 PlantCost CostOn(const StudyConfig& plant_with_gains, const std::string& controller);
-/// Every plant of `plants` with `gains` set, in order, on `threads` workers.
-std::vector<PlantCost> EvaluateOn(const std::vector<const StudyConfig*>& plants, const std::string& controller,
+/// The plants `positions` of `plants` with `gains` set, in that order, on `threads` workers.
+std::vector<PlantCost> EvaluateOn(const std::vector<const StudyConfig*>& plants,
+                                  const std::vector<std::size_t>& positions, const std::string& controller,
                                   const std::string& table, const std::vector<std::string>& keys,
                                   const std::vector<double>& gains, unsigned threads);
 /// Training plants first..end-1 of the spec's seed, identified (invalid draws left out).
@@ -118,13 +138,17 @@ struct TrainingPlants {
 };
 TrainingPlants DrawTrainingPlants(const StudyConfig& base, const PopulationTuningSpec& spec, std::size_t first,
                                   std::size_t end, unsigned threads);
-/// A candidate's gains → the costs of every training plant of `plants` in order, then of the
-/// nominal plant. The same function of the gains wherever it runs.
-using PlantEvaluator = std::function<std::vector<PlantCost>(const std::vector<double>& gains)>;
-/// The optimiser over an evaluator; `plants` names the training plants it covers.
+/// A candidate's gains and positions → the cost of each position, in the order asked:
+/// position k < N is training plant k of `plants`, position N the nominal plant (logged, never
+/// raced). The same function of the gains wherever it runs.
+using PlantEvaluator =
+    std::function<std::vector<PlantCost>(const std::vector<double>& gains, const std::vector<std::size_t>& positions)>;
+/// The optimiser over an evaluator; `plants` names the training plants it covers. The race asks
+/// the evaluator for `block` positions at a time (its parallelism; the race decides on each
+/// plant in its order, so the result is the same for every block size).
 PopulationTuningResult TuneOverPopulation(const StudyConfig& base, const PopulationTuningSpec& spec,
                                           const std::vector<std::size_t>& plants, const PlantEvaluator& evaluator,
-                                          bool progress);
+                                          bool progress, std::size_t block = 1);
 
 /// DIR/gains.toml (the best gains as a --config accepts them, the command, seed, N and budget
 /// in its header), DIR/search.csv (every evaluation), DIR/plants.csv (the best's per-plant
