@@ -44,7 +44,8 @@ bench: build
 # bench/configs/population_tuned.toml, every program's default. Deterministic: a rerun writes
 # the same bytes. The race (bench/include/hydroarc/bench/population/race.hpp) drops only
 # candidates CMA-ES cannot use, so the gains are those of every candidate run in full.
-# Measured on 2 cores (2026-12-22, bench/README.md): TUNE_WALL_TIME.
+# Measured on 2 cores (2026-12-22, controllers/README.md "The seventh round"): 1235 s for the seven
+# (ARC 216 s, ARC at the paper's Γ 202, PID 145, FF-PID 170, ESO-BS 156, ADRC 163, PF-PI 173).
 TUNE_PLANTS ?= 96
 TUNE_SEED   ?= 101
 TUNE_BUDGET ?= 112
