@@ -56,6 +56,8 @@ add_test(NAME cli_config_layered COMMAND ${cli} config --config ${PROJECT_SOURCE
   --config ${data}/too_short_excitation.toml)
 set_tests_properties(cli_config_layered PROPERTIES
   PASS_REGULAR_EXPRESSION "effective configuration of [^\n]*one_plant.toml \\+ [^\n]*too_short_excitation.toml\n.*\nk1 = 160\\.0 [^\n]*; set by the config \\(default: [0-9.]+\\)\n.*\nduration_s = 1\\.0 [^\n]*; set by the config \\(default: [0-9.]+\\)\n")
+add_test(NAME cli_config_inverse_without_overlap COMMAND ${cli} study --config ${data}/inverse_without_overlap.toml --out unused)
+set_tests_properties(cli_config_inverse_without_overlap PROPERTIES PASS_REGULAR_EXPRESSION "inverse_without_overlap.toml: key 'model.dead_band_inverse': an inverse needs the valve's nominal overlap")
 add_test(NAME cli_config_exit_code COMMAND ${cli} config --config ${data}/rod_wider_than_bore.toml)
 set_tests_properties(cli_config_exit_code PROPERTIES WILL_FAIL TRUE)
 # A rig effect switched on with nonsense: refused with the file, the key and the reason.
@@ -132,6 +134,7 @@ hydroarc_test(test_study hydroarc_bench)
 hydroarc_test(test_sweep hydroarc_population hydroarc_reports)
 hydroarc_test(test_claims hydroarc_reports)
 hydroarc_test(test_tuning_spread hydroarc_reports)
+hydroarc_test(test_dead_band hydroarc_bench)
 hydroarc_test(test_no_allocation hydroarc_bench)
 
 # The whole pipeline of `make reproduce`, with the claims check: a change that breaks one of

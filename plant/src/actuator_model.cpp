@@ -25,6 +25,7 @@ ModelParams ModelOf(const PlantParams& p) {
   m.bulk_modulus_Pa = p.fluid.bulk_modulus_Pa;
   m.supply_pressure_Pa = p.fluid.supply_pressure_Pa;
   m.tank_pressure_Pa = p.fluid.tank_pressure_Pa;
+  m.valve_overlap = p.valve_imperfections.enabled ? p.valve_imperfections.overlap : 0.0;
   return m;
 }
 
@@ -33,6 +34,10 @@ std::string CheckConsistency(const ModelParams& p) {
   if (p.x_at_zero_m > p.stroke_m) return "x_at_zero_m: the travel at q = 0 lies beyond the stroke";
   if (p.length_a_m <= 0) return "length_a_m: the head-side dead volume must be > 0";
   if (p.tank_pressure_Pa >= p.supply_pressure_Pa) return "tank_pressure_Pa: return pressure must be below supply";
+  if (p.dead_band_inverse && p.valve_overlap == 0)
+    return "dead_band_inverse: an inverse needs the valve's nominal overlap (valve_overlap is 0: nothing to undo)";
+  if (p.dead_band_smoothing_V >= p.command_limit_V)
+    return "dead_band_smoothing_V: the smoothing must lie below command_limit_V";
   if (!(ActuatorModel::FromModel(p).L0 > 0))
     return "x_at_zero_m: the retracted cylinder length would be <= 0 for this mounting";
   return {};

@@ -92,7 +92,16 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const
   Table t;
   t.header = {"rank", "controller", fmt::format("plants with M > {:.0e} rad or diverged", kPaperBound_rad),
               "99% Clopper-Pearson bound", "median μ (rad)", "median M (rad)", "95th percentile of M (rad)",
-              "limit-cycling runs"};
+              "limit-cycling runs", "what drives its M (largest Spearman ρ)"};
+  // The |ρ| a parameter needs to count at 5%, all drawn parameters tested at once (Bonferroni).
+  const double significant = SpearmanThreshold(sweep.plants, 0.05, std::max<std::size_t>(data.parameters.size(), 1));
+  auto driver = [&](const std::string& controller) -> std::string {
+    for (const Sensitivity& x : sweep.sensitivities)  // by |ρ| descending: the first is the largest
+      if (x.controller == controller)
+        return fmt::format("`{}` ρ = {:+.2f}{}", x.parameter, x.rho,
+                           std::abs(x.rho) < significant ? " (not significant)" : "");
+    return "-";
+  };
   const bool spread_known = !spread.empty();
   std::size_t spread_plants = 0, spread_seeds = 0;
   if (spread_known) {
@@ -106,7 +115,7 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const
                       data.labels(b.controller) + (IsPaperFamily(b.controller) ? "" : " (not in the paper)"),
                       fmt::format("{} of {} ({:.1f}%)", b.failing, b.plants, 100 * rate(b)),
                       fmt::format("{:.2f}%", 100 * b.upper99), SciOrDiverged(b.mu_p50), SciOrDiverged(b.max_p50), SciOrDiverged(b.max_p95),
-                      fmt::format("{} of {}", b.limit_cycles, 4 * b.plants)});
+                      fmt::format("{} of {}", b.limit_cycles, 4 * b.plants), driver(b.controller)});
     if (!spread_known) continue;
     const std::optional<TuningSpread> mine = SpreadOf(spread, b.controller);
     t.rows.back().push_back(mine ? fmt::format("{}-{}; {:.2e} [{:.2e}, {:.2e}]", mine->failing_min, mine->failing_max,
@@ -134,8 +143,11 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const
                      "which a family breaks the bound is at most its 99% bound (one-sided Clopper-Pearson); where two "
                      "families' bounds overlap, the plants cannot tell them apart. Medians and the 95th percentile pool the four sets' runs (a diverged run counts as "
                      "infinite). The paper's claims above stay about the paper's four; a ranking on the nominal plant "
-                     "alone (section 3) is one plant's.{}\n\n",
-                     sweep.plants, spread_note) +
+                     "alone (section 3) is one plant's. What drives a family's M: the drawn parameter whose Spearman "
+                     "ρ with the family's M (the worst set's) is the largest in size, and \"not significant\" below "
+                     "|ρ| = {:.2f}, the 5% level with every drawn parameter tested at once; a ranking whose rows share "
+                     "one driver measures that parameter as much as the laws.{}\n\n",
+                     sweep.plants, significant, spread_note) +
          MarkdownTable(t) + "\n";
 }
 

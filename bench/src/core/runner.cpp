@@ -5,11 +5,13 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include <fmt/format.h>
 
+#include "hydroarc/controllers/dead_band.hpp"
 #include "hydroarc/plant/sensors.hpp"
 
 namespace hydroarc {
@@ -109,12 +111,18 @@ RunResult RunClosedLoopOn(const StudyConfig& c, Posture posture, const Trajector
   // first period's health check with only the pressures).
   const std::string cannot_rest = plant.joint().RestProblem(s.x);
   ControlLog log;
+  // The amplifier's dead-band jump, for every law alike, from the nominal [model] alone.
+  const std::optional<DeadBandInverse> inverse =
+      c.model.dead_band_inverse
+          ? std::optional(DeadBandInverse{c.model.valve_overlap, c.model.command_limit_V, c.model.dead_band_smoothing_V})
+          : std::nullopt;
   for (long k = 0; k < n; ++k) {
     const double t = static_cast<double>(k) * T;
     s.t = t;  // k T exactly, rather than a sum of periods
     ControlInput in{t, sensors.Sample(s.x), reference.Evaluate(t)};
     if (k == 0) controller.Reset(in);
-    const double u = controller.Step(in, log);
+    double u = controller.Step(in, log);
+    if (inverse) u = (*inverse)(u);
     const double e = in.y.q_rad - in.ref.q;
     errors.push_back(e);
     if (keep_trace) {

@@ -36,6 +36,9 @@ struct ModelParams {
   double bulk_modulus_Pa = 1.5e9;
   double supply_pressure_Pa = FluidParams{}.supply_pressure_Pa;
   double tank_pressure_Pa = FluidParams{}.tank_pressure_Pa;
+  double valve_overlap = SpoolImperfectionParams{}.overlap;
+  bool dead_band_inverse = false;
+  double dead_band_smoothing_V = 0.02;
 
   template <class V> void visit(V& v) {
     v("base_arm_m", base_arm_m, {"m", "nominal a of the mounting triangle", "nominal plant: plant.mounting.base_arm_m", 1e-3, 10});
@@ -58,6 +61,12 @@ struct ModelParams {
       "nominal plant", 1e6, 4e7});
     v("tank_pressure_Pa", tank_pressure_Pa, {"Pa", "nominal return pressure pr (absolute), used by the valve inverse",
       "nominal plant", 1e4, 5e6});
+    v("valve_overlap", valve_overlap, {"-", "the valve's nominal spool overlap, fraction of the travel per side (what a data sheet states); the dead-band inverse's o",
+      "nominal plant: plant.valve_imperfections.overlap (calibrated, not a data-sheet value: issue 37)", 0, 0.99});
+    v("dead_band_inverse", dead_band_inverse, {"-", "every law's command goes through the dead-band inverse u = (1 - o) u_c + o U_max tanh(u_c / δ) (controllers/dead_band.hpp), as a valve amplifier's dead-band jump",
+      "chosen: off (the paper's laws as printed)", 0, 1});
+    v("dead_band_smoothing_V", dead_band_smoothing_V, {"V", "δ, the width over which the inverse's jump is smoothed",
+      "chosen: 0.02 V, 0.2% of U_max: a jump that noise at rest does not toggle", 1e-4, 10});
   }
 };
 
