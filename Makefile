@@ -68,7 +68,8 @@ tune: build
 # the tuning being deterministic) on the same training plants, budget and objective; each seed's gains judged on the same SPREAD_PLANTS held-out plants of
 # SPREAD_HELDOUT_SEED, which no tuning or design decision used. The summary,
 # bench/configs/tuning_spread.csv, is what the report's ranking calls a tie by.
-# Cost: about four times make tune (seed 101 is make tune's own) and five 500-plant sweeps.
+# Cost: about four times make tune (seed 101 is make tune's own) and five 500-plant sweeps,
+# ~1 h 50 min on 2 cores; do not rebuild while it runs (each tune starts build/bin/hydroarc).
 SPREAD_SEEDS        ?= 101 202 303 404 505
 SPREAD_PLANTS       ?= 500
 SPREAD_HELDOUT_SEED ?= 2039
