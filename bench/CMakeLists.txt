@@ -25,12 +25,10 @@ target_link_libraries(hydroarc_bench PUBLIC hydroarc_identification hydroarc_con
 
 add_library(hydroarc_population src/population/population_tuning.cpp src/population/race.cpp src/population/sweep.cpp
   src/population/sweep_ranges.cpp)
-target_include_directories(hydroarc_population PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 hydroarc_library(hydroarc_population population)
 target_link_libraries(hydroarc_population PUBLIC hydroarc_bench PRIVATE hydroarc_reports Pagmo::pagmo NLopt::nlopt)
 
 add_library(hydroarc_reproduce src/reproduce/reproduce.cpp)
-target_include_directories(hydroarc_reproduce PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 hydroarc_library(hydroarc_reproduce reproduce)
 target_link_libraries(hydroarc_reproduce PUBLIC hydroarc_population PRIVATE hydroarc_reports)
 

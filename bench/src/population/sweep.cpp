@@ -29,7 +29,6 @@
 #include "hydroarc/reports/atomic_file.hpp"
 #include "hydroarc/reports/study_data.hpp"
 #include "hydroarc/reports/sweep.hpp"
-#include "configs_toml.hpp"
 
 namespace hydroarc {
 
@@ -180,7 +179,7 @@ constexpr const char* kPartFiles[] = {"sweep.toml", "base.toml", "ranges.toml", 
 
 }  // namespace
 
-const char* DefaultSweepRanges() { return k_sweep_ranges_toml; }
+const char* DefaultSweepRanges() { return ShippedConfigText("sweep_ranges.toml"); }
 
 const char* BuildId() { return HYDROARC_BUILD; }
 

@@ -23,7 +23,6 @@
 #include "hydroarc/plant/effects.hpp"
 #include "hydroarc/plant/posture.hpp"
 #include "hydroarc/reports/report.hpp"
-#include "configs_toml.hpp"
 
 #ifndef HYDROARC_COMMIT
 #define HYDROARC_COMMIT "unknown"
@@ -31,7 +30,7 @@
 
 namespace hydroarc {
 
-const char* PaperGainsToml() { return k_paper_gains_toml; }
+const char* PaperGainsToml() { return ShippedConfigText("paper_gains.toml"); }
 
 namespace {
 
@@ -380,15 +379,11 @@ StudyConfigs MakeStudyConfigs(const StudyConfig& seeded) {
   StudyConfigs s;
   s.nominal_tuned = WithShippedConfig(seeded, "one_plant.toml");
   s.tuned = WithPopulationTunedGains(seeded);
-  s.paper = s.ideal = s.first = s.tuned;
-  ApplyConfigToml(ParseToml(PaperGainsToml(), "bench/configs/paper_gains.toml"), "bench/configs/paper_gains.toml",
-                  s.paper);
-  ApplyConfigToml(ParseToml(k_ideal_profile_toml, "bench/configs/ideal_profile.toml"), "bench/configs/ideal_profile.toml",
-                  s.ideal);
+  s.paper = WithShippedConfig(s.tuned, "paper_gains.toml");
+  s.ideal = WithShippedConfig(s.tuned, "ideal_profile.toml");
   const Seed ideal_seed = SeedFromIdentification(s.ideal);  // the ideal plant's own seed
   SeedControllers(s.ideal.controllers, {ideal_seed.theta0});
-  ApplyConfigToml(ParseToml(k_ideal_first_study_toml, "bench/configs/ideal_first_study.toml"),
-                  "bench/configs/ideal_first_study.toml", s.first);
+  s.first = WithShippedConfig(s.tuned, "ideal_first_study.toml");
   // As that study seeded: the paper's three columns, from the same ideal plant's record.
   SeedControllers(s.first.controllers, {SeedFromIdentification(s.first, ideal_seed.record, "paper").theta0});
   return s;
@@ -526,9 +521,9 @@ reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& se
         "not testable: the swing axis is level, so gravity loads neither posture, and inertia is a few percent of the "
         "torque on these references; nothing here biases DRC in one posture";
   in.noise_floor = noise_file;
-  if (*k_tuning_spread_csv) {  // measured by make tune-spread: beside the report's other inputs
+  if (const char* spread = ShippedConfigText("tuning_spread.csv"); *spread) {  // make tune-spread measured it
     in.tuning_spread = out_dir / "tuning_spread.csv";
-    WriteFileAtomically(in.tuning_spread, [](std::ostream& os) { os << k_tuning_spread_csv; });
+    WriteFileAtomically(in.tuning_spread, [&](std::ostream& os) { os << spread; });
   }
   in.differences = Differences(tuned);
   if (!sweep_dir.empty()) {

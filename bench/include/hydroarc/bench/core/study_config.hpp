@@ -43,7 +43,8 @@ struct StudyConfig {
 /// held-out plants: a program never starts from them unless a config asks.
 StudyConfig DefaultStudyConfig();
 /// The shipped configs, embedded at build time, by file name (e.g. "one_plant.toml"), as
-/// bench/configs/ holds them; throws std::invalid_argument for a name not shipped.
+/// bench/configs/ holds them (and tuning_spread.csv, empty until make tune-spread wrote it);
+/// throws std::invalid_argument for a name not shipped.
 const char* ShippedConfigText(std::string_view name);
 /// `c` with a shipped config on top (checked as a file is).
 StudyConfig WithShippedConfig(StudyConfig c, std::string_view name);
