@@ -35,7 +35,7 @@ target_link_libraries(hydroarc_reproduce PUBLIC hydroarc_population PRIVATE hydr
 # The configs the report runs ship as TOML files; the program embeds them so it runs from
 # anywhere. configure_file rewrites the header only when a config changed (no relink else).
 set(embedded "#pragma once\n// Generated from bench/configs/*.toml by CMake.\n")
-foreach(name paper_gains ideal_profile ideal_first_study sweep_ranges population_tuned one_plant)
+foreach(name paper_gains ideal_profile ideal_first_study sweep_ranges population_tuned population_tuned_no_inverse one_plant)
   file(READ ${CMAKE_CURRENT_SOURCE_DIR}/configs/${name}.toml text)
   string(APPEND embedded "inline constexpr const char* k_${name}_toml = R\"toml(${text})toml\";\n")
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS configs/${name}.toml)

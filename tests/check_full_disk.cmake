@@ -1,5 +1,5 @@
 # A sweep on a full disk fails with the path and the reason, and leaves neither an empty final
-# file nor a *.partial: on a 64 KiB tmpfs with one more page taken each time, so that each of
+# file nor a *.partial: on a 96 KiB tmpfs with one more page taken each time, so that each of
 # the sweep's files in turn is the one that meets the full disk.
 # The tmpfs is mounted in a private mount namespace (unshare -m; root with CAP_SYS_ADMIN, as in
 # this project's container); where that is not allowed the test says SKIPPED (CTest: skipped).
@@ -24,16 +24,16 @@ if(NOT INSIDE)
 endif()
 
 set(disk ${DIR}/disk)
-execute_process(COMMAND mount -t tmpfs -o size=64k tmpfs ${disk} RESULT_VARIABLE rc ERROR_VARIABLE err)
+execute_process(COMMAND mount -t tmpfs -o size=96k tmpfs ${disk} RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(STATUS "SKIPPED: cannot mount a tmpfs (${err})")
   return()
 endif()
 set(failed_at "")
 set(fitted "")
-foreach(free RANGE 0 16)
+foreach(free RANGE 0 24)
   file(REMOVE_RECURSE ${disk}/sweep ${disk}/filler)
-  math(EXPR taken "16 - ${free}")
+  math(EXPR taken "24 - ${free}")
   if(taken GREATER 0)  # dd stops at the full disk: what it wrote is what is taken
     execute_process(COMMAND dd if=/dev/zero of=${disk}/filler bs=4096 count=${taken} OUTPUT_QUIET ERROR_QUIET)
   endif()
@@ -72,10 +72,10 @@ foreach(i 0 1)
 endforeach()
 set(merge_failures 0)
 set(merge_fitted "")
-foreach(free RANGE 0 16)
+foreach(free RANGE 0 24)
   file(REMOVE_RECURSE ${disk}/sweep ${disk}/merged ${disk}/filler)
   file(WRITE ${disk}/merged/notes.txt "mine\n")
-  math(EXPR taken "15 - ${free}")
+  math(EXPR taken "23 - ${free}")
   if(taken GREATER 0)
     execute_process(COMMAND dd if=/dev/zero of=${disk}/filler bs=4096 count=${taken} OUTPUT_QUIET ERROR_QUIET)
   endif()

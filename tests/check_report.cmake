@@ -1,7 +1,7 @@
 # Checks what `hydroarc reproduce` wrote: the report, every figure it links, and the data, and
 # what the report CONTAINS. Structure, not values (the plant changes; the numbers with it):
-#   - the five studies' metrics.csv (study, study_nominal_tuned, study_paper_gains, study_ideal,
-#     study_ideal_first):
+#   - the six studies' metrics.csv (study, study_no_inverse, study_nominal_tuned,
+#     study_paper_gains, study_ideal, study_ideal_first):
 #     the header reports/src/study_data.cpp reads, one row per (set, controller), finite
 #     mu/max/sigma/rms/mean_e;
 #   - REPORT.md §3: for each study (a "### " heading, in that order), the μ, M and σ tables have
@@ -18,8 +18,8 @@ if(NOT DEFINED DIR)
 endif()
 
 # ---- files exist, and every linked figure is non-trivial ------------------------------------
-set(study_dirs study study_nominal_tuned study_paper_gains study_ideal study_ideal_first)
-foreach(f REPORT.md study/metrics.csv study_nominal_tuned/metrics.csv study_paper_gains/metrics.csv study_ideal/metrics.csv study_ideal_first/metrics.csv
+set(study_dirs study study_no_inverse study_nominal_tuned study_paper_gains study_ideal study_ideal_first)
+foreach(f REPORT.md study/metrics.csv study_no_inverse/metrics.csv study_nominal_tuned/metrics.csv study_paper_gains/metrics.csv study_ideal/metrics.csv study_ideal_first/metrics.csv
           identification/record.csv identification/identified.toml)
   if(NOT EXISTS ${DIR}/${f})
     message(FATAL_ERROR "missing ${DIR}/${f}")
@@ -57,7 +57,8 @@ foreach(mark "title 'plant, A'" "title 'plant, B'" "dt 3 lw 2 lc rgb" "dt 2 lc r
   endif()
 endforeach()
 foreach(section "## 1. What was run" "## 2. Identification" "## 3. Mean, maximum" "## 4. Tracking errors" "## 5. The paper's claims" "## 6. What differs"
-                "### Default study")
+                "### Default study" "The dead band's part in the ranking"
+                "median M, top fifth of drawn overlaps against the bottom fifth")
   string(FIND "${report}" "${section}" pos)
   if(pos EQUAL -1)
     message(FATAL_ERROR "REPORT.md lacks the section '${section}'")

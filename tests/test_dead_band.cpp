@@ -2,16 +2,21 @@
 // inverse of the plant's own dead band, what the runner does with it for every law alike, and
 // what a config that cannot work gets.
 #include <cmath>
+#include <filesystem>
 #include <limits>
+
+#include <fmt/format.h>
 
 #include <gtest/gtest.h>
 
 #include "hydroarc/bench/core/config_io.hpp"
 #include "hydroarc/bench/core/runner.hpp"
 #include "hydroarc/bench/core/study_config.hpp"
+#include "hydroarc/bench/population/sweep.hpp"
 #include "hydroarc/controllers/arc.hpp"
 #include "hydroarc/controllers/dead_band.hpp"
 #include "hydroarc/plant/components/valve.hpp"
+#include "hydroarc/reports/sweep.hpp"
 
 namespace hydroarc {
 namespace {
@@ -56,6 +61,10 @@ TEST(DeadBandInverse, UndoesThePlantsDeadBandWhenItKnowsItsOverlap) {
   EXPECT_EQ(valve.Flows(0.5 * sp.overlap, 50e5, 50e5, 100e5, 1e5).pa, 0.0);  // without it: inside the band, nothing
 }
 
+// The nominal plant's own overlap (0.5 %), read from the plant so that the cases below stay
+// "3× the plant's" and "the plant's" whatever the default.
+double PlantsOverlap() { return DefaultStudyConfig().plant.valve_imperfections.overlap; }
+
 StudyConfig WithInverse(double nominal_overlap) {
   StudyConfig c = DefaultStudyConfig();
   c.model.dead_band_inverse = true;
@@ -64,9 +73,11 @@ StudyConfig WithInverse(double nominal_overlap) {
 }
 
 TEST(DeadBandInverse, ActsOnEveryLawsCommandAndKeepsDrcArcWithZeroGamma) {
-  const StudyConfig on = WithInverse(0.01);
+  const StudyConfig on = WithInverse(PlantsOverlap());
   for (const char* law : {"arc", "pid", "ffpid"}) {
-    const RunResult with = RunClosedLoop(on, 1, law, true), without = RunClosedLoop(DefaultStudyConfig(), 1, law, true);
+    StudyConfig off = on;
+    off.model.dead_band_inverse = false;
+    const RunResult with = RunClosedLoop(on, 1, law, true), without = RunClosedLoop(off, 1, law, true);
     EXPECT_NE(with.metrics.mu_rad, without.metrics.mu_rad) << law;
     EXPECT_FALSE(with.divergence.diverged) << law;
   }
@@ -78,18 +89,39 @@ TEST(DeadBandInverse, ActsOnEveryLawsCommandAndKeepsDrcArcWithZeroGamma) {
 }
 
 TEST(DeadBandInverse, ThreeTimesThePlantsOverlapOverCompensatesIntoALimitCycle) {
-  // Built to fail: the inverse jumps 3% of U_max where the plant's dead band is 1%, so at rest
-  // each sign change of the command throws the spool 2% past the band's edge.
+  // Built to fail: the inverse jumps 3 o U_max where the plant's dead band is o, so at rest each
+  // sign change of the command throws the spool 2 o past the band's edge.
   // The same law with the inverse set to the plant's own overlap holds no cycle: the cycle is
-  // the mismatch's.
+  // the mismatch's. DRC, with the shipped gains: the family that cycles on most sets there
+  // (2 of 4; ADRC and FF-PID 1, PID's M grows to 3.8e-3 rad without a sustained line).
   int cycling = 0, matched_cycling = 0;
   for (int set = 1; set <= kNumSets; ++set) {
-    const RunResult r = RunClosedLoop(WithInverse(0.03), set, "pid", false);
+    const RunResult r = RunClosedLoop(WithInverse(3 * PlantsOverlap()), set, "drc", false);
     cycling += r.oscillation.limit_cycle ? 1 : 0;
-    matched_cycling += RunClosedLoop(WithInverse(0.01), set, "pid", false).oscillation.limit_cycle ? 1 : 0;
+    matched_cycling += RunClosedLoop(WithInverse(PlantsOverlap()), set, "drc", false).oscillation.limit_cycle ? 1 : 0;
   }
   EXPECT_GT(cycling, 0);
   EXPECT_EQ(matched_cycling, 0);
+}
+
+TEST(DeadBandInverse, TheReportCountsTheLimitCyclesOfAnOverCompensatingInverse) {
+  // The same built-to-fail case as a sweep of two plants (the overlap drawn about the nominal
+  // plant's), read back as the report reads it: the ranking's "limit-cycling runs" counts them.
+  const std::filesystem::path root = std::filesystem::path(testing::TempDir()) / "hydroarc_test_dead_band_sweep";
+  std::filesystem::remove_all(root);
+  StudyConfig base = WithInverse(3 * PlantsOverlap());
+  base.identification.duration_s = 12;
+  const std::string ranges = fmt::format(
+      "[plant.valve_imperfections.overlap]\ndistribution = \"uniform\"\nmin = {}\nmax = {}\nsource = \"test\"\n",
+      0.9 * PlantsOverlap(), 1.1 * PlantsOverlap());
+  SweepSpec spec = MakeSweepSpec(base, ranges, "r.toml", 3, 2);
+  spec.controllers = {"drc"};
+  spec.digest = SweepDigest(spec);
+  RunSweep(spec, {2, {}, false}, root);
+  const reports::SweepSummary s = reports::Summarise(reports::ReadSweep(root));
+  ASSERT_EQ(s.bound.size(), 1u);
+  EXPECT_GT(s.bound[0].limit_cycles, 0u);
+  std::filesystem::remove_all(root);
 }
 
 TEST(DeadBandInverse, AConfigWhereItCannotWorkIsRefusedWithItsKey) {

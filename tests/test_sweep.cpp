@@ -405,5 +405,55 @@ TEST(SweepStatistics, QuantilesWilsonAndSpearman) {
   EXPECT_EQ(reports::Wilson(10, 10).second, 1.0);
 }
 
+// Ten plants drawn with overlaps 0..9 (out of order in the file), one controller whose M is 1e-3
+// rad on the two smallest, 3e-3 on the two largest and 2e-3 between: 3× from fifth to fifth.
+reports::SweepData FifthsSweep() {
+  reports::SweepData d;
+  d.parameters = {"plant.supply.pressure", reports::kOverlapParameter};
+  d.controllers = {"pid"};
+  for (std::uint64_t k = 0; k < 10; ++k) {
+    const double overlap = static_cast<double>((k * 7) % 10);  // a permutation of 0..9
+    d.plants.push_back(k);
+    d.drawn.push_back({1.0, overlap});
+    d.identification.push_back("ok");
+    for (int set = 1; set <= 4; ++set) {
+      reports::SweepRun r;
+      r.plant = k, r.set = set;
+      r.max = overlap < 2 ? 1e-3 : overlap >= 8 ? 3e-3 : 2e-3;
+      r.max *= set == 2 ? 1.0 : 0.5;  // the plant's M is its worst set's
+      d.runs.push_back(r);
+    }
+  }
+  return d;
+}
+
+TEST(SweepStatistics, OverlapFifthsCompareTheMediansOfTheTopAndBottomFifthOfDrawnOverlaps) {
+  reports::SweepData d = FifthsSweep();
+  reports::SweepSummary s = reports::Summarise(d);
+  ASSERT_EQ(s.overlap_fifths.size(), 1u);
+  EXPECT_EQ(s.overlap_fifths[0].plants_per_fifth, 2u);
+  EXPECT_DOUBLE_EQ(s.overlap_fifths[0].bottom_M, 1e-3);
+  EXPECT_DOUBLE_EQ(s.overlap_fifths[0].top_M, 3e-3);
+  EXPECT_DOUBLE_EQ(s.overlap_fifths[0].ratio(), 3.0);
+  // A diverged plant in the top fifth counts as +inf: the median of {3e-3, inf} is inf.
+  for (reports::SweepRun& r : d.runs)
+    if (d.drawn[r.plant][1] == 9 && r.set == 3) r.ok = false;
+  s = reports::Summarise(d);
+  EXPECT_TRUE(std::isinf(s.overlap_fifths[0].top_M));
+  // An invalid draw (never run) takes no part: with plant "overlap 0" invalid, 9 plants remain,
+  // a fifth is one plant, the bottom one "overlap 1" (the invalid one would count as M = 0).
+  d = FifthsSweep();
+  for (std::size_t i = 0; i < d.plants.size(); ++i)
+    if (d.drawn[i][1] == 0) d.identification[i] = "invalid";
+  std::erase_if(d.runs, [&](const reports::SweepRun& r) { return d.drawn[r.plant][1] == 0; });
+  s = reports::Summarise(d);
+  EXPECT_EQ(s.overlap_fifths[0].plants_per_fifth, 1u);
+  EXPECT_DOUBLE_EQ(s.overlap_fifths[0].bottom_M, 1e-3);
+  // Without the overlap drawn, nothing.
+  d = FifthsSweep();
+  d.parameters[1] = "plant.valve.natural_frequency_Hz";
+  EXPECT_TRUE(reports::Summarise(d).overlap_fifths.empty());
+}
+
 }  // namespace
 }  // namespace hydroarc

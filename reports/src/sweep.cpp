@@ -20,6 +20,7 @@ namespace {
 
 constexpr int kSets = 4;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // A CSV read line by line: its header handed to `head`, then each row's fields to `row`.
 template <class Head, class Row>
@@ -289,6 +290,19 @@ void SummariseBound(const SweepData& d, SweepSummary& s) {
   }
 }
 
+// The median worst_M of the fifth of `valid` plants with the lowest drawn value of parameter j,
+// and of the fifth with the highest (ties in the drawn value by plant order).
+FifthsRatio Fifths(const SweepData& d, std::vector<std::size_t> valid, const std::vector<double>& worst_M,
+                   std::uint32_t ci, std::size_t j) {
+  std::stable_sort(valid.begin(), valid.end(), [&](std::size_t a, std::size_t b) { return d.drawn[a][j] < d.drawn[b][j]; });
+  const std::size_t n = valid.size() / 5;
+  std::vector<double> bottom, top;
+  for (std::size_t k = 0; k < n; ++k) bottom.push_back(worst_M[valid[k]]), top.push_back(worst_M[valid[valid.size() - 1 - k]]);
+  FifthsRatio f{d.controllers[ci], d.parameters[j], n, kNaN, kNaN};
+  if (n > 0) f.bottom_M = Quantile(bottom, 0.5), f.top_M = Quantile(top, 0.5);
+  return f;
+}
+
 // Per controller, from its M over the sets per plant (a diverged run counts as the largest;
 // invalid draws, never run, take no part): the Spearman ρ of every drawn parameter with it
 // (s.sensitivities, sorted by |ρ| within each controller), its three worst plants (s.tail)
@@ -316,6 +330,7 @@ void SummariseWorstPlants(const SweepData& d, SweepSummary& s) {
       std::vector<double> x;
       for (std::size_t i : valid) x.push_back(d.drawn[i][j]);
       s.sensitivities.push_back({d.controllers[ci], d.parameters[j], Spearman(x, y)});
+      if (d.parameters[j] == kOverlapParameter) s.overlap_fifths.push_back(Fifths(d, valid, worst_M, ci, j));
     }
     std::vector<std::size_t> by_M = valid;  // the tail: worst first, ties by plant order
     std::stable_sort(by_M.begin(), by_M.end(), [&](std::size_t a, std::size_t b) { return worst_M[a] > worst_M[b]; });
@@ -370,6 +385,12 @@ void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir) 
   WriteTextAtomically(dir / "summary.csv", summary);
   WriteTextAtomically(dir / "claims.csv", claims);
   WriteTextAtomically(dir / "sensitivities.csv", sens);
+  if (s.overlap_fifths.empty()) return;
+  std::string fifths = "controller,parameter,plants_per_fifth,bottom_fifth_median_M_rad,top_fifth_median_M_rad,ratio\n";
+  for (const FifthsRatio& f : s.overlap_fifths)
+    fifths += fmt::format("{},{},{},{:.6e},{:.6e},{:.4f}\n", f.controller, f.parameter, f.plants_per_fifth, f.bottom_M,
+                          f.top_M, f.ratio());
+  WriteTextAtomically(dir / "overlap_fifths.csv", fifths);
 }
 
 namespace {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "hydroarc/reports/tuning_spread.hpp"
 
@@ -80,28 +81,46 @@ Reading Read(const ReportInputs& in, const std::vector<std::vector<Claim>>& clai
 // on which the paper's bound breaks (what a guarantee is about), then by the median M; beside
 // it, where `make tune-spread` measured it, how far the optimiser's luck moves each family, and
 // whether it can undo the order of two neighbours (a tie).
-std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const std::vector<TuningSpread>& spread) {
+double FailureRate(const BoundRate& b) {
+  return b.plants ? static_cast<double>(b.failing) / static_cast<double>(b.plants) : 1.0;
+}
+
+// The ranking's order: the share of plants that break the bound, then the median M.
+std::vector<const BoundRate*> Ranked(const SweepSummary& sweep) {
   std::vector<const BoundRate*> rows;
   for (const BoundRate& b : sweep.bound) rows.push_back(&b);
-  auto rate = [](const BoundRate& b) {
-    return b.plants ? static_cast<double>(b.failing) / static_cast<double>(b.plants) : 1.0;
-  };
   std::stable_sort(rows.begin(), rows.end(), [&](const BoundRate* a, const BoundRate* b) {
-    return rate(*a) != rate(*b) ? rate(*a) < rate(*b) : a->max_p50 < b->max_p50;
+    return FailureRate(*a) != FailureRate(*b) ? FailureRate(*a) < FailureRate(*b) : a->max_p50 < b->max_p50;
   });
+  return rows;
+}
+
+// The drawn parameter with the largest |ρ| with a controller's M, "not significant" below the
+// 5% level with every drawn parameter tested at once (Bonferroni).
+std::string Driver(const SweepData& data, const SweepSummary& sweep, const std::string& controller) {
+  const double significant = SpearmanThreshold(sweep.plants, 0.05, std::max<std::size_t>(data.parameters.size(), 1));
+  for (const Sensitivity& x : sweep.sensitivities)  // by |ρ| descending: the first is the largest
+    if (x.controller == controller)
+      return fmt::format("`{}` ρ = {:+.2f}{}", x.parameter, x.rho, std::abs(x.rho) < significant ? " (not significant)" : "");
+  return "-";
+}
+
+std::string OverlapFifths(const SweepSummary& sweep, const std::string& controller) {
+  for (const FifthsRatio& f : sweep.overlap_fifths)
+    if (f.controller == controller)
+      return fmt::format("{:.2f}× ({} / {})", f.ratio(), SciOrDiverged(f.top_M), SciOrDiverged(f.bottom_M));
+  return "-";
+}
+
+std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const std::vector<TuningSpread>& spread) {
+  const std::vector<const BoundRate*> rows = Ranked(sweep);
+  auto rate = FailureRate;
   Table t;
   t.header = {"rank", "controller", fmt::format("plants with M > {:.0e} rad or diverged", kPaperBound_rad),
               "99% Clopper-Pearson bound", "median μ (rad)", "median M (rad)", "95th percentile of M (rad)",
-              "limit-cycling runs", "what drives its M (largest Spearman ρ)"};
-  // The |ρ| a parameter needs to count at 5%, all drawn parameters tested at once (Bonferroni).
+              "limit-cycling runs", "what drives its M (largest Spearman ρ)",
+              "median M, top fifth of drawn overlaps against the bottom fifth"};
   const double significant = SpearmanThreshold(sweep.plants, 0.05, std::max<std::size_t>(data.parameters.size(), 1));
-  auto driver = [&](const std::string& controller) -> std::string {
-    for (const Sensitivity& x : sweep.sensitivities)  // by |ρ| descending: the first is the largest
-      if (x.controller == controller)
-        return fmt::format("`{}` ρ = {:+.2f}{}", x.parameter, x.rho,
-                           std::abs(x.rho) < significant ? " (not significant)" : "");
-    return "-";
-  };
   const bool spread_known = !spread.empty();
   std::size_t spread_plants = 0, spread_seeds = 0;
   if (spread_known) {
@@ -115,7 +134,8 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const
                       data.labels(b.controller) + (IsPaperFamily(b.controller) ? "" : " (not in the paper)"),
                       fmt::format("{} of {} ({:.1f}%)", b.failing, b.plants, 100 * rate(b)),
                       fmt::format("{:.2f}%", 100 * b.upper99), SciOrDiverged(b.mu_p50), SciOrDiverged(b.max_p50), SciOrDiverged(b.max_p95),
-                      fmt::format("{} of {}", b.limit_cycles, 4 * b.plants), driver(b.controller)});
+                      fmt::format("{} of {}", b.limit_cycles, 4 * b.plants), Driver(data, sweep, b.controller),
+                      OverlapFifths(sweep, b.controller)});
     if (!spread_known) continue;
     const std::optional<TuningSpread> mine = SpreadOf(spread, b.controller);
     t.rows.back().push_back(mine ? fmt::format("{}-{}; {:.2e} [{:.2e}, {:.2e}]", mine->failing_min, mine->failing_max,
@@ -128,7 +148,10 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const
     }
     t.rows.back().push_back(next);
   }
-  std::string spread_note;
+  std::string spread_note =
+      " The tuning's own spread (`make tune-spread`) is not measured for these gains, so nothing here says which "
+      "neighbours the optimiser's luck alone could reorder (before issue 37, on other gains, it could six of seven: "
+      "controllers/README.md).";
   if (spread_known)
     spread_note = fmt::format(
         " The tuning spread (`make tune-spread`, bench/configs/tuning_spread.csv): each family tuned again with {} "
@@ -146,8 +169,61 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const
                      "alone (section 3) is one plant's. What drives a family's M: the drawn parameter whose Spearman "
                      "ρ with the family's M (the worst set's) is the largest in size, and \"not significant\" below "
                      "|ρ| = {:.2f}, the 5% level with every drawn parameter tested at once; a ranking whose rows share "
-                     "one driver measures that parameter as much as the laws.{}\n\n",
+                     "one driver measures that parameter as much as the laws. The last column asks the same of the "
+                     "spool's dead band directly: the median M of the fifth of plants with the largest drawn overlap "
+                     "against the fifth with the smallest (1.00× : the dead band does not move the family).{}\n\n",
                      sweep.plants, significant, spread_note) +
+         MarkdownTable(t) + "\n";
+}
+
+// The same held-out plants under each dead-band regime (issue 37), family by family: its rank,
+// failing plants, median M, the overlap's fifths and its driver in each, so that a reader sees
+// what the dead-band inverse changes and whether a ranking is the dead band's.
+std::string RegimesTable(const ReportInputs& in, const SweepData& first_data, const SweepSummary& first) {
+  struct Regime {
+    std::string label;
+    SweepData data;
+    SweepSummary summary;
+  };
+  std::vector<Regime> regimes;
+  regimes.push_back({in.regimes.front().label, first_data, first});
+  for (std::size_t k = 1; k < in.regimes.size(); ++k) {
+    SweepData d = ReadSweep(in.regimes[k].dir);
+    SweepSummary s = Summarise(d);
+    regimes.push_back({in.regimes[k].label, std::move(d), std::move(s)});
+  }
+  Table t;
+  t.header = {"controller"};
+  for (const Regime& r : regimes)
+    for (const char* what : {"rank", "failing plants", "median M (rad)", "top / bottom fifth of overlaps", "what drives its M"})
+      t.header.push_back(fmt::format("{}: {}", r.label, what));
+  for (const BoundRate* b : Ranked(first)) {
+    std::vector<std::string> row = {first_data.labels(b->controller)};
+    for (const Regime& r : regimes) {
+      const std::vector<const BoundRate*> ranked = Ranked(r.summary);
+      const auto mine = std::find_if(ranked.begin(), ranked.end(), [&](const BoundRate* x) { return x->controller == b->controller; });
+      if (mine == ranked.end()) {
+        row.insert(row.end(), 5, "-");
+        continue;
+      }
+      row.push_back(fmt::format("{}", mine - ranked.begin() + 1));
+      row.push_back(fmt::format("{} of {}", (*mine)->failing, (*mine)->plants));
+      row.push_back(SciOrDiverged((*mine)->max_p50));
+      row.push_back(OverlapFifths(r.summary, b->controller));
+      row.push_back(Driver(r.data, r.summary, b->controller));
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return fmt::format("**The dead band's part in the ranking.** The same {} held-out plants and the same procedure, "
+                     "every family population-tuned in each dead-band regime (`make tune`): {}. The dead-band "
+                     "inverse (controllers/dead_band.hpp) applies to every family's command alike and knows only the "
+                     "nominal overlap of `[model]`, never a plant's. A family whose rank or fifths ratio moves between "
+                     "the regimes was ranked, in part, by how it sits in the spool's dead band.\n\n",
+                     first.plants, fmt::join([&] {
+                       std::vector<std::string> v;
+                       for (const RegimeSweep& r : in.regimes) v.push_back(fmt::format("*{}* (`{}`)", r.label, r.dir.filename().string()));
+                       return v;
+                     }(), ", ")) +
          MarkdownTable(t) + "\n";
 }
 
@@ -176,7 +252,10 @@ std::string VerdictSection(const ReportInputs& in, const std::vector<std::vector
   }
   md += MarkdownTable(t);
 
-  if (sweep && data && !sweep->bound.empty()) md += RankingTable(*data, *sweep, ReadTuningSpread(in.tuning_spread));
+  if (sweep && data && !sweep->bound.empty()) {
+    md += RankingTable(*data, *sweep, ReadTuningSpread(in.tuning_spread));
+    if (in.regimes.size() > 1) md += "\n" + RegimesTable(in, *data, *sweep);
+  }
   return md;
 }
 

@@ -141,7 +141,8 @@ def test_identification_seeds_arc():
     assert 0.6 < d["J_kg_m2"] < 1.1 and d["Df_N_m_s_rad"] > 0 and d["f_N_m"] > 0
     assert len(d["theta0"]) == 7
     after = hydroarc.run(config, 4, "arc")
-    assert after["max_rad"] != before["max_rad"]  # the seed is the config's from now on
+    # the seed is the config's from now on (μ: M can sit where θ̂(0) does not reach it)
+    assert after["mu_rad"] != before["mu_rad"]
 
 
 def test_open_loop_into_numpy():

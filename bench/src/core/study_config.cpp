@@ -70,7 +70,9 @@ StudyConfig LoadStudyConfig(const std::string& path) {
 
 const char* ShippedConfigText(std::string_view name) {
   static const std::pair<std::string_view, const char*> shipped[] = {
-      {"population_tuned.toml", k_population_tuned_toml}, {"one_plant.toml", k_one_plant_toml},
+      {"population_tuned.toml", k_population_tuned_toml},
+      {"population_tuned_no_inverse.toml", k_population_tuned_no_inverse_toml},
+      {"one_plant.toml", k_one_plant_toml},
       {"paper_gains.toml", k_paper_gains_toml},           {"ideal_profile.toml", k_ideal_profile_toml},
       {"ideal_first_study.toml", k_ideal_first_study_toml}, {"sweep_ranges.toml", k_sweep_ranges_toml},
       {"tuning_spread.csv", k_tuning_spread_csv}};

@@ -260,8 +260,15 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "paper's gains too, though the rig was calibrated on that study to it: there the verdict does not count it). "
       "Claim 2 (back to the noise level) does not gate: it holds only on the ideal profile with the first study's "
       "gains, ARC tuned there without a margin, and gating on the one study where it holds would prove nothing. "
-      "Elsewhere ARC can stop a few counts off its target (the spool's dead band and stiction: only the slow θ̂4 "
-      "adaptation moves it on).",
+      "Elsewhere ARC can stop a count or more off its target: without the dead-band inverse the spool's dead band "
+      "and stiction hold it; with it, the hoses' spring at the P2P sets' end point, a static load no law models, "
+      "which only the slow θ̂4 adaptation takes up (replayed with the hoses off, the default study's ARC rests at "
+      "0.4 counts; controllers/README.md, \"The dead band\").",
+      "**The dead-band inverse.** The paper's valve is a zero-lap 4WRPEH 6: its overlap is a tolerance, drawn here "
+      "from 0-1% of the travel (0.5% on the nominal plant; plant/README.md, \"The spool's overlap\"). The default "
+      "study sends every family's command through one dead-band inverse set for the band's middle, as a valve "
+      "amplifier's dead-band jump (controllers/dead_band.hpp); the paper does not say it used one, so the same study "
+      "without it, every family tuned so, is shown beside it, and the verdict compares the two rankings.",
       "**σ.** The paper's σ is computed about the mean absolute error μ, as printed; metrics.csv also gives the signed mean.",
       "**Identification.** The paper's three-column filtered OLS, shown beside the default seed, which adds what a "
       "rig's joint carries: a constant load D1n and a position-dependent one k q (a constant load leaks into the "
@@ -359,15 +366,29 @@ class Stopwatch {
   Clock::time_point t0_ = Clock::now();
 };
 
-constexpr std::size_t kSteps = 9;  // the identification, five studies, the noise floor, the sweep, the report
+// The identification, six studies, the noise floor, the held-out sweep in each dead-band regime, the report.
+constexpr std::size_t kSteps = 11;
 
-// The report's five studies. The user's config applies to each; the overlays change the profile
+// The dead-band regimes (issue 37) the report compares, each with the gains `make tune` tuned in
+// it; the first is the default study's.
+struct DeadBandRegime {
+  const char* gains;  ///< the shipped config: its [model] sets the regime, its tables the gains
+  const char* label;
+  const char* sweep_dir;
+};
+constexpr DeadBandRegime kRegimes[] = {
+    {"population_tuned.toml", "with the inverse", "sweep"},
+    {"population_tuned_no_inverse.toml", "without", "sweep_no_inverse"},
+};
+
+// The report's six studies. The user's config applies to each; the overlays change the profile
 // and the gains (the first study's also its sensors' seed and its identification). The default
 // study comes first: every family with its gains tuned over a population of training plants
 // (bench/configs/population_tuned.toml, `make tune`); the config's own gains, the grid tuned on
 // the nominal plant alone, are a study of their own, so that the overfit stays in view.
 struct StudyConfigs {
   StudyConfig tuned;          ///< the default study: the population-tuned gains
+  StudyConfig tuned_no_inverse;  ///< the same without the dead-band inverse, tuned so
   StudyConfig nominal_tuned;  ///< the config's own (one-plant) gains
   StudyConfig paper;          ///< the paper's gains
   StudyConfig ideal;          ///< the ideal profile, tuned on it; seeded by its own identification
@@ -379,6 +400,7 @@ StudyConfigs MakeStudyConfigs(const StudyConfig& seeded) {
   StudyConfigs s;
   s.nominal_tuned = WithShippedConfig(seeded, "one_plant.toml");
   s.tuned = WithPopulationTunedGains(seeded);
+  s.tuned_no_inverse = WithShippedConfig(seeded, kRegimes[1].gains);
   s.paper = WithShippedConfig(s.tuned, "paper_gains.toml");
   s.ideal = WithShippedConfig(s.tuned, "ideal_profile.toml");
   const Seed ideal_seed = SeedFromIdentification(s.ideal);  // the ideal plant's own seed
@@ -404,6 +426,11 @@ std::vector<PlannedStudy> PlanStudies(const StudyConfigs& s, const std::filesyst
                               "(bench/configs/population_tuned.toml){}",
                               profile, kTuningPlants, NotInThePaperNote()),
                   fmt::format("{}, tuned", profile), out / "study", "fig", true, bounds, {}, TruthOf(s.tuned), {}}},
+      {&s.tuned_no_inverse,
+       {fmt::format("{} profile without the dead-band inverse, every family tuned so by the same procedure "
+                    "(bench/configs/population_tuned_no_inverse.toml): the paper's regime", profile),
+        fmt::format("{}, tuned, no inverse", profile), out / "study_no_inverse", "noinv", false, bounds, {},
+        TruthOf(s.tuned_no_inverse), {}}},
       {&s.nominal_tuned, {fmt::format("{} profile, every family tuned on the nominal plant alone (the one-plant grid, "
                                       "bench/configs/one_plant.toml)", profile),
                           fmt::format("{}, one-plant tuned", profile), out / "study_nominal_tuned", "nominal", false,
@@ -467,11 +494,11 @@ void RunNoiseFloors(std::vector<PlannedStudy>& plan, const std::filesystem::path
 // The population: the same pipeline on plants drawn from the shipped ranges, the gains of the
 // default study, no retuning, with a seed no tuning used (held-out plants). `as_given` is the
 // user's config before the rig's seed: each plant is identified on itself.
-void RunHeldOutSweep(const StudyConfig& as_given, std::size_t plants, const std::filesystem::path& dir,
-                     std::size_t step, unsigned threads, const Stopwatch& clock) {
-  const StudyConfig swept = WithPopulationTunedGains(as_given);
-  fmt::print("[{}/{}] {} held-out plants (seed {}) drawn from bench/configs/sweep_ranges.toml (hydroarc sweep) ...\n",
-             step, kSteps, plants, kHeldOutSeed);
+void RunHeldOutSweep(const StudyConfig& as_given, const DeadBandRegime& regime, std::size_t plants,
+                     const std::filesystem::path& dir, std::size_t step, unsigned threads, const Stopwatch& clock) {
+  const StudyConfig swept = WithShippedConfig(as_given, regime.gains);
+  fmt::print("[{}/{}] {} held-out plants (seed {}) drawn from bench/configs/sweep_ranges.toml (hydroarc sweep), {} ...\n",
+             step, kSteps, plants, kHeldOutSeed, regime.label);
   const SweepSpec spec = MakeSweepSpecFromFile(swept, "", kHeldOutSeed, plants);
   RunSweep(spec, {threads, {}, false}, dir);
   fmt::print("      [{:.1f} s]\n", clock.seconds());
@@ -524,6 +551,8 @@ reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& se
   if (const char* spread = ShippedConfigText("tuning_spread.csv"); *spread) {  // make tune-spread measured it
     in.tuning_spread = out_dir / "tuning_spread.csv";
     WriteFileAtomically(in.tuning_spread, [&](std::ostream& os) { os << spread; });
+  } else {
+    std::filesystem::remove(out_dir / "tuning_spread.csv");  // an earlier build's, into the same --out
   }
   in.differences = Differences(tuned);
   if (!sweep_dir.empty()) {
@@ -537,6 +566,7 @@ reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& se
         "(plant k of a seed is the same plant in `hydroarc sweep` and `hydroarc tune`). The identification that "
         "seeds ARC and DRC runs on each plant itself, as on a fleet.",
         kHeldOutSeed, kTuningPlants - 1, kTuningSeed);
+    for (const DeadBandRegime& r : kRegimes) in.regimes.push_back({r.label, out_dir / r.sweep_dir});
   }
   return in;
 }
@@ -579,12 +609,13 @@ int Reproduce(const std::vector<std::string>& config_paths, const std::filesyste
 
   const StudyConfigs studies = MakeStudyConfigs(seeded);
   std::vector<PlannedStudy> plan = PlanStudies(studies, out);
-  if (plan.size() + 4 != kSteps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
+  if (plan.size() + 3 + std::size(kRegimes) != kSteps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
   const std::filesystem::path noise_file = out / "noise_floor" / "metrics.csv";
-  const std::filesystem::path sweep_dir = sweep_plants > 0 ? out / "sweep" : std::filesystem::path();
+  const std::filesystem::path sweep_dir = sweep_plants > 0 ? out / kRegimes[0].sweep_dir : std::filesystem::path();
   RunStudies(plan, 2, threads, clock);
-  RunNoiseFloors(plan, noise_file, kSteps - 2, threads, clock);
-  if (!sweep_dir.empty()) RunHeldOutSweep(as_given, sweep_plants, sweep_dir, kSteps - 1, threads, clock);
+  RunNoiseFloors(plan, noise_file, kSteps - 1 - std::size(kRegimes), threads, clock);
+  for (std::size_t k = 0; k < std::size(kRegimes) && sweep_plants > 0; ++k)
+    RunHeldOutSweep(as_given, kRegimes[k], sweep_plants, out / kRegimes[k].sweep_dir, kSteps - 2 + k, threads, clock);
 
   fmt::print("[{}/{}] report and figures (gnuplot) ...\n", kSteps, kSteps);
   const reports::ReportResult rep =

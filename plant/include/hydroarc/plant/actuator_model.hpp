@@ -61,10 +61,10 @@ struct ModelParams {
       "nominal plant", 1e6, 4e7});
     v("tank_pressure_Pa", tank_pressure_Pa, {"Pa", "nominal return pressure pr (absolute), used by the valve inverse",
       "nominal plant", 1e4, 5e6});
-    v("valve_overlap", valve_overlap, {"-", "the valve's nominal spool overlap, fraction of the travel per side (what a data sheet states); the dead-band inverse's o",
-      "nominal plant: plant.valve_imperfections.overlap (calibrated, not a data-sheet value: issue 37)", 0, 0.99});
+    v("valve_overlap", valve_overlap, {"-", "the valve's nominal spool overlap, fraction of the travel per side; the dead-band inverse's o",
+      "nominal plant: plant.valve_imperfections.overlap, 0.5%, the middle of a zero-lap spool's tolerance 0-1% (a data sheet says 'zero lap': plant/README.md)", 0, 0.99});
     v("dead_band_inverse", dead_band_inverse, {"-", "every law's command goes through the dead-band inverse u = (1 - o) u_c + o U_max tanh(u_c / δ) (controllers/dead_band.hpp), as a valve amplifier's dead-band jump",
-      "chosen: off (the paper's laws as printed)", 0, 1});
+      "chosen: off here (the paper's laws as printed); on in the shipped gains, bench/configs/population_tuned.toml, tuned with it", 0, 1});
     v("dead_band_smoothing_V", dead_band_smoothing_V, {"V", "δ, the width over which the inverse's jump is smoothed",
       "chosen: 0.02 V, 0.2% of U_max: a jump that noise at rest does not toggle", 1e-4, 10});
   }

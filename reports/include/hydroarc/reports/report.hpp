@@ -38,6 +38,13 @@ struct StudyEntry {
   }
 };
 
+/// The held-out plants run under one dead-band regime (issue 37): the report compares the
+/// rankings of every regime given.
+struct RegimeSweep {
+  std::string label;          ///< e.g. "with the dead-band inverse"
+  std::filesystem::path dir;  ///< a sweep's directory
+};
+
 struct ReportInputs {
   std::string commit, date, config_digest, seed;
   std::string profile;   ///< what the default study ran on, one paragraph
@@ -52,6 +59,9 @@ struct ReportInputs {
   std::filesystem::path sweep_dir;        ///< a sweep's directory for section 7 (empty: no section)
   std::string sweep_replay;               ///< the command prefix that replays one of its runs
   std::string sweep_note;                 ///< a paragraph at the top of section 7 (e.g. its seed against the tuning's)
+  /// The same held-out plants under each dead-band regime, the default's (sweep_dir) first;
+  /// fewer than two: no comparison.
+  std::vector<RegimeSweep> regimes;
   std::filesystem::path noise_floor;      ///< the default study's seeds (empty: no ties); the sweep's ties, and a study's without its own
   /// The tuning's spread over optimiser seeds (make tune-spread's CSV; empty or absent: not shown).
   std::filesystem::path tuning_spread;

@@ -93,6 +93,18 @@ struct TailPlant {
   double max = 0;               ///< M, max over the sets (inf: diverged)
   bool limit_cycle = false;
 };
+/// How far one drawn parameter moves a controller's M: the median M (max over the sets; a
+/// diverged plant counts as +∞) of the plants in the top fifth of its drawn values against
+/// that of the bottom fifth (issue 37's measure of how much a ranking is the dead band's).
+struct FifthsRatio {
+  std::string controller, parameter;
+  std::size_t plants_per_fifth = 0;
+  double bottom_M = 0, top_M = 0;  ///< rad
+  double ratio() const { return top_M / bottom_M; }
+};
+/// The drawn key of the spool's overlap, whose fifths every sweep summary reports when drawn.
+inline constexpr const char* kOverlapParameter = "plant.valve_imperfections.overlap";
+
 struct SweepSummary {
   std::size_t plants = 0;
   std::size_t invalid = 0;                  ///< drawn plants the config's checks refused (not run)
@@ -102,6 +114,7 @@ struct SweepSummary {
   std::vector<Sensitivity> sensitivities;   ///< per controller, by |ρ| descending
   std::vector<WorstPlant> worst;            ///< per controller
   std::vector<TailPlant> tail;              ///< per controller, its three worst plants, worst first
+  std::vector<FifthsRatio> overlap_fifths;  ///< per controller, if the overlap was drawn (kOverlapParameter)
 };
 
 /// `noise`: the claims' ties (the default study's relative spreads, applied to each plant's
@@ -124,7 +137,8 @@ std::pair<double, double> Wilson(std::size_t passed, std::size_t n);
 /// 5.0%; 0 of 500: 0.92%. k = n gives 1.
 double ClopperPearsonUpper(std::size_t k, std::size_t n, double confidence = 0.99);
 
-/// summary.csv, claims.csv and sensitivities.csv of a sweep directory, written atomically.
+/// summary.csv, claims.csv, sensitivities.csv and (if the overlap was drawn) overlap_fifths.csv
+/// of a sweep directory, written atomically.
 void WriteSweepSummary(const SweepSummary& s, const std::filesystem::path& dir);
 
 /// The report's "Across N plants" section, with its figures (M per controller and set as box

@@ -64,7 +64,7 @@ struct ValveParams {
 /// hysteresis-free spool whose speed is not limited (the `ideal` profile).
 struct SpoolImperfectionParams {
   bool enabled = true;
-  double overlap = 0.01;
+  double overlap = 0.005;
   double hysteresis = 0.001;
   double slew_time_s = 0.008;
   double null_offset = 0.002;
@@ -72,7 +72,7 @@ struct SpoolImperfectionParams {
   template <class V> void visit(V& v) {
     v("enabled", enabled, {"-", "overlap, hysteresis, slew limit and null offset of the spool", "rig profile: on; ideal: off", 0, 1});
     v("overlap", overlap, {"-", "spool overlap o, fraction of the travel per side: |xv| < o meters nothing (dead band)",
-      "chosen: 1% (calibrated: the rig's start-up error, plant/README.md); valves with electrical spool feedback 0-3%, not checked against the 4WRPEH6 sheet; proportional valves without feedback 5-20%", 0, 0.3});
+      "chosen: 0.5%, the middle of a zero-lap spool's tolerance 0-1% (4WRPEH6: zero lap, spool and sleeve in servo quality, RE 29121; plant/README.md \"The spool's overlap\"); until issue 37: 1%, calibrated on the result it judged; proportional valves without spool feedback 5-20%", 0, 0.3});
     v("hysteresis", hysteresis, {"-", "width of the command's hysteresis loop, fraction of U_max",
       "Rexroth 4WRPEH6 data sheet: hysteresis <= 0.2%; chosen 0.1%", 0, 0.05});
     v("slew_time_s", slew_time_s, {"s", "full travel at the spool's largest speed (1/slew_time_s, 1/s); a full step then takes ~1.4x as long 0 -> 100% (its approach is 2nd order)",
