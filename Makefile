@@ -49,7 +49,7 @@ bench: build
 # (bench/include/hydroarc/bench/population/race.hpp, exact) drops only candidates CMA-ES
 # cannot use, so the gains are those of every candidate run in full.
 # Measured on 2 cores (2026-12-22, controllers/README.md "The seventh round"): 1235 s for the
-# seven families in one regime, so about 41 min for both.
+# seven families in one regime; 2026-12-22, issue 37: 1354 s with the inverse, 1231 s without.
 TUNE_PLANTS ?= 96
 TUNE_SEED   ?= 101
 TUNE_BUDGET ?= 112
@@ -67,8 +67,9 @@ tune: build
 	   echo "# hydroarc tune --controller NAME --population $(TUNE_PLANTS) --seed $(TUNE_SEED) --budget $(TUNE_BUDGET) $(TUNE_START) --config bench/configs/regime_$(r).toml"; \
 	   echo "# for NAME in $(TUNE_FAMILIES); each section keeps its own run's header."; \
 	   echo; cat bench/configs/regime_$(r).toml; \
-	   for c in $(TUNE_FAMILIES); do echo; cat results/tune/$(r)/$$c/gains.toml; done; } > $(call tuned_file,$(r)).partial && \
-	 mv $(call tuned_file,$(r)).partial $(call tuned_file,$(r)) && echo "wrote $(call tuned_file,$(r))";)
+	   for c in $(TUNE_FAMILIES); do echo; cat results/tune/$(r)/$$c/gains.toml || exit 1; done; } \
+	   > $(call tuned_file,$(r)).partial && \
+	 mv $(call tuned_file,$(r)).partial $(call tuned_file,$(r)) && echo "wrote $(call tuned_file,$(r))" || exit 1;)
 
 # The tuning's own spread (not in CI), in the default regime (with the dead-band inverse): every
 # family tuned with each optimiser seed of SPREAD_SEEDS (the first, 101, the shipped tuning's:

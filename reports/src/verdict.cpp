@@ -107,7 +107,7 @@ std::string Driver(const SweepData& data, const SweepSummary& sweep, const std::
 
 std::string OverlapFifths(const SweepSummary& sweep, const std::string& controller) {
   for (const FifthsRatio& f : sweep.overlap_fifths)
-    if (f.controller == controller)
+    if (f.controller == controller && f.plants_per_fifth > 0 && !std::isnan(f.ratio()))
       return fmt::format("{:.2f}× ({} / {})", f.ratio(), SciOrDiverged(f.top_M), SciOrDiverged(f.bottom_M));
   return "-";
 }
@@ -170,8 +170,9 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const
                      "ρ with the family's M (the worst set's) is the largest in size, and \"not significant\" below "
                      "|ρ| = {:.2f}, the 5% level with every drawn parameter tested at once; a ranking whose rows share "
                      "one driver measures that parameter as much as the laws. The last column asks the same of the "
-                     "spool's dead band directly: the median M of the fifth of plants with the largest drawn overlap "
-                     "against the fifth with the smallest (1.00× : the dead band does not move the family).{}\n\n",
+                     "spool's dead band directly: the median M (each plant's worst set) of the fifth of plants with the "
+                     "largest drawn overlap against the fifth with the smallest (1.00× : the dead band does not move "
+                     "the family).{}\n\n",
                      sweep.plants, significant, spread_note) +
          MarkdownTable(t) + "\n";
 }

@@ -237,7 +237,7 @@ def test_the_nominal_actuator_for_a_valve_inverse():
             gain = model.valve_flow_gain(q, y.p1_Pa, y.p2_Pa, y.ps_Pa, qdot >= 0)
             return k["stiffness_factor_m"] * k["lever_m_rad"] * qdot / gain if gain > 0 else 0.0
     r = hydroarc.run(hydroarc.Config(), 1, VelocityThroughTheValveInverse())
-    assert r["status"] == "ok" and r["max_rad"] < 5e-3, r  # 2.5e-3 measured; the wrong inverse (x' q̇ alone) gives 3e-2
+    assert r["status"] == "ok" and r["max_rad"] < 5e-3, r  # 2.5e-3 measured (before the inverse was on by default); the wrong inverse (x' q̇ alone) gives 3e-2
 
 
 def test_the_default_config_holds_the_shipped_population_tuned_gains():

@@ -264,8 +264,10 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "and stiction hold it; with it, the hoses' spring at the P2P sets' end point, a static load no law models, "
       "which only the slow θ̂4 adaptation takes up (replayed with the hoses off, the default study's ARC rests at "
       "0.4 counts; controllers/README.md, \"The dead band\").",
-      "**The dead-band inverse.** The paper's valve is a zero-lap 4WRPEH 6: its overlap is a tolerance, drawn here "
-      "from 0-1% of the travel (0.5% on the nominal plant; plant/README.md, \"The spool's overlap\"). The default "
+      "**The dead-band inverse.** The paper's valve is a zero-lap 4WRPEH 6 whose spool and sleeve are of servo "
+      "quality (Rexroth data sheet RE 29121), a class whose dead band ISO 5598 puts below 3% of the stroke: its "
+      "overlap is a tolerance, drawn here from 0-1% of the travel, 0.5% on the nominal plant (plant/README.md, "
+      "\"The spool's overlap\"; until issue 37 1% and 0.2-2%, calibrated on the result they judged). The default "
       "study sends every family's command through one dead-band inverse set for the band's middle, as a valve "
       "amplifier's dead-band jump (controllers/dead_band.hpp); the paper does not say it used one, so the same study "
       "without it, every family tuned so, is shown beside it, and the verdict compares the two rankings.",
@@ -401,11 +403,13 @@ StudyConfigs MakeStudyConfigs(const StudyConfig& seeded) {
   s.nominal_tuned = WithShippedConfig(seeded, "one_plant.toml");
   s.tuned = WithPopulationTunedGains(seeded);
   s.tuned_no_inverse = WithShippedConfig(seeded, kRegimes[1].gains);
-  s.paper = WithShippedConfig(s.tuned, "paper_gains.toml");
-  s.ideal = WithShippedConfig(s.tuned, "ideal_profile.toml");
+  // The paper's gains and the ideal plant run without the inverse (their files say so), so the
+  // families they do not set keep the gains tuned in that regime, not the default's.
+  s.paper = WithShippedConfig(s.tuned_no_inverse, "paper_gains.toml");
+  s.ideal = WithShippedConfig(s.tuned_no_inverse, "ideal_profile.toml");
   const Seed ideal_seed = SeedFromIdentification(s.ideal);  // the ideal plant's own seed
   SeedControllers(s.ideal.controllers, {ideal_seed.theta0});
-  s.first = WithShippedConfig(s.tuned, "ideal_first_study.toml");
+  s.first = WithShippedConfig(s.tuned_no_inverse, "ideal_first_study.toml");
   // As that study seeded: the paper's three columns, from the same ideal plant's record.
   SeedControllers(s.first.controllers, {SeedFromIdentification(s.first, ideal_seed.record, "paper").theta0});
   return s;
@@ -615,7 +619,8 @@ int Reproduce(const std::vector<std::string>& config_paths, const std::filesyste
   RunStudies(plan, 2, threads, clock);
   RunNoiseFloors(plan, noise_file, kSteps - 1 - std::size(kRegimes), threads, clock);
   for (std::size_t k = 0; k < std::size(kRegimes) && sweep_plants > 0; ++k)
-    RunHeldOutSweep(as_given, kRegimes[k], sweep_plants, out / kRegimes[k].sweep_dir, kSteps - 2 + k, threads, clock);
+    RunHeldOutSweep(as_given, kRegimes[k], sweep_plants, out / kRegimes[k].sweep_dir, kSteps - std::size(kRegimes) + k,
+                    threads, clock);
 
   fmt::print("[{}/{}] report and figures (gnuplot) ...\n", kSteps, kSteps);
   const reports::ReportResult rep =

@@ -10,7 +10,7 @@ namespace {
 class ReproduceCommand : public Command {
  public:
   CLI::App* Declare(CLI::App& app) override {
-    CLI::App* sub = app.add_subcommand("reproduce", "the whole study: identify, the five studies, the noise floor, a held-out sweep, report, claims");
+    CLI::App* sub = app.add_subcommand("reproduce", "the whole study: identify, the six studies, the noise floor, a held-out sweep in each dead-band regime, report, claims");
     sub->add_option("--out", out_, "output directory (REPORT.md, figures/, study/, ...)");
     AddConfigOption(sub, config_paths_, "TOML config");
     sub->add_option("--threads", threads_, "worker threads (0: all cores)")->transform(ThreadsRange());

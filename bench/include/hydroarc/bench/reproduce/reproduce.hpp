@@ -1,6 +1,6 @@
 #pragma once
-// `hydroarc reproduce`: identification, the five studies (rig and ideal, tuned and other
-// gains), a sweep over a population of plants, the report and the claims check, into one
+// `hydroarc reproduce`: identification, the six studies (rig and ideal, tuned and other
+// gains, with and without the dead-band inverse), a sweep over a population of plants in each regime, the report and the claims check, into one
 // output directory.
 
 #include <filesystem>
