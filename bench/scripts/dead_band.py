@@ -24,7 +24,13 @@ BAR = 1.3
 
 
 def fifths(directory):
-    with open(f"{directory}/overlap_fifths.csv") as f:
+    path = f"{directory}/overlap_fifths.csv"
+    try:
+        f = open(path)
+    except OSError as e:
+        sys.exit(f"dead_band.py: {path}: {e.strerror} (a sweep that drew the overlap writes it: "
+                 "plant.valve_imperfections.overlap in its ranges)")
+    with f:
         return {r["controller"]: (float(r["ratio"]), int(r["plants_per_fifth"])) for r in csv.DictReader(f)}
 
 
