@@ -181,33 +181,43 @@ std::string RankingTable(const SweepData& data, const SweepSummary& sweep, const
 // failing plants, median M, the overlap's fifths and its driver in each, so that a reader sees
 // what the dead-band inverse changes and whether a ranking is the dead band's.
 std::string RegimesTable(const ReportInputs& in, const SweepData& first_data, const SweepSummary& first) {
-  struct Regime {
-    std::string label;
+  // The default regime's sweep is the caller's; the others are read here and kept alive in
+  // `others` while `regimes` points at them.
+  struct Other {
     SweepData data;
     SweepSummary summary;
   };
-  std::vector<Regime> regimes;
-  regimes.push_back({in.regimes.front().label, first_data, first});
+  std::vector<Other> others;
+  others.reserve(in.regimes.size());
   for (std::size_t k = 1; k < in.regimes.size(); ++k) {
     SweepData d = ReadSweep(in.regimes[k].dir);
     SweepSummary s = Summarise(d);
-    regimes.push_back({in.regimes[k].label, std::move(d), std::move(s)});
+    others.push_back({std::move(d), std::move(s)});
   }
+  struct Regime {
+    const std::string& label;
+    const SweepData& data;
+    const SweepSummary& summary;
+    std::vector<const BoundRate*> ranked;
+  };
+  std::vector<Regime> regimes;
+  regimes.push_back({in.regimes.front().label, first_data, first, Ranked(first)});
+  for (std::size_t k = 1; k < in.regimes.size(); ++k)
+    regimes.push_back({in.regimes[k].label, others[k - 1].data, others[k - 1].summary, Ranked(others[k - 1].summary)});
   Table t;
   t.header = {"controller"};
   for (const Regime& r : regimes)
     for (const char* what : {"rank", "failing plants", "median M (rad)", "top / bottom fifth of overlaps", "what drives its M"})
       t.header.push_back(fmt::format("{}: {}", r.label, what));
-  for (const BoundRate* b : Ranked(first)) {
+  for (const BoundRate* b : regimes.front().ranked) {
     std::vector<std::string> row = {first_data.labels(b->controller)};
     for (const Regime& r : regimes) {
-      const std::vector<const BoundRate*> ranked = Ranked(r.summary);
-      const auto mine = std::find_if(ranked.begin(), ranked.end(), [&](const BoundRate* x) { return x->controller == b->controller; });
-      if (mine == ranked.end()) {
+      const auto mine = std::find_if(r.ranked.begin(), r.ranked.end(), [&](const BoundRate* x) { return x->controller == b->controller; });
+      if (mine == r.ranked.end()) {
         row.insert(row.end(), 5, "-");
         continue;
       }
-      row.push_back(fmt::format("{}", mine - ranked.begin() + 1));
+      row.push_back(fmt::format("{}", mine - r.ranked.begin() + 1));
       row.push_back(fmt::format("{} of {}", (*mine)->failing, (*mine)->plants));
       row.push_back(SciOrDiverged((*mine)->max_p50));
       row.push_back(OverlapFifths(r.summary, b->controller));
@@ -219,7 +229,10 @@ std::string RegimesTable(const ReportInputs& in, const SweepData& first_data, co
                      "every family population-tuned in each dead-band regime (`make tune`): {}. The dead-band "
                      "inverse (controllers/dead_band.hpp) applies to every family's command alike and knows only the "
                      "nominal overlap of `[model]`, never a plant's. A family whose rank or fifths ratio moves between "
-                     "the regimes was ranked, in part, by how it sits in the spool's dead band.\n\n",
+                     "the regimes was ranked, in part, by how it sits in the spool's dead band. A rank is the order of the "
+                     "ranking above, without its ties: neighbours inside the tuning's spread (measured for the default "
+                     "regime only) can trade places by the optimiser's luck, so a rank that moves by one is no change "
+                     "by itself.\n\n",
                      first.plants, fmt::join([&] {
                        std::vector<std::string> v;
                        for (const RegimeSweep& r : in.regimes) v.push_back(fmt::format("*{}* (`{}`)", r.label, r.dir.filename().string()));

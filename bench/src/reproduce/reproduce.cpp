@@ -20,6 +20,7 @@
 #include "hydroarc/bench/core/study_config.hpp"
 #include "hydroarc/bench/population/population_tuning.hpp"
 #include "hydroarc/bench/population/sweep.hpp"
+#include "hydroarc/common/digest.hpp"
 #include "hydroarc/plant/effects.hpp"
 #include "hydroarc/plant/posture.hpp"
 #include "hydroarc/reports/report.hpp"
@@ -36,7 +37,6 @@ namespace {
 
 using reports::Table;
 
-std::string Digest(const std::string& text) { return Fnv1aHex(text); }
 
 std::string UtcNow() {
   const std::time_t t = std::time(nullptr);
@@ -533,7 +533,7 @@ reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& se
   reports::ReportInputs in;
   in.commit = HYDROARC_COMMIT;
   in.date = UtcNow();
-  in.config_digest = Digest(ToToml(tuned, false));  // values only: a doc edit leaves it
+  in.config_digest = Fnv1aHex(ToToml(tuned, false));  // values only: a doc edit leaves it
   in.seed = fmt::format("{}", tuned.plant.sensors.seed);
   in.profile = ProfileNote(tuned.plant);
   in.plant = PlantTable(tuned.plant);
