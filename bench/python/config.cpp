@@ -111,7 +111,7 @@ void BindConfig(py::module_& m) {
       .def("identify",
            [](StudyConfig& c) {
              const Seed seed = SeedFromIdentification(c);
-             SeedControllers(c.controllers, {seed.theta0});
+             ApplySeed(c, seed);
              py::dict d;
              d["theta0"] = seed.theta0;
              d["refused"] = seed.refused;
@@ -119,6 +119,7 @@ void BindConfig(py::module_& m) {
                d["J_kg_m2"] = seed.identified->ols.J;
                d["Df_N_m_s_rad"] = seed.identified->ols.D;
                d["f_N_m"] = seed.identified->ols.f;
+               if (seed.identified->valve) d["valve_overlap"] = seed.identified->valve->overlap;
              }
              return d;
            },

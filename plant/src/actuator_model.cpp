@@ -26,6 +26,8 @@ ModelParams ModelOf(const PlantParams& p) {
   m.supply_pressure_Pa = p.fluid.supply_pressure_Pa;
   m.tank_pressure_Pa = p.fluid.tank_pressure_Pa;
   m.valve_overlap = p.valve_imperfections.enabled ? p.valve_imperfections.overlap : 0.0;
+  m.valve_natural_frequency_Hz = p.valve.natural_frequency_Hz;
+  m.valve_damping_ratio = p.valve.damping_ratio;
   return m;
 }
 
@@ -34,6 +36,8 @@ std::string CheckConsistency(const ModelParams& p) {
   if (p.x_at_zero_m > p.stroke_m) return "x_at_zero_m: the travel at q = 0 lies beyond the stroke";
   if (p.length_a_m <= 0) return "length_a_m: the head-side dead volume must be > 0";
   if (p.tank_pressure_Pa >= p.supply_pressure_Pa) return "tank_pressure_Pa: return pressure must be below supply";
+  if (p.valve_overlap_from != "data_sheet" && p.valve_overlap_from != "identification")
+    return "valve_overlap_from: '" + p.valve_overlap_from + "' is neither \"data_sheet\" nor \"identification\"";
   if (p.dead_band_inverse && p.valve_overlap == 0)
     return "dead_band_inverse: an inverse needs the valve's nominal overlap (valve_overlap is 0: nothing to undo)";
   if (!(ActuatorModel::FromModel(p).L0 > 0))

@@ -1,5 +1,6 @@
 #include "hydroarc/bench/core/identify.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -44,6 +45,14 @@ IdentificationSummary Identify(const StudyConfig& c, const std::optional<Identif
   s.truth_spring = fmt::format("{:.3f}", k_h);
   s.truth_presliding = c.plant.friction.model != "static"
       ? fmt::format("{:.2e}", load.coulomb_Nm / c.plant.friction.bristle_stiffness_Nm_rad) : "-";
+  // The valve's overlap from the same record: a result of its own, never a reason to refuse θ̂(0).
+  try {
+    s.valve = FitValveOverlap(r, c.model, c.identification);
+  } catch (const std::runtime_error& e) {
+    s.valve_refused = e.what();
+  }
+  s.truth_overlap = c.plant.valve_imperfections.enabled ? c.plant.valve_imperfections.overlap : 0.0;
+  s.overlap_seeds_model = c.model.valve_overlap_from == "identification";
   s.seeded_from = seed_from;
   const Estimate& from = seed_from == "ols" ? s.ols : seed_from == "paper" ? s.paper : s.ceres;
   s.theta0 = SeedTheta(from, c.model.bulk_modulus_Pa);
@@ -65,6 +74,12 @@ Seed SeedFromIdentification(const StudyConfig& c, const std::optional<Identifica
   return s;
 }
 
+void ApplySeed(StudyConfig& c, const Seed& seed) {
+  SeedControllers(c.controllers, {seed.theta0});
+  if (c.model.valve_overlap_from == "identification" && seed.identified && seed.identified->valve)
+    c.model.valve_overlap = std::clamp(seed.identified->valve->overlap, 0.0, kMaxIdentifiedOverlap);
+}
+
 std::string IdentificationTable(const IdentificationSummary& s) {
   auto pct = [&](double v, double truth) { return 100.0 * (v - truth) / truth; };
   std::string out = fmt::format("{:<38} {:>22} {:>24} {:>20} {:>11} {:>9}\n", "method", "J (kg m^2)",
@@ -82,6 +97,14 @@ std::string IdentificationTable(const IdentificationSummary& s) {
     out += fmt::format("{}: D1n(q = 0) = {:.4f} ± {:.4f} N m, k = {:.4f} ± {:.4f} N m/rad, pre-sliding x_c = {:.3g} rad\n",
                        e->method, e->offset_Nm, e->se_offset, e->spring_Nm_rad, e->se_spring, e->presliding_rad);
   out += fmt::format("θ̂(0) from {}: [{:.6g}]\n", s.seeded_from, fmt::join(s.theta0, ", "));
+  if (s.valve)
+    out += fmt::format("valve (flow equations): overlap {:.3f}% of the travel (truth {:.3f}%), edges e+ = {:.3f}%, e- = {:.3f}%, "
+                       "null offset {:+.3f}%, βe {:.3g} / {:.3g} Pa{}\n",
+                       100 * s.valve->overlap, 100 * s.truth_overlap, 100 * s.valve->edge_plus, 100 * s.valve->edge_minus,
+                       100 * s.valve->null_offset, s.valve->bulk_modulus_Pa[0], s.valve->bulk_modulus_Pa[1],
+                       s.overlap_seeds_model ? "; seeds [model] valve_overlap" : "");
+  else
+    out += fmt::format("valve (flow equations) refused: {}\n", s.valve_refused);
   return out;
 }
 
@@ -93,6 +116,9 @@ std::string IdentifiedToml(const IdentificationSummary& s) {
     out += fmt::format("# {}: J = {:.6g} ± {:.2g}, D_f = {:.6g} ± {:.2g}, f = {:.6g} ± {:.2g}, D1n = {:.4g}, k = {:.4g}\n",
                        e->method, e->J, e->se_J, e->D, e->se_D, e->f, e->se_f, e->offset_Nm, e->spring_Nm_rad);
   out += fmt::format("\n[controllers.arc]\ntheta0 = [{:.17g}]\n", fmt::join(s.theta0, ", "));
+  if (s.overlap_seeds_model && s.valve)  // as ApplySeed would
+    out += fmt::format("\n# the valve's overlap from its flow equations ([model] valve_overlap_from = \"identification\")\n"
+                       "[model]\nvalve_overlap = {:.17g}\n", std::clamp(s.valve->overlap, 0.0, kMaxIdentifiedOverlap));
   return out;
 }
 

@@ -290,7 +290,7 @@ StudyConfig SweepPlant(const SweepSpec& spec, std::size_t k, std::vector<double>
                        std::array<double, 4>* estimate) {
   StudyConfig c = DrawPlant(spec.base, spec.ranges, spec.seed, k, drawn);
   const Seed seed = SeedFromIdentification(c, std::nullopt, "ols", Fits::kSeedOnly);
-  SeedControllers(c.controllers, {seed.theta0});
+  ApplySeed(c, seed);
   if (identification) *identification = seed.identified ? "ok" : seed.refused;
   if (estimate) {
     const double nan = std::nan("");

@@ -165,6 +165,7 @@ Table SeedTable(const StudyConfig& cfg, const Seed& seed, unsigned threads) {
     StudyConfig plant = cfg;
     plant.plant.disturbance.bias_Nm += load;
     const Seed s = load == 0.0 ? seed : SeedFromIdentification(plant);
+    ApplySeed(plant, s);  // the identified overlap, where the gains' regime asks for it (θ̂(0) is set per row below)
     const std::string name = load == 0 ? "default" : fmt::format("with a {:+.0f} N m load", load);
     std::vector<std::pair<std::string, std::optional<std::array<double, 7>>>> seeds = {
         {"the paper's θ̂(0) (the config's)", cfg.controllers.Get<ArcParams>("arc").theta0}};
@@ -397,12 +398,19 @@ struct StudyConfigs {
   StudyConfig first;          ///< the ideal profile with the first study's gains and seed
 };
 
-// `seeded` is the user's config with θ̂(0) from the rig's identification.
-StudyConfigs MakeStudyConfigs(const StudyConfig& seeded) {
+// `seeded` is the user's config with θ̂(0) from the rig's identification, `seed`. Each overlay of
+// the rig's plant is seeded again after it is laid: an overlay may ask for the identified overlap
+// ([model] valve_overlap_from), and θ̂(0) is the same record's.
+StudyConfigs MakeStudyConfigs(const StudyConfig& seeded, const Seed& seed) {
+  const auto on_the_rig = [&](const char* file) {
+    StudyConfig c = WithShippedConfig(seeded, file);
+    ApplySeed(c, seed);
+    return c;
+  };
   StudyConfigs s;
-  s.nominal_tuned = WithShippedConfig(seeded, "one_plant.toml");
-  s.tuned = WithPopulationTunedGains(seeded);
-  s.tuned_no_inverse = WithShippedConfig(seeded, kRegimes[1].gains);
+  s.nominal_tuned = on_the_rig("one_plant.toml");
+  s.tuned = on_the_rig("population_tuned.toml");
+  s.tuned_no_inverse = on_the_rig(kRegimes[1].gains);
   // The paper's gains and the ideal plant run without the inverse (their files say so), so the
   // families they do not set keep the gains tuned in that regime, not the default's.
   s.paper = WithShippedConfig(s.tuned_no_inverse, "paper_gains.toml");
@@ -508,11 +516,24 @@ void RunHeldOutSweep(const StudyConfig& as_given, const DeadBandRegime& regime, 
   fmt::print("      [{:.1f} s]\n", clock.seconds());
 }
 
-std::string IdentificationNote(const ExcitationParams& id, const Seed& seed, const StudyConfig& ideal) {
+// The valve's part of the identification: the overlap its flow equations give, and what it seeds.
+std::string ValveNote(const IdentificationSummary& s, const StudyConfig& tuned) {
+  if (!s.valve) return fmt::format(" The valve's flow fit was refused ({}): the inverse keeps the data sheet's overlap.", s.valve_refused);
+  return fmt::format(
+      " The same record's chamber flow equations (identification/valve_overlap.hpp) give the spool's overlap "
+      "{:.3f} % of the travel (the plant's {:.3f} %; null offset {:+.3f} %); {}.",
+      100 * s.valve->overlap, 100 * s.truth_overlap, 100 * s.valve->null_offset,
+      tuned.model.valve_overlap_from == "identification"
+          ? fmt::format("it sets the default study's dead-band inverse, o = {:.3f} %, for every family", 100 * tuned.model.valve_overlap)
+          : fmt::format("the default study's inverse keeps the data sheet's o = {:.3f} %", 100 * tuned.model.valve_overlap));
+}
+
+std::string IdentificationNote(const ExcitationParams& id, const Seed& seed, const StudyConfig& ideal,
+                               const StudyConfig& tuned) {
   if (!seed.identified)
     return fmt::format("**The identification was refused: {}.** ARC and DRC start from the config's θ̂(0) = [{:.4g}] "
                        "(controllers.arc.theta0).", seed.refused, fmt::join(seed.theta0, ", "));
-  return fmt::format(
+  return ValveNote(*seed.identified, tuned).insert(0, fmt::format(
       "Excitation: {} s of a sum of sines ({} Hz) on a weak centring loop, recorded through the sensors. Filter "
       "ωn = {} rad/s, ξ = {}. Condition number of the column-scaled regressor {:.2f}. Ceres: {}, torque offset D1n = "
       "{:.3f} ± {:.3f} N m. θ̂(0) = [1/J, D_f/J, f/J, D1n/J, βe, 0, 0] from the default OLS (pre-sliding, D1n, k q) seeds "
@@ -520,7 +541,7 @@ std::string IdentificationNote(const ExcitationParams& id, const Seed& seed, con
       "identification on the ideal plant: θ̂(0) = [{:.4g}].",
       id.duration_s, fmt::join(id.frequencies_Hz, ", "), id.filter_wn_rad_s, id.filter_xi,
       seed.identified->ols.condition_number, seed.identified->ceres.termination, seed.identified->ceres.offset_Nm,
-      seed.identified->ceres.se_offset, fmt::join(ideal.controllers.Get<ArcParams>("arc").theta0, ", "));
+      seed.identified->ceres.se_offset, fmt::join(ideal.controllers.Get<ArcParams>("arc").theta0, ", ")));
 }
 
 // Everything the report is written from (the runs' files are read back by reports/). Not only
@@ -542,7 +563,7 @@ reports::ReportInputs ReportInputsOf(const StudyConfig& as_given, const Seed& se
   // The default study's gains (its θ̂(0) as the config gives it, for the table's first row):
   // the table's default row is then the default study's ARC.
   in.seeds = SeedTable(WithPopulationTunedGains(as_given), seed, threads);
-  in.identification_note = IdentificationNote(as_given.identification, seed, s.ideal);
+  in.identification_note = IdentificationNote(as_given.identification, seed, s.ideal, s.tuned);
   for (const PlannedStudy& p : plan) in.studies.push_back(p.entry);
   in.claim_context.encoder_resolution_rad = tuned.plant.sensors.angle_resolution_rad;
   in.claim_context.theta_min = tuned.controllers.Get<ArcParams>("arc").theta_min;
@@ -601,7 +622,7 @@ int Reproduce(const std::vector<std::string>& config_paths, const std::filesyste
   const Seed seed = SeedFromIdentification(seeded);
   if (seed.record) WriteRecordCsv(out / "identification" / "record.csv", *seed.record);
   const StudyConfig as_given = seeded;  // the config's own θ̂(0): the seed table's and the held-out sweep's base
-  SeedControllers(seeded.controllers, {seed.theta0});
+  ApplySeed(seeded, seed);
   if (seed.identified) {
     const IdentificationSummary& id = *seed.identified;
     WriteFileAtomically(out / "identification" / "identified.toml", [&](std::ostream& os) { os << IdentifiedToml(id); });
@@ -611,7 +632,7 @@ int Reproduce(const std::vector<std::string>& config_paths, const std::filesyste
     fmt::print("      refused: {}; θ̂(0) from the config   [{:.1f} s]\n", seed.refused, clock.seconds());
   }
 
-  const StudyConfigs studies = MakeStudyConfigs(seeded);
+  const StudyConfigs studies = MakeStudyConfigs(seeded, seed);
   std::vector<PlannedStudy> plan = PlanStudies(studies, out);
   if (plan.size() + 3 + std::size(kRegimes) != kSteps) throw std::logic_error("Reproduce: the steps' count does not match the studies'");
   const std::filesystem::path noise_file = out / "noise_floor" / "metrics.csv";

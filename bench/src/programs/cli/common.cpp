@@ -31,7 +31,7 @@ void SeedOptions::Apply(StudyConfig& cfg) const {
     ApplyOverlay(cfg, identified);
   } else if (!no_identify) {
     const Seed seed = SeedFromIdentification(cfg);
-    SeedControllers(cfg.controllers, {seed.theta0});
+    ApplySeed(cfg, seed);
     if (seed.identified)
       fmt::print("identified (OLS, Posture B): J = {:.4f} kg m^2, D_f = {:.3f} N m s/rad, f = {:.3f} N m\n",
                  seed.identified->ols.J, seed.identified->ols.D, seed.identified->ols.f);

@@ -29,7 +29,7 @@ std::string LoadBlock(const TuneArgs& args, int rank, int ranks, StudyConfig& ba
   try {
     base = LoadStudyConfig(args.config);
     CheckPopulationTuning(base, args.spec);
-    SeedControllers(base.controllers, {SeedFromIdentification(base).theta0});
+    ApplySeed(base, SeedFromIdentification(base));
     mine = DrawTrainingPlants(base, args.spec, n * r / R, n * (r + 1) / R, args.threads);
   } catch (const std::exception& e) {
     return e.what();

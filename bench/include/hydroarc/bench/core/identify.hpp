@@ -6,6 +6,7 @@
 
 #include "hydroarc/bench/core/study_config.hpp"
 #include "hydroarc/identification/identification.hpp"
+#include "hydroarc/identification/valve_overlap.hpp"
 
 namespace hydroarc {
 
@@ -20,6 +21,11 @@ struct IdentificationSummary {
   std::string seeded_from;  ///< "ols", "paper" or "ceres"
   std::array<double, 7> theta0{};
   std::size_t samples = 0;
+  /// The valve's flow fit of the same record (its overlap); empty where it was refused, with why.
+  std::optional<ValveOverlapEstimate> valve;
+  std::string valve_refused;
+  double truth_overlap = 0;       ///< the plant's own (0 with its spool imperfections off)
+  bool overlap_seeds_model = false;  ///< [model] valve_overlap_from = "identification": valve->overlap becomes [model] valve_overlap
 };
 
 /// Which fits Identify makes: all three, or only the default OLS that seeds (a sweep's
@@ -42,6 +48,13 @@ struct Seed {
 };
 Seed SeedFromIdentification(const StudyConfig& config, const std::optional<IdentificationRecord>& record = std::nullopt,
                             const std::string& seed_from = "ols", Fits fits = Fits::kAll);
+
+/// What an identification hands a study, in one place: θ̂(0) to every controller with a seed
+/// hook (SeedControllers) and, where `[model] valve_overlap_from = "identification"`, the fitted
+/// overlap to `[model] valve_overlap`, the dead-band inverse's o (clamped to [0, kMaxIdentifiedOverlap]).
+/// A refused identification or valve fit leaves the config's values (θ̂(0), the data sheet's o).
+void ApplySeed(StudyConfig& config, const Seed& seed);
+inline constexpr double kMaxIdentifiedOverlap = 0.3;  ///< the plant's own bound of a spool's lap
 
 /// The TOML overlay that carries θ̂(0) into `run` and `study` (--identified FILE), with the
 /// table of estimates as comments.
