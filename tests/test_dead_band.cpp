@@ -65,9 +65,11 @@ TEST(DeadBandInverse, UndoesThePlantsDeadBandWhenItKnowsItsOverlap) {
 // "3× the plant's" and "the plant's" whatever the default.
 double PlantsOverlap() { return DefaultStudyConfig().plant.valve_imperfections.overlap; }
 
+// The shipped gains with the inverse set to `nominal_overlap`, whatever the identification finds.
 StudyConfig WithInverse(double nominal_overlap) {
   StudyConfig c = DefaultStudyConfig();
   c.model.dead_band_inverse = true;
+  c.model.valve_overlap_from = "data_sheet";
   c.model.valve_overlap = nominal_overlap;
   return c;
 }
@@ -92,13 +94,14 @@ TEST(DeadBandInverse, ThreeTimesThePlantsOverlapOverCompensatesIntoALimitCycle) 
   // Built to fail: the inverse jumps 3 o U_max where the plant's dead band is o, so at rest each
   // sign change of the command throws the spool 2 o past the band's edge.
   // The same law with the inverse set to the plant's own overlap holds no cycle: the cycle is
-  // the mismatch's. DRC, with the shipped gains: the family that cycles on most sets there
-  // (2 of 4; ADRC and FF-PID 1, PID's M grows to 3.8e-3 rad without a sustained line).
+  // the mismatch's. PID, with the shipped gains (tuned with the identified inverse): it cycles
+  // in Set 2 at 18.6 Hz, M 6.7e-3 rad, as FF-PID and ADRC do; DRC, which cycled in two sets with
+  // the gains tuned for the data sheet's inverse, holds (measured 2026-12-25).
   int cycling = 0, matched_cycling = 0;
   for (int set = 1; set <= kNumSets; ++set) {
-    const RunResult r = RunClosedLoop(WithInverse(3 * PlantsOverlap()), set, "drc", false);
+    const RunResult r = RunClosedLoop(WithInverse(3 * PlantsOverlap()), set, "pid", false);
     cycling += r.oscillation.limit_cycle ? 1 : 0;
-    matched_cycling += RunClosedLoop(WithInverse(PlantsOverlap()), set, "drc", false).oscillation.limit_cycle ? 1 : 0;
+    matched_cycling += RunClosedLoop(WithInverse(PlantsOverlap()), set, "pid", false).oscillation.limit_cycle ? 1 : 0;
   }
   EXPECT_GT(cycling, 0);
   EXPECT_EQ(matched_cycling, 0);
@@ -115,7 +118,7 @@ TEST(DeadBandInverse, TheReportCountsTheLimitCyclesOfAnOverCompensatingInverse) 
       "[plant.valve_imperfections.overlap]\ndistribution = \"uniform\"\nmin = {}\nmax = {}\nsource = \"test\"\n",
       0.9 * PlantsOverlap(), 1.1 * PlantsOverlap());
   SweepSpec spec = MakeSweepSpec(base, ranges, "r.toml", 3, 2);
-  spec.controllers = {"drc"};
+  spec.controllers = {"pid"};
   spec.digest = SweepDigest(spec);
   RunSweep(spec, {2, {}, false}, root);
   const reports::SweepSummary s = reports::Summarise(reports::ReadSweep(root));

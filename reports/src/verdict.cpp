@@ -227,8 +227,9 @@ std::string RegimesTable(const ReportInputs& in, const SweepData& first_data, co
   }
   return fmt::format("**The dead band's part in the ranking.** The same {} held-out plants and the same procedure, "
                      "every family population-tuned in each dead-band regime (`make tune`): {}. The dead-band "
-                     "inverse (controllers/dead_band.hpp) applies to every family's command alike and knows only the "
-                     "nominal overlap of `[model]`, never a plant's. A family whose rank or fifths ratio moves between "
+                     "inverse (controllers/dead_band.hpp) applies to every family's command alike; its overlap is "
+                     "`[model]`'s, in the default regime the one identified from each plant's own excitation record "
+                     "(identification/valve_overlap.hpp), never the plant's truth. A family whose rank or fifths ratio moves between "
                      "the regimes was ranked, in part, by how it sits in the spool's dead band. A rank is the order of the "
                      "ranking above, without its ties: neighbours inside the tuning's spread (measured for the default "
                      "regime only) can trade places by the optimiser's luck, so a rank that moves by one is no change "

@@ -269,9 +269,13 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "quality (Rexroth data sheet RE 29121), a class whose dead band ISO 5598 puts below 3% of the stroke: its "
       "overlap is a tolerance, drawn here from 0-1% of the travel, 0.5% on the nominal plant (plant/README.md, "
       "\"The spool's overlap\"; until issue 37 1% and 0.2-2%, calibrated on the result they judged). The default "
-      "study sends every family's command through one dead-band inverse set for the band's middle, as a valve "
-      "amplifier's dead-band jump (controllers/dead_band.hpp); the paper does not say it used one, so the same study "
-      "without it, every family tuned so, is shown beside it, and the verdict compares the two rankings.",
+      "study sends every family's command through one dead-band inverse, as a valve amplifier's dead-band jump "
+      "(controllers/dead_band.hpp), set as a rig's is at commissioning: to the overlap the identification finds in "
+      "the plant's own excitation record (the chambers' flow equations, identification/valve_overlap.hpp), never the "
+      "plant's truth. Set to the band's middle instead, a fixed inverse left PID's and PF-PI's M growing 1.5-1.9x "
+      "from the fifth of plants with the least overlap to the fifth with the most (controllers/README.md, \"The dead "
+      "band\"). The paper does not say it used one, so the same study without it, every family tuned so, is shown "
+      "beside it, and the verdict compares the two rankings.",
       "**σ.** The paper's σ is computed about the mean absolute error μ, as printed; metrics.csv also gives the signed mean.",
       "**Identification.** The paper's three-column filtered OLS, shown beside the default seed, which adds what a "
       "rig's joint carries: a constant load D1n and a position-dependent one k q (a constant load leaks into the "

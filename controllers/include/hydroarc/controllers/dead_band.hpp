@@ -1,8 +1,10 @@
 #pragma once
 // The valve's dead band undone on the command, as a valve amplifier's dead-band jump does:
 // one inverse that applies to whatever a law commands (built in, plug-in, Python), switched for
-// every family at once by the config's [model] (fairness: never per law). It knows only the
-// nominal overlap o of the data sheet, never the plant's.
+// every family at once by the config's [model] (fairness: never per law). It knows only
+// [model]'s overlap o: the data sheet's, or, with valve_overlap_from = "identification", the one
+// fitted to the plant's own excitation record (identification/valve_overlap.hpp); never the
+// plant's truth.
 //
 // The plant meters opening = max(|r| − o, 0)/(1 − o) of its travel for a spool command
 // r = u/U_max (plant/components/valve.hpp: the rated flow still at full travel). Its exact
