@@ -264,7 +264,7 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "Elsewhere ARC can stop a count or more off its target: without the dead-band inverse the spool's dead band "
       "and stiction hold it; with it, the hoses' spring at the P2P sets' end point, a static load no law models, "
       "which only the slow θ̂4 adaptation takes up (replayed with the hoses off, the default study's ARC rests at "
-      "0.4 counts; controllers/README.md, \"The dead band\").",
+      "0.3-0.8 counts in every set; controllers/README.md, \"The dead band\").",
       "**The dead-band inverse.** The paper's valve is a zero-lap 4WRPEH 6 whose spool and sleeve are of servo "
       "quality (Rexroth data sheet RE 29121), a class whose dead band ISO 5598 puts below 3% of the stroke: its "
       "overlap is a tolerance, drawn here from 0-1% of the travel, 0.5% on the nominal plant (plant/README.md, "
