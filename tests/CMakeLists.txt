@@ -141,7 +141,7 @@ hydroarc_test(test_sweep hydroarc_population hydroarc_reports)
 hydroarc_test(test_claims hydroarc_reports)
 hydroarc_test(test_tuning_spread hydroarc_reports)
 hydroarc_test(test_dead_band hydroarc_population hydroarc_reports)
-hydroarc_test(test_valve_overlap hydroarc_bench)
+hydroarc_test(test_valve_overlap hydroarc_population)
 hydroarc_test(test_no_allocation hydroarc_bench)
 
 # The whole pipeline of `make reproduce`, with the claims check: a change that breaks one of

@@ -2,6 +2,7 @@
 // handed to the dead-band inverse (ApplySeed): exact on a valve of the fit's own structure,
 // within its measured bias on the rig over the zero-lap tolerance band, refused where a record
 // cannot show both edges, and applied to [model] only where the config asks for it.
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -9,6 +10,8 @@
 #include "test_util.hpp"
 
 #include "hydroarc/bench/core/identify.hpp"
+#include "hydroarc/bench/population/sweep.hpp"
+#include "hydroarc/bench/population/sweep_ranges.hpp"
 
 namespace hydroarc {
 namespace {
@@ -65,6 +68,30 @@ TEST(ValveOverlap, OnTheRigTheOverlapIsFoundToAFifthOfTheToleranceBand) {
       if (o == 0.01 && x0 == 0.0) high = e.overlap;
     }
   EXPECT_NEAR((high - low) / 0.01, 1.0, 0.05) << "the fit's slope over the band";
+}
+
+// Over plants drawn as the sweep draws them (every shipped range: βe, the spool's bandwidth and
+// damping, the rated flow, leakage, null offset, hysteresis, friction, supply...), none of which
+// the fit knows. Measured (2026-12-25, these 40 plants of seed 7, no held-out seed of the
+// READMEs): the error's rms 0.14 % of the travel, at most 0.31 %, against 0.27 % and 0.49 % for
+// an inverse fixed at the band's middle; the largest errors on the spools furthest from the
+// data sheet's 80 Hz, ζ 0.8 (slow ones low, fast, lightly damped ones high).
+TEST(ValveOverlap, OnDrawnPlantsTheFitErrsHalfAsMuchAsTheDataSheetsMiddle) {
+  const SweepRanges ranges = ParseSweepRanges(DefaultSweepRanges(), "shipped");
+  const ModelParams data_sheet;
+  double fit_squares = 0, middle_squares = 0, worst = 0;
+  constexpr int kPlants = 40;
+  for (std::uint64_t k = 0; k < kPlants; ++k) {
+    const StudyConfig c = DrawPlant(StudyConfig{}, ranges, 7, k, nullptr);
+    const double truth = c.plant.valve_imperfections.overlap;
+    const double error = Fit(c).overlap - truth;
+    fit_squares += error * error;
+    middle_squares += (data_sheet.valve_overlap - truth) * (data_sheet.valve_overlap - truth);
+    worst = std::max(worst, std::abs(error));
+  }
+  const double fit_rms = std::sqrt(fit_squares / kPlants), middle_rms = std::sqrt(middle_squares / kPlants);
+  EXPECT_LT(fit_rms, 0.6 * middle_rms) << "fit " << fit_rms << ", the band's middle " << middle_rms;
+  EXPECT_LT(worst, 3.5e-3);
 }
 
 TEST(ValveOverlap, ARecordThatNeverReversesTheSpoolIsRefused) {
