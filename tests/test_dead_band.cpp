@@ -130,6 +130,7 @@ TEST(DeadBandInverse, TheReportCountsTheLimitCyclesOfAnOverCompensatingInverse) 
 TEST(DeadBandInverse, AConfigWhereItCannotWorkIsRefusedWithItsKey) {
   StudyConfig c = DefaultStudyConfig();
   c.model.dead_band_inverse = true;
+  c.model.valve_overlap_from = "data_sheet";  // (an identified 0 is the identity: test_valve_overlap.cpp)
   c.model.valve_overlap = 0;
   try {
     CheckStudyConfig(c, "test.toml");

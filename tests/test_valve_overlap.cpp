@@ -105,14 +105,19 @@ TEST(ValveOverlap, ARecordThatNeverReversesTheSpoolIsRefused) {
     EXPECT_NE(std::string(e.what()).find("both sides"), std::string::npos) << e.what();
   }
   r.t.resize(100), r.u.resize(100), r.q.resize(100), r.p1.resize(100), r.p2.resize(100);
-  EXPECT_THROW(FitValveOverlap(r, c.model, c.identification), std::runtime_error);
+  try {
+    FitValveOverlap(r, c.model, c.identification);
+    FAIL() << "a 0.1 s record was fitted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("too short"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ValveOverlap, OnlyAConfigThatAsksForItHasItsInverseSetByTheFit) {
   StudyConfig c = RigWith(0.009, 0.0);
   c.model.dead_band_inverse = true;
   const Seed seed = SeedFromIdentification(c, std::nullopt, "ols", Fits::kSeedOnly);
-  ASSERT_TRUE(seed.identified && seed.identified->valve) << seed.refused << seed.identified->valve_refused;
+  ASSERT_TRUE(seed.identified && seed.identified->valve) << (seed.identified ? seed.identified->valve_refused : seed.refused);
   const double fitted = seed.identified->valve->overlap;
   ASSERT_GT(std::abs(fitted - c.model.valve_overlap), 2e-3) << "the fit must differ from the data sheet's o here";
 
@@ -141,6 +146,13 @@ TEST(ValveOverlap, AnUnknownSourceOfTheOverlapIsRefusedNamingTheKey) {
   EXPECT_NE(CheckConsistency(m).find("valve_overlap_from"), std::string::npos) << CheckConsistency(m);
   m.valve_overlap_from = "identification";
   EXPECT_EQ(CheckConsistency(m), "");
+  // An identified 0 (a spool without a dead band, the fit clamped) is the identity, not an error;
+  // the data sheet's 0 with an inverse is (nothing to undo).
+  m.dead_band_inverse = true;
+  m.valve_overlap = 0;
+  EXPECT_EQ(CheckConsistency(m), "");
+  m.valve_overlap_from = "data_sheet";
+  EXPECT_NE(CheckConsistency(m).find("dead_band_inverse"), std::string::npos);
 }
 
 }  // namespace

@@ -119,7 +119,8 @@ void BindConfig(py::module_& m) {
                d["J_kg_m2"] = seed.identified->ols.J;
                d["Df_N_m_s_rad"] = seed.identified->ols.D;
                d["f_N_m"] = seed.identified->ols.f;
-               if (seed.identified->valve) d["valve_overlap"] = seed.identified->valve->overlap;
+               if (seed.identified->valve) d["valve_overlap_fit"] = seed.identified->valve->overlap;  // as fitted
+               d["valve_overlap"] = c.model.valve_overlap;  // the inverse's o now (the fit, clamped, where [model] asks)
              }
              return d;
            },

@@ -41,6 +41,11 @@ std::vector<double> NominalSpool(const std::vector<double>& u, double wn, double
 // Column order of the regression: the four edges' scales, the four edges' scale × edge, the
 // chambers' 1/βe and the leakage.
 enum Column { kPA, kAT, kBT, kPB, kPAe, kATe, kBTe, kPBe, kBeta1, kBeta2, kLeak, kColumns };
+constexpr const char* kColumnNames[kColumns] = {"s_PA", "s_AT", "s_BT", "s_PB", "s_PA e+", "s_AT e-", "s_BT e+",
+                                                "s_PB e-", "1/βe1", "1/βe2", "C_l"};
+// An edge further than this from null (fraction of the travel) is no zero-lap spool's, nor a
+// lapped one's a dead-band inverse could serve: the fit is then refused, not handed on.
+constexpr double kMaxEdge = 0.1;
 
 }  // namespace
 
@@ -112,7 +117,8 @@ ValveOverlapEstimate FitValveOverlap(const IdentificationRecord& r, const ModelP
   }
   const Eigen::VectorXd scale = A.colwise().norm().transpose();
   for (int c = 0; c < kColumns; ++c)
-    if (!(scale[c] > 0)) throw std::runtime_error(fmt::format("valve fit: column {} of the regressor is empty", c));
+    if (!(scale[c] > 0))
+      throw std::runtime_error(fmt::format("valve fit: the regressor's column {} is empty", kColumnNames[c]));
   const Eigen::MatrixXd As = A * scale.cwiseInverse().asDiagonal();
   const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(As);
   if (qr.rank() < kColumns)
@@ -122,11 +128,15 @@ ValveOverlapEstimate FitValveOverlap(const IdentificationRecord& r, const ModelP
   ValveOverlapEstimate e;
   for (int c = kPA; c <= kPB; ++c) {
     if (!(theta[c] > 0))
-      throw std::runtime_error(fmt::format("valve fit: an edge's flow scale came out {:.3g} (not physical)", theta[c]));
+      throw std::runtime_error(
+          fmt::format("valve fit: the edge scale {} came out {:.3g} (not physical)", kColumnNames[c], theta[c]));
     e.edge_scale[c] = theta[c];
   }
   e.edge_plus = 0.5 * (theta[kPAe] / theta[kPA] + theta[kBTe] / theta[kBT]);
   e.edge_minus = 0.5 * (theta[kATe] / theta[kAT] + theta[kPBe] / theta[kPB]);
+  if (!(std::abs(e.edge_plus) <= kMaxEdge && std::abs(e.edge_minus) <= kMaxEdge))
+    throw std::runtime_error(fmt::format("valve fit: edges e+ = {:.3g}, e- = {:.3g} of the travel, beyond the ±{} of a "
+                                         "spool a dead-band inverse can serve", e.edge_plus, e.edge_minus, kMaxEdge));
   e.overlap = 0.5 * (e.edge_plus + e.edge_minus);
   e.null_offset = 0.5 * (e.edge_minus - e.edge_plus);
   e.bulk_modulus_Pa[0] = 1.0 / theta[kBeta1];

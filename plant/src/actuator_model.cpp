@@ -38,7 +38,8 @@ std::string CheckConsistency(const ModelParams& p) {
   if (p.tank_pressure_Pa >= p.supply_pressure_Pa) return "tank_pressure_Pa: return pressure must be below supply";
   if (p.valve_overlap_from != "data_sheet" && p.valve_overlap_from != "identification")
     return "valve_overlap_from: '" + p.valve_overlap_from + "' is neither \"data_sheet\" nor \"identification\"";
-  if (p.dead_band_inverse && p.valve_overlap == 0)
+  // An identified overlap may be 0 (a spool without a dead band: the inverse is then the identity).
+  if (p.dead_band_inverse && p.valve_overlap == 0 && p.valve_overlap_from == "data_sheet")
     return "dead_band_inverse: an inverse needs the valve's nominal overlap (valve_overlap is 0: nothing to undo)";
   if (!(ActuatorModel::FromModel(p).L0 > 0))
     return "x_at_zero_m: the retracted cylinder length would be <= 0 for this mounting";

@@ -272,8 +272,8 @@ std::vector<std::string> Differences(const StudyConfig& c) {
       "study sends every family's command through one dead-band inverse, as a valve amplifier's dead-band jump "
       "(controllers/dead_band.hpp), set as a rig's is at commissioning: to the overlap the identification finds in "
       "the plant's own excitation record (the chambers' flow equations, identification/valve_overlap.hpp), never the "
-      "plant's truth. Set to the band's middle instead, a fixed inverse left PID's and PF-PI's M growing 1.5-1.9x "
-      "from the fifth of plants with the least overlap to the fifth with the most (controllers/README.md, \"The dead "
+      "plant's truth. Set to the band's middle instead, a fixed inverse left PID's and PF-PI's M growing 1.55x and "
+      "1.9-2.0x from the fifth of plants with the least overlap to the fifth with the most (controllers/README.md, \"The dead "
       "band\"). The paper does not say it used one, so the same study without it, every family tuned so, is shown "
       "beside it, and the verdict compares the two rankings.",
       "**σ.** The paper's σ is computed about the mean absolute error μ, as printed; metrics.csv also gives the signed mean.",

@@ -27,15 +27,26 @@ void SeedOptions::Declare(CLI::App* app, const std::string& identified_help, con
 }
 
 void SeedOptions::Apply(StudyConfig& cfg) const {
+  const bool from_identification = cfg.model.valve_overlap_from == "identification";
   if (!identified.empty()) {
+    const double data_sheet = cfg.model.valve_overlap;
     ApplyOverlay(cfg, identified);
+    if (from_identification && cfg.model.dead_band_inverse && cfg.model.valve_overlap == data_sheet)
+      fmt::print(stderr, "note: {} sets no [model] valve_overlap (written by `identify --out` only where the config asks "
+                         "for the identified overlap): the dead-band inverse keeps o = {:.3f} %\n",
+                 identified, 100 * data_sheet);
   } else if (!no_identify) {
     const Seed seed = SeedFromIdentification(cfg);
     ApplySeed(cfg, seed);
-    if (seed.identified)
+    if (seed.identified) {
       fmt::print("identified (OLS, Posture B): J = {:.4f} kg m^2, D_f = {:.3f} N m s/rad, f = {:.3f} N m\n",
                  seed.identified->ols.J, seed.identified->ols.D, seed.identified->ols.f);
-    else
+      if (from_identification)
+        fmt::print("identified valve overlap: {}; the dead-band inverse's o = {:.3f} %\n",
+                   seed.identified->valve ? fmt::format("{:.3f} %", 100 * seed.identified->valve->overlap)
+                                          : "refused (" + seed.identified->valve_refused + ")",
+                   100 * cfg.model.valve_overlap);
+    } else
       fmt::print("identification refused ({}); θ̂(0) from the config: [{:.4g}]\n", seed.refused,
                  fmt::join(seed.theta0, ", "));
   }

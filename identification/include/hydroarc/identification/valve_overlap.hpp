@@ -23,7 +23,10 @@
 // follows the nominal model (its bandwidth enters through the crossings: the excitation sweeps
 // through the band at ~20 V/s, so the spool's lag of a few ms is 0.4 % of U, as large as the band);
 // the supply at its nominal pressure (the record has no p_s channel); the null leakage folded
-// into the edges.
+// into the edges. Not modelled, each measured to be small: the sampling's delay (0.2 ms on the rig,
+// 0.04 % of U at the crossings' 20 V/s, half the nominal rig's −0.08 % bias), and the band itself
+// in the rows (a row with 0 < x_s < e+ U is fitted as a small reverse flow where the truth is
+// none); a refit without the rows inside the fitted band would remove the latter.
 
 #include <string>
 
@@ -46,7 +49,7 @@ struct ValveOverlapEstimate {
 
 /// Fits the record's flow equations (above). Throws std::runtime_error ("valve fit: ...") where
 /// they cannot separate the edges: a record too short, a command that never changes sign, a
-/// rank-deficient regressor, an edge scale ≤ 0.
+/// rank-deficient regressor, an edge scale ≤ 0, an edge beyond 10 % of the travel.
 ValveOverlapEstimate FitValveOverlap(const IdentificationRecord& record, const ModelParams& model,
                                      const ExcitationParams& ex);
 

@@ -72,7 +72,7 @@ struct ModelParams {
     v("dead_band_smoothing_V", dead_band_smoothing_V, {"V", "δ, the width over which the inverse's jump is smoothed",
       "chosen: 0.02 V, 0.2% of U_max: a jump that noise at rest does not toggle", 1e-4, 10});
     v("valve_overlap_from", valve_overlap_from, {"-", "where the inverse's o comes from: \"data_sheet\" (valve_overlap as given) or \"identification\" (the rig's excitation record, identification/valve_overlap.hpp; valve_overlap is then overwritten with the fit and kept where the fit is refused)",
-      "chosen: data_sheet (issue 37's regimes); identification measured in controllers/README.md", 0, 0});
+      "chosen: data_sheet here (the paper's laws as printed); identification in the shipped gains, bench/configs/population_tuned.toml (controllers/README.md, \"The identified inverse\")", 0, 0});
     v("valve_natural_frequency_Hz", valve_natural_frequency_Hz, {"Hz", "the spool's nominal second-order bandwidth (data sheet), used by the valve's identification",
       "nominal plant: plant.valve.natural_frequency_Hz", 1, 1000});
     v("valve_damping_ratio", valve_damping_ratio, {"-", "the spool's nominal damping ratio (data sheet)", "nominal plant: plant.valve.damping_ratio", 0.05, 5});

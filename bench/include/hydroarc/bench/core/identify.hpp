@@ -52,7 +52,8 @@ Seed SeedFromIdentification(const StudyConfig& config, const std::optional<Ident
 /// What an identification hands a study, in one place: θ̂(0) to every controller with a seed
 /// hook (SeedControllers) and, where `[model] valve_overlap_from = "identification"`, the fitted
 /// overlap to `[model] valve_overlap`, the dead-band inverse's o (clamped to [0, kMaxIdentifiedOverlap]).
-/// A refused identification or valve fit leaves the config's values (θ̂(0), the data sheet's o).
+/// A refused identification or valve fit leaves the config's values: its θ̂(0) and its valve_overlap
+/// (the data sheet's; in a tuning, whose base the nominal plant's identification seeded, that fit).
 void ApplySeed(StudyConfig& config, const Seed& seed);
 inline constexpr double kMaxIdentifiedOverlap = 0.3;  ///< the plant's own bound of a spool's lap
 
