@@ -107,10 +107,11 @@ tune-spread: build
 # How much of each family's M is the spool's dead band (issue 37; not in CI, ~15 min on 2 cores):
 # the gains of both regimes on DEADBAND_PLANTS held-out plants of DEADBAND_SEED (no tuning or
 # design decision used it), on the shipped overlap range and on the 0.2-2 % of before issue 37,
-# then bench/scripts/dead_band.py's table (controllers/README.md, "The dead band");
+# then bench/scripts/dead_band.py's table (controllers/README.md, "The identified inverse": seed
+# 2045 for the shipped gains; 2041 and 2043 judged earlier ones and are spent);
 # DEADBAND_REFERENCE=SWEEP_DIR marks failing counts above that sweep's 99 % bounds.
 DEADBAND_PLANTS ?= 500
-DEADBAND_SEED   ?= 2041
+DEADBAND_SEED   ?= 2045
 DEADBAND_OUT    := results/dead-band
 dead-band: build
 	@mkdir -p $(DEADBAND_OUT)
