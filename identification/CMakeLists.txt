@@ -1,4 +1,5 @@
-# identification: the excitation experiment, the paper's filtered least squares and a Ceres fit.
+# identification: the excitation experiment, the paper's filtered least squares and a Ceres fit, and the
+# valve's overlap from the same record (valve_overlap.cpp).
 # It filters with common/'s differentiator, the one the controllers use, and knows no controller.
 add_library(hydroarc_identification src/excitation.cpp src/fit.cpp src/valve_overlap.cpp)
 target_include_directories(hydroarc_identification PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
