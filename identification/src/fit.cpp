@@ -22,7 +22,7 @@ using detail::FilterSignal;
 }  // namespace
 
 FilteredRegression BuildRegression(const IdentificationRecord& r, const ModelParams& model, const ExcitationParams& ex) {
-  const double min_duration = 5.0 * 2.0 * M_PI / ex.filter_wn_rad_s + 2.0;
+  const double min_duration = detail::MinimumRecordSeconds(ex.filter_wn_rad_s);
   if (r.q.size() < 10 || static_cast<double>(r.q.size()) * r.period_s < min_duration)
     throw std::runtime_error(fmt::format("record too short: {} samples ({:.3g} s); at least {:.3g} s are needed",
                                          r.q.size(), static_cast<double>(r.q.size()) * r.period_s, min_duration));
@@ -54,9 +54,7 @@ FilteredRegression BuildRegression(const IdentificationRecord& r, const ModelPar
   reg.period_s = r.period_s;
   reg.filter_wn_rad_s = ex.filter_wn_rad_s;
   reg.filter_xi = ex.filter_xi;
-  // Matched initial conditions match the value, not the derivatives: a record that starts in
-  // motion still kicks the filter. Ten time constants 1/(ξ ωn) of it are left out.
-  const std::size_t skip = static_cast<std::size_t>(std::ceil(10.0 / (ex.filter_xi * ex.filter_wn_rad_s) / r.period_s));
+  const std::size_t skip = detail::StartupSamples(ex.filter_wn_rad_s, ex.filter_xi, r.period_s);
   for (auto* v : {&reg.qddot_f, &reg.qdot_f, &reg.sign_f, &reg.eta_f, &reg.ones_f, &reg.q_f})
     v->erase(v->begin(), v->begin() + static_cast<std::ptrdiff_t>(std::min(skip, v->size())));
   reg.skip = skip;

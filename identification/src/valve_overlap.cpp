@@ -51,7 +51,7 @@ constexpr double kMaxEdge = 0.1;
 
 ValveOverlapEstimate FitValveOverlap(const IdentificationRecord& r, const ModelParams& model,
                                      const ExcitationParams& ex) {
-  const double min_duration = 5.0 * 2.0 * std::numbers::pi / ex.filter_wn_rad_s + 2.0;
+  const double min_duration = detail::MinimumRecordSeconds(ex.filter_wn_rad_s);
   const std::size_t n = r.q.size();
   if (n < 10 || static_cast<double>(n) * r.period_s < min_duration)
     throw std::runtime_error(fmt::format("valve fit: record too short: {} samples; at least {:.3g} s are needed", n,
@@ -94,7 +94,7 @@ ValveOverlapEstimate FitValveOverlap(const IdentificationRecord& r, const ModelP
 
   const auto filtered = [&](const std::vector<double>& v) { return FilterSignal(v, ex.filter_wn_rad_s, ex.filter_xi, T); };
   const auto length_f = filtered(length), p1_f = filtered(r.p1), p2_f = filtered(r.p2);
-  const std::size_t skip = static_cast<std::size_t>(std::ceil(10.0 / (ex.filter_xi * ex.filter_wn_rad_s) / T));
+  const std::size_t skip = detail::StartupSamples(ex.filter_wn_rad_s, ex.filter_xi, T);
   if (skip >= n) throw std::runtime_error("valve fit: record shorter than the filter's start-up");
   const std::size_t rows = n - skip;
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(2 * rows), kColumns);

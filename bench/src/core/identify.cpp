@@ -51,7 +51,7 @@ IdentificationSummary Identify(const StudyConfig& c, const std::optional<Identif
   } catch (const std::runtime_error& e) {
     s.valve_refused = e.what();
   }
-  s.truth_overlap = c.plant.valve_imperfections.enabled ? c.plant.valve_imperfections.overlap : 0.0;
+  s.truth_overlap = ModelOf(c.plant).valve_overlap;  // the plant's data sheet as if exact: 0 with its imperfections off
   s.overlap_seeds_model = c.model.valve_overlap_from == "identification";
   s.seeded_from = seed_from;
   const Estimate& from = seed_from == "ols" ? s.ols : seed_from == "paper" ? s.paper : s.ceres;
@@ -74,10 +74,14 @@ Seed SeedFromIdentification(const StudyConfig& c, const std::optional<Identifica
   return s;
 }
 
+double InverseOverlap(const ValveOverlapEstimate& valve) {
+  return std::clamp(valve.overlap, 0.0, kMaxIdentifiedOverlap);
+}
+
 void ApplySeed(StudyConfig& c, const Seed& seed) {
   SeedControllers(c.controllers, {seed.theta0});
   if (c.model.valve_overlap_from == "identification" && seed.identified && seed.identified->valve)
-    c.model.valve_overlap = std::clamp(seed.identified->valve->overlap, 0.0, kMaxIdentifiedOverlap);
+    c.model.valve_overlap = InverseOverlap(*seed.identified->valve);
 }
 
 std::string IdentificationTable(const IdentificationSummary& s) {
@@ -118,7 +122,7 @@ std::string IdentifiedToml(const IdentificationSummary& s) {
   out += fmt::format("\n[controllers.arc]\ntheta0 = [{:.17g}]\n", fmt::join(s.theta0, ", "));
   if (s.overlap_seeds_model && s.valve)  // as ApplySeed would
     out += fmt::format("\n# the valve's overlap from its flow equations ([model] valve_overlap_from = \"identification\")\n"
-                       "[model]\nvalve_overlap = {:.17g}\n", std::clamp(s.valve->overlap, 0.0, kMaxIdentifiedOverlap));
+                       "[model]\nvalve_overlap = {:.17g}\n", InverseOverlap(*s.valve));
   return out;
 }
 

@@ -56,6 +56,8 @@ Seed SeedFromIdentification(const StudyConfig& config, const std::optional<Ident
 /// (the data sheet's; in a tuning, whose base the nominal plant's identification seeded, that fit).
 void ApplySeed(StudyConfig& config, const Seed& seed);
 inline constexpr double kMaxIdentifiedOverlap = 0.3;  ///< the plant's own bound of a spool's lap
+/// The overlap a valve fit hands the inverse: its o clamped to [0, kMaxIdentifiedOverlap].
+double InverseOverlap(const ValveOverlapEstimate& valve);
 
 /// The TOML overlay that carries θ̂(0) into `run` and `study` (--identified FILE), with the
 /// table of estimates as comments.
